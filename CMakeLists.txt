@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.16)
+project(iseam VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(ISEAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ISEAM_BUILD_TESTS "Build the tests" ON)
+option(ISEAM_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+set(ISEAM_WARNING_FLAGS -Wall -Wextra -Wshadow -Wno-unused-parameter)
+if(ISEAM_WERROR)
+  list(APPEND ISEAM_WARNING_FLAGS -Werror)
+endif()
+if(ISEAM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Weighted stitch rows must sum in the same order, without contraction, on
+# every path (DESIGN §6): no fused multiply-add behind our back.
+add_compile_options(-ffp-contract=off)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(ZLIB REQUIRED)
+# DESIGN §9: OpenImageIO's CMake package needs OpenCV's headers; pkg-config does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_subdirectory(lib)
+add_subdirectory(examples)
+if(ISEAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

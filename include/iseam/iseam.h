@@ -1,0 +1,344 @@
+/*
+ * iseam — invisible texture seams.
+ *
+ * From a mesh that carries a grid-preserving parameterization (GPP), iseam
+ * builds a standard texture atlas (new per-corner UVs) plus a *stitch map*.
+ * After anyone paints or bakes into that atlas, applying the stitch map
+ * rewrites the few constrained texels so that the texture, sampled with an
+ * ordinary lookup, is exactly continuous across every chart boundary.
+ * Method: Ray, Nivoliers, Lefebvre, Lévy, "Invisible Seams", EGSR 2010.
+ *
+ * Reference
+ * =========
+ * 1. Simple use
+ *      iseam_atlas* atlas;
+ *      if (iseam_atlas_build_from_file("mesh.obj", NULL, &atlas) != ISEAM_STATUS_OK)
+ *          fprintf(stderr, "%s\n", iseam_last_error());
+ *      iseam_atlas_write_obj(atlas, "atlas.obj");
+ *      iseam_stitch_map_save(iseam_atlas_stitch_map(atlas), "atlas.ism");
+ *      ... paint an image of iseam_atlas_width() x iseam_atlas_height() ...
+ *      iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &image, NULL);
+ *      iseam_atlas_destroy(atlas);
+ *
+ * 2. Conventions (DESIGN.md §2)
+ *    - Texel (i, j) of an atlas of W x H has its centre at uv ((i+½)/W, (j+½)/H);
+ *      j counts rows from the bottom (v = 0), as in OBJ and OpenGL. In memory
+ *      (iseam_image), row 0 is the *top* row as stored in image files, so
+ *      texel (i, j) is at memory row H-1-j. Stitch maps index memory:
+ *      index = row * W + column.
+ *    - Filters: NEAREST = GL_NEAREST; BILINEAR = GL_LINEAR with clamp to edge;
+ *      BIQUADRATIC and BICUBIC = uniform tensor-product B-splines of degree 2
+ *      and 3 over the texel grid (see iseam_sample()).
+ *
+ * 3. Errors: every fallible call returns an iseam_status. iseam_last_error()
+ *    gives the message of the last failed call on this thread (naming file,
+ *    line, facet or edge). A failed call leaves its outputs untouched.
+ *
+ * 4. Ownership: inputs are copied unless said otherwise; handles own what
+ *    they return until destroyed; iseam_*_destroy(NULL) is a no-op.
+ *
+ * 5. Thread safety: distinct handles may be used from distinct threads at once;
+ *    one handle may be read (const functions) from several threads at once.
+ */
+#ifndef ISEAM_H
+#define ISEAM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#  if defined(ISEAM_BUILDING)
+#    define ISEAM_API __declspec(dllexport)
+#  else
+#    define ISEAM_API __declspec(dllimport)
+#  endif
+#else
+#  define ISEAM_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- version */
+
+#define ISEAM_VERSION_MAJOR 0
+#define ISEAM_VERSION_MINOR 1
+#define ISEAM_VERSION_PATCH 0
+#define ISEAM_VERSION_NUMBER (ISEAM_VERSION_MAJOR * 10000 + ISEAM_VERSION_MINOR * 100 + ISEAM_VERSION_PATCH)
+
+/* The version of the library actually loaded, as ISEAM_VERSION_NUMBER. */
+ISEAM_API unsigned iseam_version_number(void);
+/* "MAJOR.MINOR.PATCH"; static storage. */
+ISEAM_API const char* iseam_version_string(void);
+
+/* ----------------------------------------------------------------- errors */
+
+typedef enum iseam_status {
+    ISEAM_STATUS_OK = 0,
+    ISEAM_STATUS_INVALID_ARGUMENT = 1, /* NULL handle, bad option value, wrong sizes */
+    ISEAM_STATUS_IO_ERROR = 2,         /* file missing, unreadable or not writable */
+    ISEAM_STATUS_INVALID_MESH = 3,     /* parse error, non-manifold, NaN, missing UVs */
+    ISEAM_STATUS_NOT_GRID_PRESERVING = 4, /* a transition is not a quarter turn + integer shift */
+    ISEAM_STATUS_LIMIT_EXCEEDED = 5,   /* atlas larger than max size, coordinates overflow */
+    ISEAM_STATUS_INVALID_STITCH_MAP = 6, /* corrupted, truncated or inconsistent stitch map */
+    ISEAM_STATUS_SIZE_MISMATCH = 7,    /* image size differs from the stitch map */
+    ISEAM_STATUS_CANCELLED = 8,        /* the progress callback asked to stop */
+    ISEAM_STATUS_OUT_OF_MEMORY = 9,
+    ISEAM_STATUS_NO_DEVICE = 10,       /* no OpenCL platform or device */
+    ISEAM_STATUS_DEVICE_ERROR = 11,    /* an OpenCL call failed (message has the error number) */
+    ISEAM_STATUS_INTERNAL_ERROR = 12,
+    ISEAM_STATUS_MAX_ENUM = 0x7fffffff
+} iseam_status;
+
+/* Message of the last failed call on the calling thread ("" if none). Valid
+ * until the next failing call on this thread. */
+ISEAM_API const char* iseam_last_error(void);
+/* Constant name of a status, e.g. "ISEAM_STATUS_INVALID_MESH". */
+ISEAM_API const char* iseam_status_name(iseam_status status);
+
+/* Free a blob returned by the library (iseam_atlas_report_json ...). NULL is fine. */
+ISEAM_API void iseam_free(void* blob);
+
+/* ---------------------------------------------------------------- filters */
+
+typedef enum iseam_filter {
+    ISEAM_FILTER_NEAREST = 0,
+    ISEAM_FILTER_BILINEAR = 1,
+    ISEAM_FILTER_BIQUADRATIC = 2,
+    ISEAM_FILTER_BICUBIC = 3,
+    ISEAM_FILTER_MAX_ENUM = 0x7fffffff
+} iseam_filter;
+
+/* "nearest", "bilinear", "biquadratic", "bicubic"; NULL if out of range. */
+ISEAM_API const char* iseam_filter_name(iseam_filter filter);
+/* Parses a name as above into *filter. */
+ISEAM_API iseam_status iseam_filter_parse(const char* name, iseam_filter* filter);
+
+/* ------------------------------------------------------------------ meshes */
+
+/* A mesh given as plain arrays; nothing is owned. Shapes:
+ *   positions      #V by 3 doubles
+ *   facet_sizes    #F corner counts (>= 3); NULL means every facet is a triangle
+ *   corners        sum(facet_sizes) vertex indices (0-based), facets one after another,
+ *                  counter-clockwise seen from outside
+ *   uvs            2 doubles per corner (GPP coordinates, grid unit 1), or NULL for a
+ *                  pure quad mesh: every quad is then one grid cell.
+ * Fill with iseam_mesh_desc_init() and set the fields. */
+typedef struct iseam_mesh_desc {
+    size_t struct_size;          /* sizeof(iseam_mesh_desc) */
+    const double* positions;
+    size_t vertex_count;
+    const uint32_t* facet_sizes;
+    const uint32_t* corners;
+    size_t facet_count;
+    const double* uvs;
+} iseam_mesh_desc;
+
+ISEAM_API void iseam_mesh_desc_init(iseam_mesh_desc* desc);
+
+/* A mesh read from a file. */
+typedef struct iseam_mesh iseam_mesh;
+
+/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY, OFF or OM (by
+ * extension). Faces without vt leave the mesh without UVs. Errors name the
+ * file and line. */
+ISEAM_API iseam_status iseam_mesh_read(const char* path, iseam_mesh** out_mesh);
+ISEAM_API void iseam_mesh_destroy(iseam_mesh* mesh);
+/* The mesh as arrays, owned by the mesh (uvs NULL when the file had none). */
+ISEAM_API iseam_status iseam_mesh_get_desc(const iseam_mesh* mesh, iseam_mesh_desc* out_desc);
+
+/* ------------------------------------------------------------------- build */
+
+/* Progress: stage is a static name ("input", "transitions", "texels", "classes",
+ * "coalesce", "pack", "stitch map"), fraction in [0,1]. Return nonzero to cancel
+ * (the build then returns ISEAM_STATUS_CANCELLED). Called on the building thread. */
+typedef int (*iseam_progress_fn)(void* user_data, const char* stage, double fraction);
+
+typedef struct iseam_build_options {
+    size_t struct_size;        /* sizeof(iseam_build_options) */
+    iseam_filter filter;       /* default ISEAM_FILTER_BILINEAR */
+    uint32_t scale;            /* base scale k, texels per grid unit; 0 = automatic (default):
+                                  the largest even k in [2, 64] whose estimated atlas side
+                                  stays within 1024 texels, see DESIGN.md */
+    uint32_t max_size;         /* largest atlas side in texels; default 16384 */
+    int coalesce;              /* merge one-facet charts (DESIGN §4.6); default 1 */
+    double gpp_tolerance;      /* largest accepted transition residual, grid units; default 1e-4 */
+    iseam_progress_fn progress; /* default NULL */
+    void* progress_user_data;  /* default NULL */
+} iseam_build_options;
+
+ISEAM_API void iseam_build_options_init(iseam_build_options* options);
+
+typedef struct iseam_atlas iseam_atlas;
+
+/* Builds the atlas and its stitch map. The mesh arrays are copied; options
+ * may be NULL (defaults). On failure *out_atlas is unchanged. */
+ISEAM_API iseam_status iseam_atlas_build(const iseam_mesh_desc* mesh, const iseam_build_options* options,
+                                         iseam_atlas** out_atlas);
+/* Same, reading the mesh with iseam_mesh_read(). */
+ISEAM_API iseam_status iseam_atlas_build_from_file(const char* path, const iseam_build_options* options,
+                                                   iseam_atlas** out_atlas);
+ISEAM_API void iseam_atlas_destroy(iseam_atlas* atlas);
+
+ISEAM_API uint32_t iseam_atlas_width(const iseam_atlas* atlas);
+ISEAM_API uint32_t iseam_atlas_height(const iseam_atlas* atlas);
+ISEAM_API iseam_filter iseam_atlas_filter(const iseam_atlas* atlas);
+ISEAM_API uint32_t iseam_atlas_scale(const iseam_atlas* atlas);
+ISEAM_API size_t iseam_atlas_corner_count(const iseam_atlas* atlas);
+/* Final UVs, 2 doubles per corner (same corner order as the input), hardware
+ * convention. Owned by the atlas. */
+ISEAM_API const double* iseam_atlas_uvs(const iseam_atlas* atlas);
+/* The same corners in atlas texel space, exact: x = u*W - ½ for the bilinear and
+ * bicubic filters, x = u*W for nearest and biquadratic, likewise y. These are
+ * dyadic numbers held exactly in doubles; the transition between two facets in
+ * texel space is exactly a quarter turn plus an integer shift. Owned by the atlas. */
+ISEAM_API const double* iseam_atlas_texel_coords(const iseam_atlas* atlas);
+/* Chart index of each facet (#F uint32), owned by the atlas. */
+ISEAM_API const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* atlas);
+/* The input mesh (positions, facets) with the final UVs; owned by the atlas. */
+ISEAM_API iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out_desc);
+/* The build report as a JSON object (see README: fields). Free with iseam_free(). */
+ISEAM_API char* iseam_atlas_report_json(const iseam_atlas* atlas);
+/* Writes the mesh with its final UVs as OBJ (vt written with 9 significant
+ * digits, enough to round-trip float32). Written to a temporary file and
+ * renamed, so a failure leaves no file behind. */
+ISEAM_API iseam_status iseam_atlas_write_obj(const iseam_atlas* atlas, const char* path);
+
+/* ------------------------------------------------------------ stitch maps */
+
+typedef struct iseam_stitch_map iseam_stitch_map;
+
+/* The atlas's stitch map, owned by the atlas. */
+ISEAM_API const iseam_stitch_map* iseam_atlas_stitch_map(const iseam_atlas* atlas);
+
+/* Loads and validates a stitch map file (DESIGN §5): magic, version, sizes,
+ * every index, wave order, checksum. Never reads out of bounds. */
+ISEAM_API iseam_status iseam_stitch_map_load(const char* path, iseam_stitch_map** out_map);
+/* Same, from memory (borrowed during the call). */
+ISEAM_API iseam_status iseam_stitch_map_load_memory(const void* data, size_t size, iseam_stitch_map** out_map);
+/* Writes the map (temporary file + rename). */
+ISEAM_API iseam_status iseam_stitch_map_save(const iseam_stitch_map* map, const char* path);
+/* Serialises the map; *out_data is freed with iseam_free(). */
+ISEAM_API iseam_status iseam_stitch_map_save_memory(const iseam_stitch_map* map, void** out_data, size_t* out_size);
+ISEAM_API void iseam_stitch_map_destroy(iseam_stitch_map* map);
+
+typedef struct iseam_stitch_map_info {
+    size_t struct_size;        /* sizeof(iseam_stitch_map_info) */
+    iseam_filter filter;
+    uint32_t width, height;    /* of level 0 */
+    uint32_t levels;           /* seamless MIP levels, >= 1 */
+    uint32_t waves;            /* total over levels */
+    uint64_t rows;             /* constrained texels, total over levels */
+    uint64_t terms;            /* source terms, total over levels */
+} iseam_stitch_map_info;
+
+ISEAM_API iseam_status iseam_stitch_map_get_info(const iseam_stitch_map* map, iseam_stitch_map_info* out_info);
+
+/* One wave of one level as CSR arrays, borrowed from the map:
+ * row r writes dst[r] = sum over k in [offsets[r], offsets[r+1]) of weights[k] * image[src[k]]. */
+typedef struct iseam_wave_view {
+    uint32_t rows;
+    uint32_t terms;
+    const uint32_t* dst;
+    const uint32_t* offsets;   /* rows + 1 entries */
+    const uint32_t* src;
+    const float* weights;
+} iseam_wave_view;
+
+ISEAM_API uint32_t iseam_stitch_map_level_waves(const iseam_stitch_map* map, uint32_t level);
+ISEAM_API iseam_status iseam_stitch_map_get_wave(const iseam_stitch_map* map, uint32_t level, uint32_t wave,
+                                                 iseam_wave_view* out_wave);
+/* Builds a map from explicit waves (copied) and validates it like a loaded one:
+ * for tools and tests that craft maps. waves_per_level[l] waves for each level;
+ * level l has size max(1, width >> l) x max(1, height >> l). */
+ISEAM_API iseam_status iseam_stitch_map_create(iseam_filter filter, uint32_t width, uint32_t height, uint32_t levels,
+                                               const uint32_t* waves_per_level, const iseam_wave_view* waves,
+                                               iseam_stitch_map** out_map);
+
+/* ------------------------------------------------------------------ images */
+
+typedef enum iseam_format {
+    ISEAM_FORMAT_UINT8 = 0,
+    ISEAM_FORMAT_UINT16 = 1,
+    ISEAM_FORMAT_HALF = 2,
+    ISEAM_FORMAT_FLOAT32 = 3,
+    ISEAM_FORMAT_MAX_ENUM = 0x7fffffff
+} iseam_format;
+
+/* Bytes of one channel of a format (0 if out of range). */
+ISEAM_API size_t iseam_format_size(iseam_format format);
+
+/* A view of pixels in memory, borrowed. Row 0 is the top row (image-file order). */
+typedef struct iseam_image {
+    void* data;
+    uint32_t width, height;
+    uint32_t channels;         /* 1..4 */
+    iseam_format format;
+    size_t row_pitch;          /* bytes from one row to the next; 0 = tightly packed */
+} iseam_image;
+
+/* Reads an image through OpenImageIO (PNG, TIFF, EXR, ...), keeping its channel
+ * count (1..4, extra channels dropped) and its format (8 / 16 bit, half, float;
+ * others converted to float). *out_data is freed with iseam_free(). */
+ISEAM_API iseam_status iseam_image_read(const char* path, iseam_image* out_image);
+/* Writes an image (format chosen by extension); temporary file + rename. */
+ISEAM_API iseam_status iseam_image_write(const char* path, const iseam_image* image);
+
+/* ------------------------------------------------------------- stitching */
+
+typedef struct iseam_stitch_options {
+    size_t struct_size;        /* sizeof(iseam_stitch_options) */
+    int srgb;                  /* decode sRGB before and encode after weighted rows (uint8 only
+                                  matters); copies move bits unchanged. Default 0 */
+} iseam_stitch_options;
+
+ISEAM_API void iseam_stitch_options_init(iseam_stitch_options* options);
+
+/* Applies one level of the map in place to an image of that level's size, with
+ * the C++ reference path: waves in order; copies move texel bits unchanged;
+ * weighted rows convert to float, sum in term order, round to nearest, clamp.
+ * An image of another size gives ISEAM_STATUS_SIZE_MISMATCH and is not touched. */
+ISEAM_API iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
+                                              const iseam_stitch_options* options);
+
+/* --------------------------------------------------------------- sampling */
+
+/* The library's sampler (DESIGN §2) at texel-space point (x, y), where texel
+ * (i, j) sits at (i, j) for bilinear / bicubic and at (i+½, j+½) for nearest /
+ * biquadratic, j counting from the bottom row. Reads image as float (uint8 and
+ * uint16 normalised to [0,1]); writes image->channels floats to out. */
+ISEAM_API iseam_status iseam_sample(const iseam_image* image, iseam_filter filter, double x, double y, float* out);
+
+/* ------------------------------------------------------------ seam metric */
+
+typedef struct iseam_seam_error_options {
+    size_t struct_size;        /* sizeof(iseam_seam_error_options) */
+    uint32_t samples_per_edge; /* random parameters per seam edge; default 16 */
+    uint64_t seed;             /* default 1 */
+} iseam_seam_error_options;
+
+ISEAM_API void iseam_seam_error_options_init(iseam_seam_error_options* options);
+
+typedef struct iseam_seam_error_result {
+    size_t seam_edges;         /* interior edges whose two sides have different UVs */
+    size_t samples;            /* samples compared (per side pair, per channel counted once) */
+    double max_error;          /* largest |difference| over samples and channels, in the
+                                  image's normalised units (uint8: 1/255 is one step) */
+    double rms_error;
+} iseam_seam_error_result;
+
+/* Seam error of a textured mesh (DESIGN §8): for every seam edge, random points
+ * on the edge are located on each side by interpolating that side's UVs and the
+ * image is sampled there with the filter; the two values are compared. For
+ * NEAREST, whose value is ambiguous on texel boundaries, each point is moved by
+ * a small offset perpendicular to the edge, mapped to the other side by the
+ * similarity the two sides' edge UVs define. */
+ISEAM_API iseam_status iseam_seam_error(const iseam_mesh_desc* mesh, const iseam_image* image, iseam_filter filter,
+                                        const iseam_seam_error_options* options, iseam_seam_error_result* out_result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ISEAM_H */

@@ -1,0 +1,48 @@
+// The build pipeline (DESIGN §1, §4): mesh + GPP + options -> atlas UVs, size,
+// stitch map and report. A pure function: no global state, deterministic.
+#pragma once
+
+#include "progress.hpp"
+#include "transitions.hpp"
+#include "types.hpp"
+
+#include <string>
+
+namespace iseam {
+
+struct BuildOptions {
+    iseam_filter filter = ISEAM_FILTER_BILINEAR;
+    uint32_t scale = 0;  // 0 = automatic
+    uint32_t max_size = 16384;
+    bool coalesce = true;
+    double gpp_tolerance = 1e-4;
+    iseam_progress_fn progress = nullptr;
+    void* progress_user_data = nullptr;
+};
+
+struct Report {
+    size_t facets = 0, vertices = 0, corners = 0;
+    size_t interior_edges = 0, boundary_edges = 0, seam_edges = 0;
+    GppStats gpp_stats;
+    size_t required_texels = 0, classes = 0, constrained_texels = 0;
+    size_t constrained_inner_classes = 0, constrained_inner_texels = 0;
+    size_t charts = 0, largest_chart_facets = 0;
+    double fill_ratio = 0, texel_utilisation = 0;
+    std::vector<std::pair<std::string, double>> seconds;  // per stage, in order
+};
+
+struct Atlas {
+    Mesh mesh;                         // input positions and facets, final UVs
+    std::vector<double> texel_coords;  // 2 per corner, exact atlas texel space
+    std::vector<uint32_t> facet_chart; // #F
+    iseam_filter filter = ISEAM_FILTER_BILINEAR;
+    uint32_t scale = 0, width = 0, height = 0;
+    StitchMap stitch_map;
+    Report report;
+};
+
+Atlas build_atlas(Mesh mesh, const BuildOptions& options);
+
+std::string report_json(const Atlas& atlas);
+
+}  // namespace iseam

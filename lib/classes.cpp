@@ -1,0 +1,118 @@
+// Stages 3-4 (DESIGN §4.3-4.4): classes and value positions.
+#include "classes.hpp"
+
+#include "error.hpp"
+
+#include <cmath>
+#include <numeric>
+
+namespace iseam {
+
+DisjointSets::DisjointSets(size_t n) : parent_(n), rank_(n, 0) { std::iota(parent_.begin(), parent_.end(), 0u); }
+
+uint32_t DisjointSets::find(uint32_t x) {
+    while (parent_[x] != x) {
+        parent_[x] = parent_[parent_[x]];
+        x = parent_[x];
+    }
+    return x;
+}
+
+void DisjointSets::unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a == b) return;
+    if (rank_[a] < rank_[b] || (rank_[a] == rank_[b] && b < a)) std::swap(a, b);
+    parent_[b] = a;
+    if (rank_[a] == rank_[b]) ++rank_[a];
+}
+
+namespace {
+
+double segment_distance(double px, double py, P2 a, P2 b) {
+    const double ax = double(a.x), ay = double(a.y), dx = double(b.x) - ax, dy = double(b.y) - ay;
+    const double len2 = dx * dx + dy * dy;
+    double s = len2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0;
+    s = std::min(1.0, std::max(0.0, s));
+    return std::hypot(px - (ax + s * dx), py - (ay + s * dy));
+}
+
+}  // namespace
+
+Classes compute_classes(const Mesh& m, const Connectivity& k, const Gpp& gpp, const std::vector<P2>& corners,
+                        const TexelGrid& tx, const FilterGeometry& g, uint32_t scale, const Progress& progress) {
+    const size_t n = tx.size();
+    DisjointSets classes(n), same_point(n);
+    const size_t nc = m.corner_count();
+    for (uint32_t c = 0; c < nc; ++c) {
+        if ((c & 0xffff) == 0) progress("classes", 0.8 * double(c) / double(nc));
+        const int32_t o = k.opposite[c];
+        if (o < 0 || uint32_t(o) < c) continue;
+        const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
+        const P2 a = corners[c], b = corners[k.next[c]];
+        const Xform tau = texel_xform(gpp.transition[c], scale);
+        const i64* box = &tx.box[4 * size_t(p)];
+        for (i64 j = box[1]; j < box[1] + box[3]; ++j)
+            for (i64 i = box[0]; i < box[0] + box[2]; ++i) {
+                const int32_t t = tx.find(p, i, j);
+                if (t < 0) continue;
+                const P2 centre = texel_centre(g, i, j);
+                if (!square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
+                const P2 image = apply_index(g, tau, {i, j});
+                const int32_t u = tx.find(q, image.x, image.y);
+                ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
+                            "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, %lld) is "
+                            "not a required texel there",
+                            (long long)i, (long long)j, p, q, (long long)image.x, (long long)image.y);
+                classes.unite(uint32_t(t), uint32_t(u));
+                if (point_on_segment(centre, a, b)) same_point.unite(uint32_t(t), uint32_t(u));
+            }
+    }
+    progress("classes", 0.8);
+
+    Classes out;
+    out.of.assign(n, UINT32_MAX);
+    std::vector<uint32_t> root_class(n, UINT32_MAX);
+    for (uint32_t t = 0; t < n; ++t) {
+        uint32_t r = classes.find(t);
+        if (root_class[r] == UINT32_MAX) root_class[r] = uint32_t(out.count++);
+        out.of[t] = root_class[r];
+    }
+
+    // Value positions: smallest signed distance, then (facet, j, i) — texel id
+    // order is exactly that order, so the first best member wins.
+    std::vector<double> best(out.count, INFINITY);
+    out.value_texel.assign(out.count, UINT32_MAX);
+    const double unit = double(kTexelOne);
+    for (uint32_t t = 0; t < n; ++t) {
+        const uint32_t f = tx.facet[t];
+        const P2 centre = texel_centre(g, tx.index[t].x, tx.index[t].y);
+        const double px = double(centre.x), py = double(centre.y);
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        double d = INFINITY;
+        for (uint32_t c = b; c < e; ++c) d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
+        d /= unit;
+        if (tx.inner[t]) d = -d;
+        const uint32_t cl = out.of[t];
+        if (d < best[cl]) best[cl] = d, out.value_texel[cl] = t;
+    }
+
+    // Constrained inner classes: inner members at two or more distinct surface points.
+    std::vector<uint32_t> first_point(out.count, UINT32_MAX), inner_count(out.count, 0);
+    std::vector<uint8_t> constrained(out.count, 0);
+    for (uint32_t t = 0; t < n; ++t) {
+        if (!tx.inner[t]) continue;
+        const uint32_t cl = out.of[t], pt = same_point.find(t);
+        ++inner_count[cl];
+        if (first_point[cl] == UINT32_MAX) first_point[cl] = pt;
+        else if (first_point[cl] != pt) constrained[cl] = 1;
+    }
+    for (size_t cl = 0; cl < out.count; ++cl)
+        if (constrained[cl]) {
+            ++out.constrained_inner_classes;
+            out.constrained_inner_texels += inner_count[cl];
+        }
+    progress("classes", 1.0);
+    return out;
+}
+
+}  // namespace iseam

@@ -1,0 +1,58 @@
+// Status + message errors (STYLE.md): internal code throws iseam::Error,
+// lib/api.cpp catches everything at the ABI boundary and stores the message
+// as the calling thread's last error.
+#pragma once
+
+#include "iseam/iseam.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace iseam {
+
+class Error : public std::runtime_error {
+public:
+    Error(iseam_status status, const std::string& message) : std::runtime_error(message), status_(status) {}
+    iseam_status status() const { return status_; }
+
+private:
+    iseam_status status_;
+};
+
+// printf-style message formatting.
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
+[[noreturn]] void fail(iseam_status status, const std::string& message);
+
+// Thread-local last error, read by iseam_last_error().
+void set_last_error(const std::string& message);
+const char* last_error();
+
+// Runs f() and maps every exception to a status, storing its message:
+// the one exception barrier every extern "C" function goes through.
+template <class F>
+iseam_status guarded(F&& f) noexcept {
+    try {
+        f();
+        return ISEAM_STATUS_OK;
+    } catch (const Error& e) {
+        set_last_error(e.what());
+        return e.status();
+    } catch (const std::bad_alloc&) {
+        set_last_error("out of memory");
+        return ISEAM_STATUS_OUT_OF_MEMORY;
+    } catch (const std::exception& e) {
+        set_last_error(std::string("internal error: ") + e.what());
+        return ISEAM_STATUS_INTERNAL_ERROR;
+    } catch (...) {
+        set_last_error("internal error: unknown exception");
+        return ISEAM_STATUS_INTERNAL_ERROR;
+    }
+}
+
+}  // namespace iseam
+
+#define ISEAM_CHECK(cond, status, ...)                                 \
+    do {                                                               \
+        if (!(cond)) ::iseam::fail((status), ::iseam::format(__VA_ARGS__)); \
+    } while (0)

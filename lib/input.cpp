@@ -1,0 +1,157 @@
+// Stage 1 (DESIGN §4.1): meshes from arrays, their checks and connectivity.
+#include "input.hpp"
+
+#include "error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace iseam {
+
+void Mesh::set_facet_sizes(std::vector<uint32_t> sizes) {
+    facet_sizes = std::move(sizes);
+    facet_offsets.assign(facet_sizes.size() + 1, 0);
+    for (size_t f = 0; f < facet_sizes.size(); ++f) facet_offsets[f + 1] = facet_offsets[f] + facet_sizes[f];
+}
+
+Mesh mesh_from_desc(const iseam_mesh_desc& d) {
+    const auto bad = ISEAM_STATUS_INVALID_MESH;
+    ISEAM_CHECK(d.facet_count > 0, bad, "mesh has no facets");
+    ISEAM_CHECK(d.vertex_count > 0 && d.positions, bad, "mesh has no vertices (positions NULL or vertex_count 0)");
+    ISEAM_CHECK(d.corners, bad, "mesh corners array is NULL");
+    ISEAM_CHECK(d.facet_count < (1u << 30) && d.vertex_count < (1u << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
+                "mesh too large: %zu facets, %zu vertices", d.facet_count, d.vertex_count);
+    Mesh m;
+    std::vector<uint32_t> sizes(d.facet_count, 3);
+    if (d.facet_sizes) {
+        uint64_t total = 0;
+        for (size_t f = 0; f < d.facet_count; ++f) {
+            ISEAM_CHECK(d.facet_sizes[f] >= 3 && d.facet_sizes[f] <= 1024, bad, "facet %zu has %u corners", f,
+                        d.facet_sizes[f]);
+            sizes[f] = d.facet_sizes[f];
+            total += sizes[f];
+        }
+        ISEAM_CHECK(total < (1u << 31), ISEAM_STATUS_LIMIT_EXCEEDED, "mesh too large: %llu corners",
+                    (unsigned long long)total);
+    }
+    m.set_facet_sizes(std::move(sizes));
+    m.positions.assign(d.positions, d.positions + 3 * d.vertex_count);
+    m.corners.assign(d.corners, d.corners + m.facet_offsets.back());
+    if (d.uvs) m.uvs.assign(d.uvs, d.uvs + 2 * m.corners.size());
+    validate_mesh(m);
+    return m;
+}
+
+void validate_mesh(const Mesh& m) {
+    const auto bad = ISEAM_STATUS_INVALID_MESH;
+    ISEAM_CHECK(m.facet_count() > 0, bad, "mesh has no facets");
+    for (size_t v = 0; v < m.vertex_count(); ++v)
+        for (int a = 0; a < 3; ++a)
+            ISEAM_CHECK(std::isfinite(m.positions[3 * v + a]), bad, "vertex %zu has a non-finite position (%g, %g, %g)",
+                        v, m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+    for (size_t f = 0; f < m.facet_count(); ++f) {
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        for (uint32_t c = b; c < e; ++c) {
+            ISEAM_CHECK(m.corners[c] < m.vertex_count(), bad, "facet %zu corner %u: vertex index %u out of range (%zu vertices)",
+                        f, c - b, m.corners[c], m.vertex_count());
+            for (uint32_t c2 = b; c2 < c; ++c2)
+                ISEAM_CHECK(m.corners[c2] != m.corners[c], bad, "facet %zu uses vertex %u twice", f, m.corners[c]);
+            if (m.has_uvs())
+                ISEAM_CHECK(std::isfinite(m.uvs[2 * c]) && std::isfinite(m.uvs[2 * c + 1]), bad,
+                            "facet %zu corner %u (vertex %u) has a non-finite UV (%g, %g)", f, c - b, m.corners[c],
+                            m.uvs[2 * c], m.uvs[2 * c + 1]);
+        }
+    }
+}
+
+Connectivity build_connectivity(const Mesh& m) {
+    const auto bad = ISEAM_STATUS_INVALID_MESH;
+    const size_t nc = m.corner_count();
+    Connectivity k;
+    k.corner_facet.resize(nc);
+    k.next.resize(nc);
+    k.prev.resize(nc);
+    k.opposite.assign(nc, -1);
+    for (size_t f = 0; f < m.facet_count(); ++f) {
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        for (uint32_t c = b; c < e; ++c) {
+            k.corner_facet[c] = uint32_t(f);
+            k.next[c] = c + 1 < e ? c + 1 : b;
+            k.prev[c] = c > b ? c - 1 : e - 1;
+        }
+    }
+    // Half-edges keyed by (min vertex, max vertex): sorting gives a deterministic
+    // pairing and finds every edge used more than twice.
+    struct Key {
+        uint32_t lo, hi, corner;
+        bool operator<(const Key& o) const { return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : corner < o.corner; }
+    };
+    std::vector<Key> keys(nc);
+    for (uint32_t c = 0; c < nc; ++c) {
+        uint32_t a = m.corners[c], b = m.corners[k.next[c]];
+        keys[c] = {std::min(a, b), std::max(a, b), c};
+    }
+    std::sort(keys.begin(), keys.end());
+    for (size_t i = 0; i < nc;) {
+        size_t j = i;
+        while (j < nc && keys[j].lo == keys[i].lo && keys[j].hi == keys[i].hi) ++j;
+        const uint32_t c0 = keys[i].corner;
+        ISEAM_CHECK(j - i <= 2, bad, "non-manifold edge (%u, %u): used by %zu facets (facets %u, %u, %u...)",
+                    keys[i].lo, keys[i].hi, j - i, k.corner_facet[c0], k.corner_facet[keys[i + 1].corner],
+                    k.corner_facet[keys[i + 2].corner]);
+        if (j - i == 2) {
+            const uint32_t c1 = keys[i + 1].corner;
+            ISEAM_CHECK(m.corners[c0] != m.corners[c1], bad,
+                        "edge (%u, %u): facets %u and %u run it the same way (inconsistent orientation or "
+                        "non-manifold)",
+                        keys[i].lo, keys[i].hi, k.corner_facet[c0], k.corner_facet[c1]);
+            k.opposite[c0] = int32_t(c1);
+            k.opposite[c1] = int32_t(c0);
+            ++k.interior_edges;
+        } else {
+            ++k.boundary_edges;
+        }
+        i = j;
+    }
+    // Non-manifold vertices: the corners at a vertex must form a single fan.
+    // Walk each fan (through opposite/prev) and count fans per vertex.
+    std::vector<uint8_t> seen(nc, 0);
+    std::vector<uint32_t> fans(m.vertex_count(), 0);
+    for (uint32_t c = 0; c < nc; ++c) {
+        if (seen[c]) continue;
+        const uint32_t v = m.corners[c];
+        // Rotate backwards to the fan's start (a boundary) or around once.
+        uint32_t start = c;
+        for (;;) {
+            int32_t o = k.opposite[k.prev[start]];  // half-edge into v, its opposite leaves v
+            if (o < 0 || uint32_t(o) == c) break;
+            start = uint32_t(o);
+        }
+        uint32_t cur = start;
+        for (;;) {
+            seen[cur] = 1;
+            int32_t o = k.opposite[cur];  // half-edge leaving v at cur; the neighbour's next corner is at v
+            if (o < 0) break;
+            uint32_t nxt = k.next[uint32_t(o)];
+            if (nxt == start || seen[nxt]) break;
+            cur = nxt;
+        }
+        ISEAM_CHECK(++fans[v] == 1, bad, "non-manifold vertex %u: its facets form more than one fan (facet %u)", v,
+                    k.corner_facet[c]);
+    }
+    return k;
+}
+
+void assign_quad_uvs(Mesh& m) {
+    static const double unit[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+    m.uvs.resize(2 * m.corner_count());
+    for (size_t f = 0; f < m.facet_count(); ++f) {
+        ISEAM_CHECK(m.facet_size(f) == 4, ISEAM_STATUS_INVALID_MESH,
+                    "mesh has no UVs and facet %zu has %u corners: only a pure quad mesh is accepted without UVs "
+                    "(each quad one grid cell)",
+                    f, m.facet_size(f));
+        std::copy(unit, unit + 8, m.uvs.begin() + 2 * m.facet_offsets[f]);
+    }
+}
+
+}  // namespace iseam

@@ -1,0 +1,21 @@
+// Mesh files. The only place (with image_io) that includes OpenMesh.
+#pragma once
+
+#include "types.hpp"
+
+#include <string>
+
+namespace iseam::io {
+
+// OBJ (own reader, so errors name the line; .obj.gz through zlib), PLY, OFF, OM
+// (OpenMesh, with vertex and face counts checked against the file's header,
+// since OpenMesh silently duplicates vertices at non-manifold edges).
+// Throws ISEAM_STATUS_IO_ERROR (missing, unreadable) or ISEAM_STATUS_INVALID_MESH
+// ("file:line: what"). A file with faces but no UVs gives mesh.uvs empty.
+Mesh read_mesh(const std::string& path);
+
+// OBJ with positions (%.17g), one vt per corner (float32, %.9g) and f v/vt.
+// Written to path + a temporary suffix and renamed; nothing is left on failure.
+void write_obj(const std::string& path, const Mesh& mesh);
+
+}  // namespace iseam::io

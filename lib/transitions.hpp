@@ -1,0 +1,48 @@
+// Stage 2 (DESIGN §3, §4.2): transitions across interior edges, singular
+// vertices, and welding of the corner coordinates to exact fixed point.
+#pragma once
+
+#include "geometry.hpp"
+#include "input.hpp"
+
+namespace iseam {
+
+// x -> R^r x + t, with t in whole grid units. Maps one facet's GPP frame onto
+// its neighbour's.
+struct Transition {
+    int r = 0;
+    i64 tx = 0, ty = 0;
+};
+
+struct GppStats {
+    size_t singular_vertices = 0;
+    size_t plus_quarter = 0, minus_quarter = 0, half = 0;  // singular vertices by index
+    double max_residual = 0;                              // grid units, over edges and welded corners
+    size_t degenerate_edges = 0;                          // interior edges of zero UV length
+};
+
+struct Gpp {
+    // Per half-edge (corner) c with opposite o: maps facet(c)'s frame onto
+    // facet(o)'s. Identity on boundary half-edges.
+    std::vector<Transition> transition;
+    // Welded corner coordinates, 2 per corner, units of 2^-20 grid units:
+    // transition[c] maps the corners of c's edge exactly onto those of o.
+    std::vector<P2> fixed_uv;
+    GppStats stats;
+};
+
+// Rounds each transition to a quarter turn and integer shift, checks the
+// residual against tolerance (grid units; the message names the edge, its facets
+// and the residual), picks the rotation of zero-length edges so that the
+// singularity indices of its endpoints stay smallest, and welds.
+Gpp compute_gpp(const Mesh& mesh, const Connectivity& conn, double tolerance);
+
+// Composition and inverse of transitions (exact).
+Transition compose(const Transition& outer, const Transition& inner);
+Transition inverse(const Transition& t);
+inline P2 apply_fixed(const Transition& t, P2 x) {
+    P2 r = rotate(x, t.r);
+    return {r.x + t.tx * kFixedOne, r.y + t.ty * kFixedOne};
+}
+
+}  // namespace iseam
