@@ -211,6 +211,8 @@ std::string report_json(const Atlas& a) {
     count("singular_minus_quarter", r.gpp_stats.minus_quarter);
     count("singular_half", r.gpp_stats.half);
     count("degenerate_edges", r.gpp_stats.degenerate_edges);
+    count("flipped_facets", r.gpp_stats.flipped_facets);
+    count("degenerate_facets", r.gpp_stats.degenerate_facets);
     num("gpp_max_residual", r.gpp_stats.max_residual);
     count("required_texels", r.required_texels);
     count("classes", r.classes);

@@ -5,6 +5,8 @@
 
 #include <array>
 #include <queue>
+#include <set>
+#include <tuple>
 #include <unordered_map>
 
 namespace iseam {
@@ -60,13 +62,22 @@ public:
         // chart(q) frame -> chart(p) frame: g_p . tau^-1 . g_q^-1.
         const Xform tau = texel_xform(gpp_.transition[c], k_);
         Xform q_to_p = compose(xform_[p], compose(inverse(tau), inverse(xform_[q])));
+        // A failed pair stays failed as both charts grow (their conflicts
+        // remain), and chart ids and frames persist: every other edge between
+        // them with the same relative map is skipped.
+        const Xform lo_to_hi = cq < cp ? q_to_p : inverse(q_to_p);
+        const auto memo_key = std::make_tuple(std::min(cp, cq), std::max(cp, cq), lo_to_hi.r, lo_to_hi.sx, lo_to_hi.sy);
+        if (failed_.count(memo_key)) return false;
         uint32_t big = cp, small = cq;
         Xform small_to_big = q_to_p;
         if (size(cq) > size(cp)) {
             big = cq, small = cp;
             small_to_big = inverse(q_to_p);
         }
-        if (!compatible(big, small, small_to_big)) return false;
+        if (!compatible(big, small, small_to_big)) {
+            failed_.insert(memo_key);
+            return false;
+        }
         absorb(big, small, small_to_big);
         return true;
     }
@@ -179,6 +190,7 @@ private:
     std::vector<Chart> charts_;
     std::vector<std::array<P2, 3>> tris_;
     i64 cell_size_ = kTexelOne;
+    std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed_;
 };
 
 }  // namespace

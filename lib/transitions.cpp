@@ -199,6 +199,14 @@ Gpp compute_gpp(const Mesh& m, const Connectivity& k, double tol) {
         if (fp != g.fixed_uv[start]) walk(fp, h);
     }
 
+    for (size_t f = 0; f < m.facet_count(); ++f) {
+        i128 twice = 0;
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        for (uint32_t c = b + 1; c + 1 < e; ++c) twice += orient(g.fixed_uv[b], g.fixed_uv[c], g.fixed_uv[c + 1]);
+        if (twice < 0) ++g.stats.flipped_facets;
+        if (twice == 0) ++g.stats.degenerate_facets;
+    }
+
     // 5. Welded corners stay within tolerance of the input.
     for (uint32_t c = 0; c < nc; ++c) {
         D2 w{double(g.fixed_uv[c].x) / double(kFixedOne), double(g.fixed_uv[c].y) / double(kFixedOne)};

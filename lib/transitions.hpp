@@ -19,6 +19,10 @@ struct GppStats {
     size_t plus_quarter = 0, minus_quarter = 0, half = 0;  // singular vertices by index
     double max_residual = 0;                              // grid units, over edges and welded corners
     size_t degenerate_edges = 0;                          // interior edges of zero UV length
+    // Facets of negative / zero UV area. Flipped facets fold over their
+    // neighbours, so a texel there stands for two surface points: the only
+    // source of constrained inner texels for bilinear with even scale.
+    size_t flipped_facets = 0, degenerate_facets = 0;
 };
 
 struct Gpp {
