@@ -1,4 +1,6 @@
-add_library(iseam SHARED
+# Stages compile once into an object library: the shared library exports only
+# the C API (hidden visibility), and the stage tests link the objects directly.
+add_library(iseam_objects OBJECT
   api.cpp
   error.cpp
   geometry.cpp
@@ -17,15 +19,40 @@ add_library(iseam SHARED
   io/mesh_io.cpp
   io/image_io.cpp
 )
-add_library(iseam::iseam ALIAS iseam)
-target_include_directories(iseam
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(iseam PRIVATE ISEAM_BUILDING)
-target_compile_options(iseam PRIVATE ${ISEAM_WARNING_FLAGS})
-set_target_properties(iseam PROPERTIES
+target_include_directories(iseam_objects
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_compile_definitions(iseam_objects PRIVATE ISEAM_BUILDING)
+target_compile_options(iseam_objects PRIVATE ${ISEAM_WARNING_FLAGS})
+set_target_properties(iseam_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden
-  VISIBILITY_INLINES_HIDDEN ON
+  VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB)
+
+# runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
+# DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
+# find at run time); the OpenCL 1.2 API only.
+find_package(OpenCL REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedCL.cmake)
+set(ISEAM_CL_SOURCES ${PROJECT_SOURCE_DIR}/cl/common.cl ${PROJECT_SOURCE_DIR}/cl/stitch.cl)
+iseam_embed_cl(${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp ${ISEAM_CL_SOURCES})
+target_sources(iseam_objects PRIVATE
+  runtime/opencl.cpp
+  runtime/runtime_api.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)
+target_compile_definitions(iseam_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
+target_link_libraries(iseam_objects PUBLIC OpenCL::OpenCL)
+# The shared library is made from the objects, which carry no link
+# dependencies: link OpenCL into every target this directory defines after
+# this point (iseam). Equivalent to adding OpenCL::OpenCL to iseam's
+# target_link_libraries below.
+link_libraries(OpenCL::OpenCL)
+# end runtime
+
+add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)
+add_library(iseam::iseam ALIAS iseam)
+target_include_directories(iseam PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(iseam PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB)

@@ -59,7 +59,8 @@ Gpp compute_gpp(const Mesh& m, const Connectivity& k, double tol) {
     auto uv = [&](uint32_t c) { return D2{m.uvs[2 * c], m.uvs[2 * c + 1]}; };
     auto edge_name = [&](uint32_t c) {
         uint32_t o = uint32_t(k.opposite[c]);
-        return format("edge (%u, %u) between facets %u and %u", m.corners[c], m.corners[k.next[c]],
+        return format("edge (%u, %u) between facets %u and %u", std::min(m.corners[c], m.corners[k.next[c]]),
+                      std::max(m.corners[c], m.corners[k.next[c]]),
                       k.corner_facet[c], k.corner_facet[o]);
     };
 

@@ -1,0 +1,22 @@
+# The command-line tool: C99 against the public header only (DESIGN §7), so it
+# is also an example of the C API. Installed as `iseam`.
+add_executable(iseam_cli iseam.c)
+set_target_properties(iseam_cli PROPERTIES
+  OUTPUT_NAME iseam
+  C_STANDARD 99
+  C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF)
+target_compile_options(iseam_cli PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(iseam_cli PRIVATE iseam::iseam)
+if(UNIX)
+  target_link_libraries(iseam_cli PRIVATE m)
+endif()
+install(TARGETS iseam_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The demo (scripts/demo): the whole story on an embedded generated model.
+add_library(iseam_models STATIC common/models.c)
+target_include_directories(iseam_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+set_target_properties(iseam_models PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_executable(iseam_demo demo.c)
+target_compile_options(iseam_demo PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(iseam_demo PRIVATE iseam::iseam iseam_models m)

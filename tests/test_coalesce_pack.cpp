@@ -1,0 +1,151 @@
+// Stages 6-7 (lib/coalesce.*, lib/pack.*) and the whole build (lib/atlas.*).
+// DESIGN §4.6-4.8.
+#include "atlas.hpp"
+#include "pack.hpp"
+#include "stitch_map.hpp"
+#include "stage_test.hpp"
+
+#include <cstring>
+
+using namespace iseam;
+
+static void packed_boxes_never_overlap_and_fit_the_atlas(void** state) {
+    (void)state;
+    std::vector<Rect> boxes;
+    uint64_t s = 3;
+    for (int i = 0; i < 300; ++i) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        boxes.push_back({int64_t(s >> 60) - 7, 0, 1 + int64_t((s >> 33) % 40), 1 + int64_t((s >> 13) % 25)});
+    }
+    Packing p = pack_boxes(boxes, 4096);
+    assert_int_equal(p.placed.size(), boxes.size());
+    for (size_t a = 0; a < boxes.size(); ++a) {
+        const Rect& r = p.placed[a];
+        assert_int_equal(r.w, boxes[a].w);
+        assert_int_equal(r.h, boxes[a].h);
+        assert_true(r.x >= 0 && r.y >= 0 && r.x + r.w <= p.width && r.y + r.h <= p.height);
+        for (size_t b = 0; b < a; ++b) {
+            const Rect& q = p.placed[b];
+            bool apart = r.x + r.w <= q.x || q.x + q.w <= r.x || r.y + r.h <= q.y || q.y + q.h <= r.y;
+            assert_true(apart);
+        }
+    }
+}
+
+static void packing_beyond_the_maximum_size_is_an_error(void** state) {
+    (void)state;
+    std::vector<Rect> boxes(100, Rect{0, 0, 10, 10});
+    Error e = expect_error([&] { pack_boxes(boxes, 64); });
+    assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
+    assert_true(contains(e.what(), "maximum size 64"));
+    Packing p = pack_boxes(boxes, 128);
+    assert_true(p.width <= 128 && p.height <= 128);
+}
+
+static Atlas build(const Mesh& mesh, iseam_filter filter, uint32_t k, bool coalesce = true) {
+    BuildOptions o;
+    o.filter = filter;
+    o.scale = k;
+    o.coalesce = coalesce;
+    return build_atlas(mesh, o);
+}
+
+static void torus_coalesces_into_one_chart(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_torus(8, 5, &m), 0);
+    Atlas a = build(mesh_of(m), ISEAM_FILTER_BILINEAR, 4);
+    assert_int_equal(a.report.charts, 1);
+    assert_int_equal(a.report.seam_edges, 8 + 5);  // the two wrap seams
+    Atlas b = build(mesh_of(m), ISEAM_FILTER_BILINEAR, 4, false);
+    assert_int_equal(b.report.charts, 40);
+    assert_int_equal(b.report.seam_edges, b.report.interior_edges);
+    model_free(&m);
+}
+
+static void coalescing_refuses_a_fold(void** state) {
+    (void)state;
+    // A unit square cut along its diagonal; the second triangle's free corner
+    // is pulled inside the first, flipping it over its neighbour in UV.
+    Mesh mesh;
+    mesh.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    mesh.set_facet_sizes({3, 3});
+    mesh.corners = {0, 1, 2, 0, 2, 3};
+    mesh.uvs = {0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0.75, 0.25};
+    for (uint32_t k : {1u, 8u}) {
+        Atlas a = build(mesh, ISEAM_FILTER_BILINEAR, k);
+        assert_int_equal(a.report.gpp_stats.flipped_facets, 1);
+        assert_int_equal(a.report.charts, 2);
+    }
+    // Unflipped, the two halves merge.
+    mesh.uvs[10] = 0, mesh.uvs[11] = 1;
+    assert_int_equal(build(mesh, ISEAM_FILTER_BILINEAR, 8).report.charts, 1);
+}
+
+static void atlas_facets_do_not_overlap(void** state) {
+    (void)state;
+    model_mesh m, r, t;
+    assert_int_equal(model_cube_sphere(3, &m), 0);
+    assert_int_equal(model_rerandomize(&m, 11, 20, &r), 0);
+    assert_int_equal(model_triangulate(&r, &t), 0);
+    for (iseam_filter f : {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BICUBIC}) {
+        Atlas a = build(mesh_of(t), f, 3);
+        const double* x = a.texel_coords.data();
+        auto corner = [&](size_t c) { return P2{i64(x[2 * c] * kTexelOne), i64(x[2 * c + 1] * kTexelOne)}; };
+        for (size_t p = 0; p < a.mesh.facet_count(); ++p)
+            for (size_t q = 0; q < p; ++q) {
+                P2 tp[3] = {corner(3 * p), corner(3 * p + 1), corner(3 * p + 2)};
+                P2 tq[3] = {corner(3 * q), corner(3 * q + 1), corner(3 * q + 2)};
+                assert_false(triangle_interiors_overlap(tp, tq));
+            }
+    }
+    model_free(&m), model_free(&r), model_free(&t);
+}
+
+static void builds_are_byte_identical(void** state) {
+    (void)state;
+    model_mesh m, r;
+    assert_int_equal(model_cube_sphere(4, &m), 0);
+    assert_int_equal(model_rerandomize(&m, 3, 50, &r), 0);
+    Atlas a = build(mesh_of(r), ISEAM_FILTER_BIQUADRATIC, 2), b = build(mesh_of(r), ISEAM_FILTER_BIQUADRATIC, 2);
+    assert_int_equal(a.texel_coords.size(), b.texel_coords.size());
+    assert_memory_equal(a.texel_coords.data(), b.texel_coords.data(), a.texel_coords.size() * sizeof(double));
+    std::vector<uint8_t> sa = serialize_stitch_map(a.stitch_map), sb = serialize_stitch_map(b.stitch_map);
+    assert_int_equal(sa.size(), sb.size());
+    assert_memory_equal(sa.data(), sb.data(), sa.size());
+    model_free(&m), model_free(&r);
+}
+
+static int cancel_at_coalesce(void* user, const char* stage, double fraction) {
+    (void)fraction;
+    ++*static_cast<int*>(user);
+    return std::strcmp(stage, "coalesce") == 0;
+}
+
+static void progress_callback_can_cancel(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_cube_sphere(2, &m), 0);
+    int calls = 0;
+    BuildOptions o;
+    o.progress = cancel_at_coalesce;
+    o.progress_user_data = &calls;
+    Error e = expect_error([&] { build_atlas(mesh_of(m), o); });
+    assert_int_equal(e.status(), ISEAM_STATUS_CANCELLED);
+    assert_true(contains(e.what(), "coalesce"));
+    assert_true(calls >= 4);
+    model_free(&m);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(packed_boxes_never_overlap_and_fit_the_atlas),
+        cmocka_unit_test(packing_beyond_the_maximum_size_is_an_error),
+        cmocka_unit_test(torus_coalesces_into_one_chart),
+        cmocka_unit_test(coalescing_refuses_a_fold),
+        cmocka_unit_test(atlas_facets_do_not_overlap),
+        cmocka_unit_test(builds_are_byte_identical),
+        cmocka_unit_test(progress_callback_can_cancel),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
