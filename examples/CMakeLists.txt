@@ -20,3 +20,7 @@ set_target_properties(iseam_models PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(iseam_demo demo.c)
 target_compile_options(iseam_demo PRIVATE ${ISEAM_WARNING_FLAGS})
 target_link_libraries(iseam_demo PRIVATE iseam::iseam iseam_models m)
+
+# Benchmarks (not tests): benchmarks/*.c against the public header.
+add_executable(bench_build ${PROJECT_SOURCE_DIR}/benchmarks/bench_build.c)
+target_link_libraries(bench_build PRIVATE iseam::iseam iseam_models m)

@@ -7,7 +7,6 @@
 #include <queue>
 #include <set>
 #include <tuple>
-#include <unordered_map>
 
 namespace iseam {
 
@@ -17,10 +16,74 @@ inline uint64_t key_of(i64 i, i64 j) { return (uint64_t(uint32_t(int32_t(i))) <<
 
 i64 floor_div(i64 a, i64 b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// Open-addressing hash map from packed (i, j) keys to uint32 values (UINT32_MAX
+// marks an empty slot): the coalescer's hot path, several times faster than
+// std::unordered_map. Only looked up, never iterated, so its layout cannot
+// leak into the output.
+class FlatMap {
+public:
+    uint32_t find(uint64_t key) const {
+        if (slots_.empty()) return UINT32_MAX;
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+            if (slots_[i].value == UINT32_MAX) return UINT32_MAX;
+            if (slots_[i].key == key) return slots_[i].value;
+        }
+    }
+    // Inserts key -> value unless key is present; returns the stored value.
+    uint32_t insert(uint64_t key, uint32_t value) {
+        if (2 * (size_ + 1) > slots_.size()) grow();
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+            if (slots_[i].value == UINT32_MAX) {
+                slots_[i] = {key, value};
+                ++size_;
+                return value;
+            }
+            if (slots_[i].key == key) return slots_[i].value;
+        }
+    }
+    // Replaces the value of a present key.
+    void set(uint64_t key, uint32_t value) {
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_)
+            if (slots_[i].key == key && slots_[i].value != UINT32_MAX) {
+                slots_[i].value = value;
+                return;
+            }
+    }
+    bool empty() const { return size_ == 0; }
+    void clear() { std::vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
+
+private:
+    struct Slot {
+        uint64_t key;
+        uint32_t value;
+    };
+    static size_t hash(uint64_t k) {
+        k ^= k >> 33;
+        k *= 0xff51afd7ed558ccdull;
+        k ^= k >> 33;
+        return size_t(k);
+    }
+    void grow() {
+        std::vector<Slot> old;
+        old.swap(slots_);
+        slots_.assign(std::max<size_t>(16, 2 * old.size()), Slot{0, UINT32_MAX});
+        mask_ = slots_.size() - 1;
+        size_ = 0;
+        for (const Slot& s : old)
+            if (s.value != UINT32_MAX) insert(s.key, s.value);
+    }
+    std::vector<Slot> slots_;
+    size_t size_ = 0, mask_ = 0;
+};
+
 struct Chart {
     std::vector<uint32_t> facets;
-    std::unordered_map<uint64_t, uint32_t> occupied;      // chart texel index -> class
-    std::unordered_multimap<uint64_t, uint32_t> cells;    // coarse cell -> facet
+    FlatMap occupied;  // chart texel index -> class
+    FlatMap cells;     // coarse cell -> first node of its facet list
+    struct Node {
+        uint32_t facet, next;
+    };
+    std::vector<Node> nodes;
 };
 
 class Coalescer {
@@ -123,14 +186,21 @@ private:
     void insert_facet(Chart& ch, uint32_t f) {
         for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
             P2 ij = apply_index(g_, xform_[f], tx_.index[t]);
-            ch.occupied.emplace(key_of(ij.x, ij.y), cl_.of[t]);
+            ch.occupied.insert(key_of(ij.x, ij.y), cl_.of[t]);
         }
         fan(f, xform_[f], tris_);
         for (const auto& tri : tris_) {
             i64 c0, c1, d0, d1;
             cell_range(tri, c0, c1, d0, d1);
             for (i64 d = d0; d <= d1; ++d)
-                for (i64 c = c0; c <= c1; ++c) ch.cells.emplace(key_of(c, d), f);
+                for (i64 c = c0; c <= c1; ++c) {
+                    const uint64_t key = key_of(c, d);
+                    const uint32_t head = ch.cells.find(key);
+                    ch.nodes.push_back({f, head});
+                    const uint32_t node = uint32_t(ch.nodes.size() - 1);
+                    if (head == UINT32_MAX) ch.cells.insert(key, node);
+                    else ch.cells.set(key, node);
+                }
         }
     }
 
@@ -140,8 +210,8 @@ private:
             const Xform x = compose(small_to_big, xform_[f]);
             for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
                 P2 ij = apply_index(g_, x, tx_.index[t]);
-                auto it = B.occupied.find(key_of(ij.x, ij.y));
-                if (it != B.occupied.end() && it->second != cl_.of[t]) return false;
+                const uint32_t there = B.occupied.find(key_of(ij.x, ij.y));
+                if (there != UINT32_MAX && there != cl_.of[t]) return false;
             }
         }
         std::vector<std::array<P2, 3>> mine;
@@ -152,9 +222,9 @@ private:
                 cell_range(tri, c0, c1, d0, d1);
                 for (i64 d = d0; d <= d1; ++d)
                     for (i64 c = c0; c <= c1; ++c) {
-                        auto range = B.cells.equal_range(key_of(c, d));
-                        for (auto it = range.first; it != range.second; ++it) {
-                            fan(it->second, xform_[it->second], tris_);
+                        for (uint32_t n = B.cells.find(key_of(c, d)); n != UINT32_MAX; n = B.nodes[n].next) {
+                            const uint32_t other_facet = B.nodes[n].facet;
+                            fan(other_facet, xform_[other_facet], tris_);
                             for (const auto& other : tris_)
                                 if (triangle_interiors_overlap(tri.data(), other.data())) return false;
                         }
@@ -174,8 +244,9 @@ private:
             B.facets.push_back(f);
         }
         Chart().facets.swap(S.facets);
-        std::unordered_map<uint64_t, uint32_t>().swap(S.occupied);
-        std::unordered_multimap<uint64_t, uint32_t>().swap(S.cells);
+        S.occupied.clear();
+        S.cells.clear();
+        std::vector<Chart::Node>().swap(S.nodes);
     }
 
     const Mesh& m_;
