@@ -1,0 +1,731 @@
+/*
+ * iseam — command-line tool over the public C API (include/iseam/iseam.h) and
+ * libc only, so it doubles as an example of that API.
+ *
+ *   iseam build MESH -o DIR     atlas.obj + atlas.ism + report.json
+ *   iseam stitch MAP IN -o OUT  apply a stitch map to a painted atlas image
+ *   iseam check MESH IMAGE      measure the seam error of a textured mesh
+ *
+ * Exit status: 0 success, 1 error (message "iseam: ..." on stderr, from
+ * iseam_last_error()), 2 usage error. `iseam check --max-error` exits 1 when
+ * the error is larger.
+ */
+#if !defined(_WIN32)
+#define _POSIX_C_SOURCE 200809L
+#endif
+
+#include "iseam/iseam.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#if defined(_WIN32)
+#include <direct.h>
+#include <io.h>
+#define ISEAM_MKDIR(p) _mkdir(p)
+#define ISEAM_RMDIR(p) _rmdir(p)
+#define ISEAM_ISATTY(f) _isatty(_fileno(f))
+#else
+#include <unistd.h>
+#define ISEAM_MKDIR(p) mkdir((p), 0777)
+#define ISEAM_RMDIR(p) rmdir(p)
+#define ISEAM_ISATTY(f) isatty(fileno(f))
+#endif
+
+#define EXIT_USAGE 2
+
+/* ------------------------------------------------------------ utilities */
+
+/* Name of the running subcommand, for usage messages. */
+static const char* g_command = "";
+
+static void usage_error(const char* fmt, ...) {
+    va_list args;
+    va_start(args, fmt);
+    fprintf(stderr, "iseam %s: ", g_command);
+    vfprintf(stderr, fmt, args);
+    fprintf(stderr, "\nTry 'iseam %s --help'.\n", g_command);
+    va_end(args);
+}
+
+/* The library's message for the last failed call. */
+static int library_error(void) {
+    fprintf(stderr, "iseam: %s\n", iseam_last_error());
+    return EXIT_FAILURE;
+}
+
+static int error(const char* fmt, ...) {
+    va_list args;
+    va_start(args, fmt);
+    fprintf(stderr, "iseam: ");
+    vfprintf(stderr, fmt, args);
+    fprintf(stderr, "\n");
+    va_end(args);
+    return EXIT_FAILURE;
+}
+
+/* Matches "--name" (value in the next argument) or "--name=value". */
+static int is_option(const char* arg, const char* name, const char** inline_value) {
+    size_t n = strlen(name);
+    *inline_value = NULL;
+    if (strncmp(arg, name, n) != 0) return 0;
+    if (arg[n] == '\0') return 1;
+    if (arg[n] == '=') {
+        *inline_value = arg + n + 1;
+        return 1;
+    }
+    return 0;
+}
+
+/* The value of option argv[*i] (inline or the next argument); NULL after a
+ * usage message if it is missing. */
+static const char* option_value(int argc, char** argv, int* i, const char* name, const char* inline_value) {
+    if (inline_value) return inline_value;
+    if (*i + 1 >= argc) {
+        usage_error("%s needs a value", name);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+/* Unsigned decimal integer, whole string, no sign. */
+static int parse_u64(const char* s, unsigned long long max, unsigned long long* out) {
+    char* end = NULL;
+    unsigned long long v;
+    if (!s || *s < '0' || *s > '9') return 0;
+    errno = 0;
+    v = strtoull(s, &end, 10);
+    if (errno != 0 || *end != '\0' || v > max) return 0;
+    *out = v;
+    return 1;
+}
+
+static int parse_u32_option(const char* name, const char* s, uint32_t* out) {
+    unsigned long long v;
+    if (!parse_u64(s, UINT32_MAX, &v)) {
+        usage_error("%s expects a non-negative integer, got '%s'", name, s);
+        return 0;
+    }
+    *out = (uint32_t)v;
+    return 1;
+}
+
+static int parse_filter_option(const char* s, iseam_filter* out) {
+    if (iseam_filter_parse(s, out) != ISEAM_STATUS_OK) {
+        usage_error("--filter: %s", iseam_last_error());
+        return 0;
+    }
+    return 1;
+}
+
+static int wants_help(int argc, char** argv) {
+    int i;
+    for (i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--") == 0) return 0;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) return 1;
+    }
+    return 0;
+}
+
+static char* join_path(const char* dir, const char* name) {
+    size_t n = strlen(dir);
+    int slash = n > 0 && dir[n - 1] != '/';
+    char* p = (char*)malloc(n + (size_t)slash + strlen(name) + 1);
+    if (!p) return NULL;
+    memcpy(p, dir, n);
+    if (slash) p[n++] = '/';
+    strcpy(p + n, name);
+    return p;
+}
+
+static int is_directory(const char* path) {
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static int exists(const char* path) {
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Directories made by make_directories(), removed again on failure. */
+#define MAX_CREATED_DIRS 64
+typedef struct created_dirs {
+    char* paths[MAX_CREATED_DIRS];
+    int count;
+} created_dirs;
+
+/* mkdir -p, remembering what it created. Returns 0 and prints on failure. */
+static int make_directories(const char* path, created_dirs* created) {
+    size_t n = strlen(path), i;
+    char* p = (char*)malloc(n + 1);
+    if (!p) return error("out of memory"), 0;
+    memcpy(p, path, n + 1);
+    for (i = 1; i <= n; ++i) {
+        if (p[i] != '/' && p[i] != '\0') continue;
+        {
+            char c = p[i];
+            p[i] = '\0';
+            if (!is_directory(p)) {
+                if (exists(p)) {
+                    error("%s: exists and is not a directory", p);
+                    free(p);
+                    return 0;
+                }
+                if (ISEAM_MKDIR(p) != 0 && !is_directory(p)) {
+                    error("%s: cannot create directory: %s", p, strerror(errno));
+                    free(p);
+                    return 0;
+                }
+                if (created->count < MAX_CREATED_DIRS) {
+                    created->paths[created->count] = (char*)malloc(i + 1);
+                    if (created->paths[created->count]) memcpy(created->paths[created->count++], p, i + 1);
+                }
+            }
+            p[i] = c;
+        }
+    }
+    free(p);
+    return 1;
+}
+
+static void remove_created_dirs(created_dirs* created) {
+    while (created->count > 0) {
+        --created->count;
+        ISEAM_RMDIR(created->paths[created->count]);
+        free(created->paths[created->count]);
+    }
+}
+
+static void free_created_dirs(created_dirs* created) {
+    int i;
+    for (i = 0; i < created->count; ++i) free(created->paths[i]);
+    created->count = 0;
+}
+
+/* Writes text plus a newline to path through a temporary file and a rename,
+ * as the library does for its own files. Returns 0 and prints on failure. */
+static int write_text_file(const char* path, const char* text) {
+    size_t n = strlen(path);
+    char* tmp = (char*)malloc(n + sizeof ".tmp-iseam");
+    FILE* f;
+    int ok;
+    if (!tmp) return error("out of memory"), 0;
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp-iseam", sizeof ".tmp-iseam");
+    f = fopen(tmp, "wb");
+    if (!f) {
+        error("%s: cannot open for writing: %s", path, strerror(errno));
+        free(tmp);
+        return 0;
+    }
+    ok = fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+    ok = (fclose(f) == 0) && ok;
+    if (!ok) {
+        error("%s: write failed: %s", path, strerror(errno));
+        remove(tmp);
+        free(tmp);
+        return 0;
+    }
+    if (rename(tmp, path) != 0) {
+        error("%s: cannot rename into place: %s", path, strerror(errno));
+        remove(tmp);
+        free(tmp);
+        return 0;
+    }
+    free(tmp);
+    return 1;
+}
+
+/* Ctrl-C during a build cancels it through the progress callback. */
+static volatile sig_atomic_t g_interrupted = 0;
+static void on_sigint(int sig) {
+    (void)sig;
+    g_interrupted = 1;
+}
+
+/* ---------------------------------------------------------------- build */
+
+typedef struct progress_state {
+    int quiet;
+    int tty;          /* one updating line per stage; else one line per stage */
+    int line_open;    /* a tty line without its newline yet */
+    char stage[64];
+    int percent;
+} progress_state;
+
+/* Ends the open tty line; `completed` shows its stage at 100%. */
+static void progress_done(progress_state* p, int completed) {
+    if (!p->line_open) return;
+    if (completed && p->percent != 100) fprintf(stderr, "\r  %-12s 100%%", p->stage);
+    fputc('\n', stderr);
+    p->line_open = 0;
+}
+
+static int on_progress(void* user, const char* stage, double fraction) {
+    progress_state* p = (progress_state*)user;
+    int percent;
+    if (g_interrupted) return 1;
+    if (p->quiet || !stage) return 0;
+    if (!(fraction >= 0)) fraction = 0;
+    if (fraction > 1) fraction = 1;
+    percent = (int)(fraction * 100.0 + 0.5);
+    if (strncmp(p->stage, stage, sizeof p->stage - 1) != 0) {
+        progress_done(p, 1); /* a new stage means the previous one finished */
+        strncpy(p->stage, stage, sizeof p->stage - 1);
+        p->stage[sizeof p->stage - 1] = '\0';
+        p->percent = -1;
+        if (!p->tty) fprintf(stderr, "iseam: %s\n", p->stage);
+    }
+    if (p->tty && percent != p->percent) {
+        fprintf(stderr, "\r  %-12s %3d%%", p->stage, percent);
+        fflush(stderr);
+        p->line_open = 1;
+        p->percent = percent;
+    }
+    return 0;
+}
+
+
+static void help_build(FILE* out) {
+    fprintf(out,
+            "usage: iseam build MESH -o DIR [options]\n"
+            "\n"
+            "Builds a texture atlas and its stitch map from MESH, a mesh with a grid-preserving\n"
+            "parameterization (OBJ with per-corner vt, .obj.gz, PLY, OFF or OM; a pure quad mesh\n"
+            "without UVs is accepted too: each quad is one grid cell). The build completes before\n"
+            "anything is written; on failure no file is left in DIR. Writes:\n"
+            "  DIR/atlas.obj    the mesh with its atlas UVs\n"
+            "  DIR/atlas.ism    the stitch map, for 'iseam stitch'\n"
+            "  DIR/report.json  the build report\n"
+            "\n"
+            "options:\n"
+            "  -o, --output DIR   output directory, created if missing (required)\n"
+            "  --filter F         the texture filter the atlas will be sampled with: nearest,\n"
+            "                     bilinear (default), biquadratic or bicubic\n"
+            "  --scale K          base scale, texels per grid unit (integer >= 1); omit it for the\n"
+            "                     automatic scale (the largest even K whose atlas stays near 1024)\n"
+            "  --max-size N       fail if the atlas would be wider or taller than N texels\n"
+            "                     (default 16384)\n"
+            "  --no-coalesce      keep every facet its own chart (no merging)\n"
+            "  --quiet            no progress on stderr\n"
+            "  -h, --help         this help\n");
+}
+
+static int cmd_build(int argc, char** argv) {
+    iseam_build_options options;
+    const char* mesh_path = NULL;
+    const char* dir = NULL;
+    int quiet = 0, i, positional_only = 0, ok = 1;
+    iseam_atlas* atlas = NULL;
+    iseam_status status;
+    progress_state progress;
+    char* report = NULL;
+    char* paths[3] = {NULL, NULL, NULL};
+    int written = 0;
+    created_dirs created;
+    void (*old_handler)(int);
+
+    if (wants_help(argc, argv)) {
+        help_build(stdout);
+        return EXIT_SUCCESS;
+    }
+    iseam_build_options_init(&options);
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = NULL;
+        if (!positional_only && a[0] == '-' && a[1] != '\0') {
+            if (strcmp(a, "--") == 0) {
+                positional_only = 1;
+            } else if (strcmp(a, "-o") == 0 || is_option(a, "--output", &v)) {
+                if (!(dir = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--filter", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--filter", v)) || !parse_filter_option(v, &options.filter))
+                    return EXIT_USAGE;
+            } else if (is_option(a, "--scale", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--scale", v)) ||
+                    !parse_u32_option("--scale", v, &options.scale))
+                    return EXIT_USAGE;
+                if (options.scale == 0) {
+                    usage_error("--scale must be >= 1; omit it for the automatic scale");
+                    return EXIT_USAGE;
+                }
+            } else if (is_option(a, "--max-size", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--max-size", v)) ||
+                    !parse_u32_option("--max-size", v, &options.max_size))
+                    return EXIT_USAGE;
+                if (options.max_size == 0) {
+                    usage_error("--max-size must be >= 1");
+                    return EXIT_USAGE;
+                }
+            } else if (strcmp(a, "--no-coalesce") == 0) {
+                options.coalesce = 0;
+            } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+                quiet = 1;
+            } else {
+                usage_error("unknown option '%s'", a);
+                return EXIT_USAGE;
+            }
+        } else if (!mesh_path) {
+            mesh_path = a;
+        } else {
+            usage_error("unexpected argument '%s' (one MESH only)", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!mesh_path) {
+        usage_error("missing MESH");
+        return EXIT_USAGE;
+    }
+    if (!dir) {
+        usage_error("missing -o DIR");
+        return EXIT_USAGE;
+    }
+
+    memset(&progress, 0, sizeof progress);
+    progress.quiet = quiet;
+    progress.tty = ISEAM_ISATTY(stderr);
+    options.progress = on_progress;
+    options.progress_user_data = &progress;
+
+    old_handler = signal(SIGINT, on_sigint);
+    status = iseam_atlas_build_from_file(mesh_path, &options, &atlas);
+    progress_done(&progress, status == ISEAM_STATUS_OK);
+    if (status != ISEAM_STATUS_OK) {
+        signal(SIGINT, old_handler);
+        return library_error();
+    }
+    report = iseam_atlas_report_json(atlas);
+    if (!report) {
+        signal(SIGINT, old_handler);
+        iseam_atlas_destroy(atlas);
+        return library_error();
+    }
+
+    /* Everything is built: now write, and undo all of it if any write fails. */
+    created.count = 0;
+    paths[0] = join_path(dir, "atlas.obj");
+    paths[1] = join_path(dir, "atlas.ism");
+    paths[2] = join_path(dir, "report.json");
+    if (!paths[0] || !paths[1] || !paths[2]) ok = (error("out of memory"), 0);
+    if (ok) ok = make_directories(dir, &created);
+    if (ok) {
+        if (iseam_atlas_write_obj(atlas, paths[0]) != ISEAM_STATUS_OK) ok = (library_error(), 0);
+        else written = 1;
+    }
+    if (ok) {
+        if (iseam_stitch_map_save(iseam_atlas_stitch_map(atlas), paths[1]) != ISEAM_STATUS_OK)
+            ok = (library_error(), 0);
+        else written = 2;
+    }
+    if (ok) {
+        if (!write_text_file(paths[2], report)) ok = 0;
+        else written = 3;
+    }
+    if (ok && g_interrupted) ok = (error("interrupted"), 0);
+    signal(SIGINT, old_handler);
+    if (!ok) {
+        for (i = 0; i < written; ++i) remove(paths[i]);
+        remove_created_dirs(&created);
+    } else {
+        /* Summary: sizes from the atlas, charts and fill ratio from its arrays. */
+        iseam_mesh_desc m;
+        uint32_t w = iseam_atlas_width(atlas), h = iseam_atlas_height(atlas), charts = 0;
+        double area = 0;
+        size_t f, c0 = 0;
+        const double* x = iseam_atlas_texel_coords(atlas);
+        const uint32_t* chart = iseam_atlas_facet_charts(atlas);
+        iseam_mesh_desc_init(&m);
+        iseam_atlas_get_mesh(atlas, &m);
+        for (f = 0; f < m.facet_count; ++f) {
+            size_t n = m.facet_sizes ? m.facet_sizes[f] : 3, k;
+            double a = 0;
+            if (chart && chart[f] + 1 > charts) charts = chart[f] + 1;
+            for (k = 0; k < n && x; ++k) {
+                size_t p = c0 + k, q = c0 + (k + 1) % n;
+                a += x[2 * p] * x[2 * q + 1] - x[2 * q] * x[2 * p + 1];
+            }
+            area += fabs(a) / 2;
+            c0 += n;
+        }
+        printf("atlas %u x %u texels, filter %s, scale %u\n", w, h, iseam_filter_name(iseam_atlas_filter(atlas)),
+               iseam_atlas_scale(atlas));
+        printf("%zu facets, %u chart%s, fill ratio %.3f\n", m.facet_count, charts, charts == 1 ? "" : "s",
+               w && h ? area / ((double)w * (double)h) : 0.0);
+        printf("wrote %s, %s, %s\n", paths[0], paths[1], paths[2]);
+        free_created_dirs(&created);
+    }
+    for (i = 0; i < 3; ++i) free(paths[i]);
+    iseam_free(report);
+    iseam_atlas_destroy(atlas);
+    return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+/* --------------------------------------------------------------- stitch */
+
+static void help_stitch(FILE* out) {
+    fprintf(out,
+            "usage: iseam stitch MAP IN -o OUT [--srgb]\n"
+            "\n"
+            "Applies the stitch map MAP (an atlas.ism from 'iseam build') to the painted atlas image\n"
+            "IN and writes the seamless image OUT. IN must have the atlas size; its channels (1-4)\n"
+            "and pixel type (uint8, uint16, half, float) are kept. The format of OUT comes from its\n"
+            "extension and must hold the pixels exactly (.png: uint8/uint16, .exr: half/float,\n"
+            ".tif: all). On failure nothing is written.\n"
+            "\n"
+            "options:\n"
+            "  -o, --output OUT   output image (required; may be IN itself)\n"
+            "  --srgb             the image is sRGB-encoded: weighted rows are computed in linear\n"
+            "                     space (copies move bits unchanged either way)\n"
+            "  -h, --help         this help\n");
+}
+
+static int cmd_stitch(int argc, char** argv) {
+    const char* map_path = NULL;
+    const char* in_path = NULL;
+    const char* out_path = NULL;
+    int i, positional_only = 0, rc = EXIT_SUCCESS;
+    iseam_stitch_options options;
+    iseam_stitch_map* map = NULL;
+    iseam_image image;
+
+    if (wants_help(argc, argv)) {
+        help_stitch(stdout);
+        return EXIT_SUCCESS;
+    }
+    iseam_stitch_options_init(&options);
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = NULL;
+        if (!positional_only && a[0] == '-' && a[1] != '\0') {
+            if (strcmp(a, "--") == 0) {
+                positional_only = 1;
+            } else if (strcmp(a, "-o") == 0 || is_option(a, "--output", &v)) {
+                if (!(out_path = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
+            } else if (strcmp(a, "--srgb") == 0) {
+                options.srgb = 1;
+            } else {
+                usage_error("unknown option '%s'", a);
+                return EXIT_USAGE;
+            }
+        } else if (!map_path) {
+            map_path = a;
+        } else if (!in_path) {
+            in_path = a;
+        } else {
+            usage_error("unexpected argument '%s'", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!map_path || !in_path) {
+        usage_error("expected MAP and IN");
+        return EXIT_USAGE;
+    }
+    if (!out_path) {
+        usage_error("missing -o OUT");
+        return EXIT_USAGE;
+    }
+
+    if (iseam_stitch_map_load(map_path, &map) != ISEAM_STATUS_OK) return library_error();
+    memset(&image, 0, sizeof image);
+    if (iseam_image_read(in_path, &image) != ISEAM_STATUS_OK) {
+        iseam_stitch_map_destroy(map);
+        return library_error();
+    }
+    if (iseam_stitch_map_apply(map, 0, &image, &options) != ISEAM_STATUS_OK ||
+        iseam_image_write(out_path, &image) != ISEAM_STATUS_OK)
+        rc = library_error();
+    iseam_free(image.data);
+    iseam_stitch_map_destroy(map);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- check */
+
+static void help_check(FILE* out) {
+    fprintf(out,
+            "usage: iseam check MESH IMAGE [options]\n"
+            "\n"
+            "Measures how visible the seams of a textured mesh are: on every seam edge (an interior\n"
+            "edge whose two facets have different UVs) random points are located on each side by\n"
+            "that side's UVs, IMAGE is sampled there with the filter, and the two values compared.\n"
+            "Errors are in the image's normalised units (uint8 and uint16 mapped to [0,1]), and also\n"
+            "given in 8-bit steps (x 255). A stitched atlas gives 0 for copies.\n"
+            "\n"
+            "options:\n"
+            "  --filter F         nearest, bilinear (default), biquadratic or bicubic\n"
+            "  --samples N        random points per seam edge (default 16)\n"
+            "  --seed S           random seed (default 1)\n"
+            "  --max-error E      exit with status 1 if the largest error exceeds E (normalised\n"
+            "                     units, e.g. 0 or 0.5/255)\n"
+            "  -h, --help         this help\n");
+}
+
+static int cmd_check(int argc, char** argv) {
+    const char* mesh_path = NULL;
+    const char* image_path = NULL;
+    iseam_filter filter = ISEAM_FILTER_BILINEAR;
+    iseam_seam_error_options options;
+    iseam_seam_error_result result;
+    double max_error = -1;
+    int i, positional_only = 0, rc = EXIT_SUCCESS;
+    iseam_mesh* mesh = NULL;
+    iseam_mesh_desc desc;
+    iseam_image image;
+
+    if (wants_help(argc, argv)) {
+        help_check(stdout);
+        return EXIT_SUCCESS;
+    }
+    iseam_seam_error_options_init(&options);
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = NULL;
+        if (!positional_only && a[0] == '-' && a[1] != '\0') {
+            if (strcmp(a, "--") == 0) {
+                positional_only = 1;
+            } else if (is_option(a, "--filter", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--filter", v)) || !parse_filter_option(v, &filter))
+                    return EXIT_USAGE;
+            } else if (is_option(a, "--samples", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--samples", v)) ||
+                    !parse_u32_option("--samples", v, &options.samples_per_edge))
+                    return EXIT_USAGE;
+                if (options.samples_per_edge == 0) {
+                    usage_error("--samples must be >= 1");
+                    return EXIT_USAGE;
+                }
+            } else if (is_option(a, "--seed", &v)) {
+                unsigned long long s;
+                if (!(v = option_value(argc, argv, &i, "--seed", v))) return EXIT_USAGE;
+                if (!parse_u64(v, ULLONG_MAX, &s)) {
+                    usage_error("--seed expects a non-negative integer, got '%s'", v);
+                    return EXIT_USAGE;
+                }
+                options.seed = (uint64_t)s;
+            } else if (is_option(a, "--max-error", &v)) {
+                char* end = NULL;
+                if (!(v = option_value(argc, argv, &i, "--max-error", v))) return EXIT_USAGE;
+                max_error = strtod(v, &end);
+                if (end == v || *end != '\0' || !(max_error >= 0) || max_error > 1e300) {
+                    usage_error("--max-error expects a number >= 0, got '%s'", v);
+                    return EXIT_USAGE;
+                }
+            } else {
+                usage_error("unknown option '%s'", a);
+                return EXIT_USAGE;
+            }
+        } else if (!mesh_path) {
+            mesh_path = a;
+        } else if (!image_path) {
+            image_path = a;
+        } else {
+            usage_error("unexpected argument '%s'", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!mesh_path || !image_path) {
+        usage_error("expected MESH and IMAGE");
+        return EXIT_USAGE;
+    }
+
+    if (iseam_mesh_read(mesh_path, &mesh) != ISEAM_STATUS_OK) return library_error();
+    iseam_mesh_desc_init(&desc);
+    memset(&image, 0, sizeof image);
+    if (iseam_mesh_get_desc(mesh, &desc) != ISEAM_STATUS_OK || iseam_image_read(image_path, &image) != ISEAM_STATUS_OK) {
+        iseam_mesh_destroy(mesh);
+        return library_error();
+    }
+    if (iseam_seam_error(&desc, &image, filter, &options, &result) != ISEAM_STATUS_OK) {
+        rc = library_error();
+    } else {
+        printf("filter      %s\n", iseam_filter_name(filter));
+        printf("seam edges  %zu\n", result.seam_edges);
+        printf("samples     %zu\n", result.samples);
+        printf("max error   %.9g (%.4g 8-bit steps)\n", result.max_error, result.max_error * 255.0);
+        printf("rms error   %.9g (%.4g 8-bit steps)\n", result.rms_error, result.rms_error * 255.0);
+        if (max_error >= 0 && result.max_error > max_error) {
+            fprintf(stderr, "iseam: max error %.9g exceeds --max-error %.9g\n", result.max_error, max_error);
+            rc = EXIT_FAILURE;
+        }
+    }
+    iseam_free(image.data);
+    iseam_mesh_destroy(mesh);
+    return rc;
+}
+
+/* ------------------------------------------------------------- dispatch */
+
+typedef struct command {
+    const char* name;
+    int (*run)(int argc, char** argv); /* argv[0] is the command name */
+    void (*help)(FILE* out);
+    const char* summary;
+} command;
+
+/* One row per subcommand; `iseam --help` lists them in this order. New
+ * commands (info, and a --device option for stitch) are added here. */
+static const command kCommands[] = {
+    {"build", cmd_build, help_build, "build an atlas and its stitch map from a mesh with a GPP"},
+    {"stitch", cmd_stitch, help_stitch, "apply a stitch map to a painted atlas image"},
+    {"check", cmd_check, help_check, "measure the seam error of a textured mesh and image"},
+};
+#define COMMAND_COUNT (sizeof kCommands / sizeof kCommands[0])
+
+static void help_main(FILE* out) {
+    size_t i;
+    fprintf(out,
+            "usage: iseam COMMAND [arguments]\n"
+            "\n"
+            "Invisible texture seams (Ray et al., \"Invisible Seams\", EGSR 2010): build an atlas\n"
+            "whose seams a stitch map makes exactly continuous under hardware filtering.\n"
+            "\n"
+            "commands:\n");
+    for (i = 0; i < COMMAND_COUNT; ++i) fprintf(out, "  %-8s %s\n", kCommands[i].name, kCommands[i].summary);
+    fprintf(out,
+            "\n"
+            "  iseam COMMAND --help   the command's arguments and options\n"
+            "  iseam --version        the library version\n"
+            "\n"
+            "A typical session:\n"
+            "  iseam build model.obj -o out          # out/atlas.obj, out/atlas.ism, out/report.json\n"
+            "  ... paint or bake an image of the atlas size into painted.png ...\n"
+            "  iseam stitch out/atlas.ism painted.png -o stitched.png\n"
+            "  iseam check out/atlas.obj stitched.png\n");
+}
+
+int main(int argc, char** argv) {
+    size_t i;
+    if (argc < 2) {
+        help_main(stderr);
+        return EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
+        if (argc > 2)
+            for (i = 0; i < COMMAND_COUNT; ++i)
+                if (strcmp(argv[2], kCommands[i].name) == 0) {
+                    kCommands[i].help(stdout);
+                    return EXIT_SUCCESS;
+                }
+        help_main(stdout);
+        return EXIT_SUCCESS;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("iseam %s\n", iseam_version_string());
+        return EXIT_SUCCESS;
+    }
+    for (i = 0; i < COMMAND_COUNT; ++i)
+        if (strcmp(argv[1], kCommands[i].name) == 0) {
+            g_command = kCommands[i].name;
+            return kCommands[i].run(argc - 1, argv + 1);
+        }
+    fprintf(stderr, "iseam: unknown command '%s'\nTry 'iseam --help'.\n", argv[1]);
+    return EXIT_USAGE;
+}

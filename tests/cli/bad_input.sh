@@ -1,0 +1,153 @@
+# One bad input per run: bad_input.sh ISEAM CASE. Checks that iseam fails with
+# a non-zero status below 128 (no crash), names the problem on stderr, and
+# leaves nothing in the -o directory. Fixtures are written here, inline.
+. "$(dirname "$0")/common.sh"
+CASE=${2:?usage: bad_input.sh ISEAM CASE}
+
+# A built atlas of the valid grid, for the stitch-map and image cases.
+build_valid_atlas() {
+    write_grid_obj grid.obj
+    run build grid.obj -o atlas --scale 2 --quiet
+    [ "$RC" -eq 0 ] || fail "cannot build the valid grid: $(cat err.txt)"
+}
+
+case $CASE in
+missing_file)
+    expect_build_failure "No such file" does_not_exist.obj
+    ;;
+garbage_file)
+    # Binary bytes under an .obj name (a directory or chmod 000 do not stop root).
+    printf 'v 0 0 0\n\001\002\003\377\376garbage\000\000\nf 1 2 3\n' >garbage.obj
+    expect_build_failure "garbage.obj:2: binary data" garbage.obj
+    ;;
+truncated_mesh)
+    # Cut inside the last face: "f 11/33 12/34 16/35 15/" on line 61.
+    write_grid_obj grid.obj
+    head -c $(($(wc -c <grid.obj) - 3)) grid.obj >cut.obj
+    expect_build_failure "cut.obj:61:" cut.obj
+    # Cut inside a vertex ("v 0 3" on line 13).
+    head -c 100 grid.obj >cut_vertex.obj
+    expect_build_failure "cut_vertex.obj:13:" cut_vertex.obj
+    # Cut after the vertices: no face left.
+    head -n 16 grid.obj >cut_faces.obj
+    expect_build_failure "no faces" cut_faces.obj
+    ;;
+no_uvs)
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n' >tri.obj
+    expect_build_failure "no UVs" tri.obj
+    ;;
+nan_position)
+    printf 'v 0 0 0\nv 1 0 0\nv 0 nan 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' >nan.obj
+    expect_build_failure "nan.obj:3: vertex position is NaN or Inf" nan.obj
+    ;;
+inf_uv)
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 -inf\nf 1/1 2/2 3/3\n' >inf.obj
+    expect_build_failure "inf.obj:6: texture coordinate is NaN or Inf" inf.obj
+    ;;
+non_manifold_edge)
+    # Three triangles on the edge (1, 2), read by the OBJ reader.
+    cat >nm.obj <<'OBJ'
+v 0 0 0
+v 1 0 0
+v 0 1 0
+v 0 -1 0
+v 0 0 1
+vt 0 0
+vt 1 0
+vt 0 1
+f 1/1 2/2 3/3
+f 2/2 1/1 4/3
+f 1/1 2/2 5/3
+OBJ
+    expect_build_failure "non-manifold" nm.obj
+    ;;
+non_manifold_off)
+    # The same through OpenMesh (OFF), which would silently duplicate vertices.
+    cat >nm.off <<'END_OFF'
+OFF
+5 3 0
+0 0 0
+1 0 0
+0 1 0
+0 -1 0
+0 0 1
+3 0 1 2
+3 1 0 3
+3 0 1 4
+END_OFF
+    expect_build_failure "non-manifold" nm.off
+    grep -qF "5 vertices and 3 faces" err.txt || fail "the message does not name the counts: $(cat err.txt)"
+    ;;
+not_grid_preserving)
+    # The shared edge (2, 3) has UVs (1,0)-(0,1) on one side and the same
+    # shifted by 0.3 on the other: no quarter turn + integer shift maps them.
+    cat >ngpp.obj <<'OBJ'
+v 0 0 0
+v 1 0 0
+v 0 1 0
+v 1 1 0
+vt 0 0
+vt 1 0
+vt 0 1
+vt 1.3 0
+vt 1.3 1
+vt 0.3 1
+f 1/1 2/2 3/3
+f 2/4 4/5 3/6
+OBJ
+    expect_build_failure "edge" ngpp.obj
+    grep -qF "residual" err.txt || fail "the message does not give the residual: $(cat err.txt)"
+    ;;
+scale_zero)
+    write_grid_obj grid.obj
+    expect_build_failure "--scale must be >= 1" grid.obj --scale 0
+    [ "$RC" -eq 2 ] || fail "--scale 0 is a usage error (exit 2), got $RC"
+    ;;
+atlas_too_large)
+    write_grid_obj grid.obj
+    expect_build_failure "maximum size" grid.obj --max-size 4
+    ;;
+write_failure_rolls_back)
+    # atlas.obj is written, then atlas.ism cannot replace a directory of that
+    # name: atlas.obj must be removed again, the directory left as it was.
+    write_grid_obj grid.obj
+    mkdir -p out/atlas.ism
+    expect_failure "atlas.ism" build grid.obj -o out --quiet
+    [ "$(ls -A out)" = "atlas.ism" ] || fail "out holds $(ls -A out | tr '\n' ' ') after a failed write"
+    [ -d out/atlas.ism ] && [ -z "$(ls -A out/atlas.ism)" ] || fail "out/atlas.ism was changed"
+    ;;
+corrupted_stitch_map)
+    build_valid_atlas
+    size=$(wc -c <atlas/atlas.ism)
+    off=$((size / 2))
+    byte=$(od -An -tu1 -j "$off" -N1 atlas/atlas.ism | tr -d ' ')
+    printf "\\$(printf '%03o' $((255 - byte)))" | dd of=atlas/atlas.ism bs=1 seek="$off" conv=notrunc 2>/dev/null
+    printf 'P6\n1 1\n255\n\001\002\003' >in.ppm
+    mkdir stitched
+    expect_failure "stitch map" stitch atlas/atlas.ism in.ppm -o stitched/out.png
+    expect_empty_dir stitched
+    ;;
+truncated_stitch_map)
+    build_valid_atlas
+    head -c $(($(wc -c <atlas/atlas.ism) / 2)) atlas/atlas.ism >cut.ism
+    printf 'P6\n1 1\n255\n\001\002\003' >in.ppm
+    mkdir stitched
+    expect_failure "truncated" stitch cut.ism in.ppm -o stitched/out.png
+    expect_empty_dir stitched
+    ;;
+wrong_image_size)
+    build_valid_atlas
+    w=$(json_int width atlas/report.json)
+    h=$(json_int height atlas/report.json)
+    [ -n "$w" ] && [ -n "$h" ] || fail "no width/height in report.json"
+    # One column too many.
+    { printf 'P6\n%d %d\n255\n' $((w + 1)) "$h"; head -c $(((w + 1) * h * 3)) /dev/zero; } >wide.ppm
+    mkdir stitched
+    expect_failure "but level 0 of the stitch map is ${w}x${h}" stitch atlas/atlas.ism wide.ppm -o stitched/out.png
+    expect_empty_dir stitched
+    ;;
+*)
+    fail "unknown case '$CASE'"
+    ;;
+esac
+echo "PASS: $CASE"

@@ -1,0 +1,44 @@
+# End to end on the valid grid: build without coalescing (every interior edge
+# stays a seam), paint random texels, stitch, and check that the seams become
+# invisible (DESIGN §8: copies are exact) while the unstitched image's are not.
+# Also: stitching twice changes nothing.
+#
+# Allowed error: nearest 0. Bilinear 2e-6 (1/2000 of an 8-bit step), not 0:
+# atlas.obj stores each vt rounded to float32 (iseam.h), so the two sides of a
+# seam locate a sample point up to ~W * 2^-24 texels apart, and the bilinear
+# field moves by up to that much over such a step (~2e-7 here; the same
+# mesh's double UVs from iseam_atlas_get_mesh() give exactly 0).
+. "$(dirname "$0")/common.sh"
+
+write_grid_obj grid.obj
+for case in bilinear:2e-6 nearest:0; do
+    filter=${case%%:*}
+    allowed=${case#*:}
+    run build grid.obj -o "$filter" --filter "$filter" --scale 2 --no-coalesce --quiet
+    [ "$RC" -eq 0 ] || fail "build --filter $filter: $(cat err.txt)"
+    grep -q "9 charts" out.txt || fail "--no-coalesce should give 9 charts: $(cat out.txt)"
+    w=$(json_int width "$filter/report.json")
+    h=$(json_int height "$filter/report.json")
+    [ -n "$w" ] && [ -n "$h" ] || fail "no width/height in $filter/report.json"
+    write_random_image "$filter/painted.png" "$w" "$h"
+
+    run check "$filter/atlas.obj" "$filter/painted.png" --filter "$filter"
+    [ "$RC" -eq 0 ] || fail "check of the painted image: $(cat err.txt)"
+    edges=$(sed -n 's/^seam edges *\([0-9]*\).*/\1/p' out.txt)
+    [ "${edges:-0}" -eq 12 ] || fail "expected 12 seam edges, got '$edges': $(cat out.txt)"
+    grep -Eq '^max error +0 ' out.txt && fail "random texels already seamless? $(cat out.txt)"
+
+    run stitch "$filter/atlas.ism" "$filter/painted.png" -o "$filter/stitched.png"
+    [ "$RC" -eq 0 ] || fail "stitch: $(cat err.txt)"
+    run check "$filter/atlas.obj" "$filter/stitched.png" --filter "$filter" --samples 64 --max-error "$allowed"
+    cat out.txt
+    [ "$RC" -eq 0 ] || fail "$filter: seams still visible after stitching: $(cat out.txt err.txt)"
+    if [ "$allowed" = 0 ]; then
+        grep -Eq '^max error +0 ' out.txt || fail "$filter: max error is not 0: $(cat out.txt)"
+    fi
+
+    run stitch "$filter/atlas.ism" "$filter/stitched.png" -o "$filter/twice.png"
+    [ "$RC" -eq 0 ] || fail "second stitch: $(cat err.txt)"
+    cmp -s "$filter/stitched.png" "$filter/twice.png" || fail "$filter: a second stitch changed the image"
+done
+echo "PASS: stitch_roundtrip"
