@@ -62,8 +62,20 @@ BuildOptions build_options_of(const iseam_build_options* o) {
                 "max_size %u out of range [1, 65536]", o->max_size);
     ISEAM_CHECK(o->gpp_tolerance > 0 && o->gpp_tolerance < 0.5, ISEAM_STATUS_INVALID_ARGUMENT,
                 "gpp_tolerance %g out of range (0, 0.5)", o->gpp_tolerance);
+    ISEAM_CHECK((o->fixed_width == 0) == (o->fixed_height == 0), ISEAM_STATUS_INVALID_ARGUMENT,
+                "fixed_width and fixed_height must be both zero or both nonzero (%u, %u)", o->fixed_width,
+                o->fixed_height);
+    ISEAM_CHECK(o->fixed_width <= o->max_size && o->fixed_height <= o->max_size, ISEAM_STATUS_INVALID_ARGUMENT,
+                "fixed size %ux%u exceeds max_size %u", o->fixed_width, o->fixed_height, o->max_size);
     BuildOptions b;
     b.filter = o->filter;
+    b.firewalls = o->firewalls != 0;
+    b.region_facets = o->region_facets;
+    b.rotate_charts = o->rotate_charts != 0;
+    b.power_of_two = o->power_of_two != 0;
+    b.square = o->square != 0;
+    b.fixed_width = o->fixed_width;
+    b.fixed_height = o->fixed_height;
     b.scale = o->scale;
     b.max_size = o->max_size;
     b.coalesce = o->coalesce != 0;
@@ -193,6 +205,11 @@ iseam_status iseam_mesh_read(const char* path, iseam_mesh** out_mesh) {
         ISEAM_REQUIRE_ARG(path != nullptr && out_mesh != nullptr);
         auto handle = std::make_unique<iseam_mesh>();
         handle->mesh = io::read_mesh(path);
+        try {
+            validate_mesh(handle->mesh);
+        } catch (const Error& e) {
+            fail(e.status(), format("%s: %s", path, e.what()));
+        }
         *out_mesh = handle.release();
     });
 }
@@ -217,6 +234,13 @@ void iseam_build_options_init(iseam_build_options* o) {
     o->gpp_tolerance = 1e-4;
     o->progress = nullptr;
     o->progress_user_data = nullptr;
+    o->firewalls = 1;
+    o->region_facets = 0;
+    o->rotate_charts = 1;
+    o->power_of_two = 0;
+    o->square = 0;
+    o->fixed_width = 0;
+    o->fixed_height = 0;
 }
 
 iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_options* options,
