@@ -1,0 +1,1221 @@
+/* The seam oracle (DESIGN §8), the acceptance test of the whole pipeline.
+ *
+ * For generated GPPs (examples/common/models.h) and the meshes of
+ * ../shared/gpp, for every filter and a few base scales: build an atlas through
+ * the public API, fill it with random texels (RGBA uint8 and RGBA float32),
+ * stitch, and check, with this file's own edge finding and its own sampler
+ * (tests/support/ref_sampler.c, not iseam_sample):
+ *   - exact: on every interior edge the two facets' exact texel coordinates
+ *     differ by a quarter turn + integer shift; random points of the edge seen
+ *     from both sides give the same filtered value (|diff| <= 1e-9);
+ *   - written UVs: the same with the float32-rounded atlas UVs (< 0.25/255),
+ *     and iseam_seam_error() agrees (< 0.25/255);
+ *   - before stitching the seams are visible (the check can fail);
+ *   - texels that no stitch row writes keep their bits; stitching twice equals
+ *     stitching once;
+ *   - the UV map is one-to-one (exact integer overlap test) and every texel a
+ *     facet may read lies inside the atlas;
+ *   - bilinear with an even scale leaves no constrained inner texel;
+ *   - the build is deterministic (UVs and stitch map bytes).
+ * One line per model x filter x scale is printed.
+ *
+ * ISEAM_TEST_QUICK=1 trims the model list (sanitizer runs). Run with --large
+ * for the large models (nefertiti_100k_gpp, bunny_7k_ccquad_gpp).
+ * ISEAM_ORACLE_TESTS=oracle_generated* runs only the matching tests, and
+ * ISEAM_ORACLE_MODELS=bunny only the models whose name contains "bunny". */
+#define _POSIX_C_SOURCE 200809L
+
+#include <dirent.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <cmocka.h>
+
+#include "iseam/iseam.h"
+#include "models.h"
+#include "support/mesh_check.h"
+#include "support/ref_sampler.h"
+
+#ifndef ISEAM_SHARED_GPP_DIR
+#define ISEAM_SHARED_GPP_DIR "../shared/gpp"
+#endif
+
+static const iseam_filter kFilters[4] = {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BILINEAR, ISEAM_FILTER_BIQUADRATIC,
+                                         ISEAM_FILTER_BICUBIC};
+
+/* ------------------------------------------------------------ failures */
+
+/* Checks inside the loops count failures and print the first few of each
+ * configuration (model, filter, scale), so one run shows the whole picture;
+ * each cmocka test asserts the total at its end. */
+static struct {
+    char model[96];
+    const char* filter;
+    uint32_t scale;
+    int failures;
+} g_ctx;
+static int g_total_failures;
+
+#define ORACLE_CHECK(cond, ...)                                                                              \
+    do {                                                                                                     \
+        if (!(cond)) {                                                                                       \
+            ++g_total_failures;                                                                              \
+            if (g_ctx.failures++ < 8) {                                                                      \
+                fprintf(stderr, "  FAIL [%s %s k=%u] %s:%d: ", g_ctx.model, g_ctx.filter, g_ctx.scale, __FILE__, \
+                        __LINE__);                                                                           \
+                fprintf(stderr, __VA_ARGS__);                                                                \
+                fputc('\n', stderr);                                                                         \
+            }                                                                                                \
+        }                                                                                                    \
+    } while (0)
+
+/* ---------------------------------------------------------------- random */
+
+static uint64_t splitmix64(uint64_t* state) {
+    uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+/* Uniform in the open interval (0, 1). */
+static double uniform_open(uint64_t* state) { return ((double)(splitmix64(state) >> 11) + 0.5) * 0x1p-53; }
+
+static double now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* ----------------------------------------------------------------- inputs */
+
+typedef struct oracle_input {
+    char name[96];
+    char path[512];    /* built from this file when has_model is 0 */
+    model_mesh model;  /* owned */
+    int has_model;
+} oracle_input;
+
+typedef struct oracle_stats {
+    size_t seam_edges;    /* interior edges whose two sides differ */
+    size_t samples;       /* points compared */
+    size_t skipped_edges; /* seam edges without a usable sample (NEAREST) */
+    double max_error;     /* over samples and channels, normalised units */
+} oracle_stats;
+
+/* --------------------------------------------------------- the exact check */
+
+static double distance_to_integer(double t) { return fabs(t - floor(t + 0.5)); }
+
+/* Exact texel coordinates, side 1 at point x and side 2 at tau(x) (DESIGN §8).
+ * Also checks that every interior edge's transition is a quarter turn plus an
+ * integer shift, exactly. NEAREST: x is moved off the edge by a perpendicular
+ * offset of 1e-3 (random side), points within 1e-2 of a grid line crossing the
+ * edge are redrawn, so side 1's texel and side 2's texel both touch the edge. */
+static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, const double* tc,
+                                const iseam_image* image, iseam_filter filter, uint32_t samples_per_edge,
+                                uint64_t seed, int check_transitions) {
+    oracle_stats st = {0, 0, 0, 0.0};
+    uint64_t rng = seed;
+    size_t k;
+    double v1[4], v2[4];
+    for (k = 0; k < t->interior_edges; ++k) {
+        const uint32_t c1 = t->edge_corner[k], n1 = t->next[c1];
+        const uint32_t c2 = (uint32_t)t->opposite[c1], n2 = t->next[c2];
+        const double *a1 = tc + 2 * c1, *b1 = tc + 2 * n1, *a2 = tc + 2 * n2, *b2 = tc + 2 * c2;
+        const double d[2] = {b1[0] - a1[0], b1[1] - a1[1]};
+        int r;
+        double shift[2];
+        uint32_t s;
+        if (!mc_transition(a1, b1, a2, b2, &r, shift)) {
+            if (check_transitions)
+                ORACLE_CHECK(0,
+                             "edge %u-%u (facets %u, %u): side 1 (%.17g, %.17g)-(%.17g, %.17g), side 2 (%.17g, "
+                             "%.17g)-(%.17g, %.17g): not a quarter turn + integer shift",
+                             corners[c1], corners[n1], t->corner_facet[c1], t->corner_facet[c2], a1[0], a1[1], b1[0],
+                             b1[1], a2[0], a2[1], b2[0], b2[1]);
+            continue;
+        }
+        if (r == 0 && shift[0] == 0 && shift[1] == 0) continue; /* same chart */
+        ++st.seam_edges;
+        if (filter == ISEAM_FILTER_NEAREST && d[0] == 0 && d[1] == 0) {
+            ++st.skipped_edges; /* no direction to offset along */
+            continue;
+        }
+        for (s = 0; s < samples_per_edge; ++s) {
+            double x1[2], x2[2];
+            if (filter != ISEAM_FILTER_NEAREST) {
+                const double u = uniform_open(&rng);
+                x1[0] = a1[0] + u * d[0];
+                x1[1] = a1[1] + u * d[1];
+            } else {
+                int attempt, found = 0;
+                for (attempt = 0; attempt < 64 && !found; ++attempt) {
+                    const double u = uniform_open(&rng);
+                    const double sign = (splitmix64(&rng) >> 63) ? 1.0 : -1.0;
+                    const double q[2] = {a1[0] + u * d[0], a1[1] + u * d[1]};
+                    const double len = sqrt(d[0] * d[0] + d[1] * d[1]);
+                    double offset = 1e-3;
+                    int a, ok = 1;
+                    for (a = 0; a < 2; ++a) {
+                        const double dist = distance_to_integer(q[a]);
+                        if (d[a] != 0) {
+                            if (dist < 1e-2) ok = 0; /* a grid line crosses the edge nearby */
+                        } else if (dist != 0 && dist < 2e-3) {
+                            offset = dist / 2; /* parallel line close by: do not cross it */
+                        }
+                    }
+                    if (!ok) continue;
+                    x1[0] = q[0] - sign * offset * d[1] / len;
+                    x1[1] = q[1] + sign * offset * d[0] / len;
+                    found = 1;
+                }
+                if (!found) continue;
+            }
+            mc_apply(r, shift, x1, x2);
+            rs_sample(image, filter, x1[0], x1[1], v1);
+            rs_sample(image, filter, x2[0], x2[1], v2);
+            ++st.samples;
+            {
+                uint32_t c;
+                for (c = 0; c < image->channels; ++c) {
+                    const double e = fabs(v1[c] - v2[c]);
+                    if (e > st.max_error || isnan(e)) st.max_error = e;
+                }
+            }
+        }
+    }
+    return st;
+}
+
+/* ------------------------------------------------------ the written-UV check */
+
+/* The atlas UVs as a file would hold them (float32), interpolated on each side
+ * of every seam edge, sampled with the oracle's sampler. NEAREST: perpendicular
+ * offset and the similarity defined by the two sides' edge endpoints. */
+static oracle_stats float_uv_seams(const mc_topology* t, const double* uvf, const iseam_image* image,
+                                   iseam_filter filter, uint32_t samples_per_edge, uint64_t seed) {
+    oracle_stats st = {0, 0, 0, 0.0};
+    const double W = image->width, H = image->height;
+    const double centre = (filter == ISEAM_FILTER_BILINEAR || filter == ISEAM_FILTER_BICUBIC) ? 0.5 : 0.0;
+    const double rounding = 0x1p-24 * (W > H ? W : H); /* float32 rounding of a UV, in texels */
+    const double on_line = fmax(5e-4, 4 * rounding), offset = fmax(2e-3, 8 * rounding), clearance = 2 * offset;
+    uint64_t rng = seed;
+    size_t k;
+    double v1[4], v2[4];
+    for (k = 0; k < t->interior_edges; ++k) {
+        const uint32_t c1 = t->edge_corner[k], n1 = t->next[c1];
+        const uint32_t c2 = (uint32_t)t->opposite[c1], n2 = t->next[c2];
+        double a1[2], b1[2], a2[2], b2[2], d1[2], d2[2], len2;
+        uint32_t s;
+        if (memcmp(uvf + 2 * c1, uvf + 2 * n2, 16) == 0 && memcmp(uvf + 2 * n1, uvf + 2 * c2, 16) == 0) continue;
+        ++st.seam_edges;
+        a1[0] = uvf[2 * c1] * W - centre, a1[1] = uvf[2 * c1 + 1] * H - centre;
+        b1[0] = uvf[2 * n1] * W - centre, b1[1] = uvf[2 * n1 + 1] * H - centre;
+        a2[0] = uvf[2 * n2] * W - centre, a2[1] = uvf[2 * n2 + 1] * H - centre;
+        b2[0] = uvf[2 * c2] * W - centre, b2[1] = uvf[2 * c2 + 1] * H - centre;
+        d1[0] = b1[0] - a1[0], d1[1] = b1[1] - a1[1];
+        d2[0] = b2[0] - a2[0], d2[1] = b2[1] - a2[1];
+        len2 = d1[0] * d1[0] + d1[1] * d1[1];
+        if (filter == ISEAM_FILTER_NEAREST && len2 == 0) {
+            ++st.skipped_edges;
+            continue;
+        }
+        for (s = 0; s < samples_per_edge; ++s) {
+            double p[2], q[2];
+            if (filter != ISEAM_FILTER_NEAREST) {
+                const double u = uniform_open(&rng);
+                p[0] = a1[0] + u * d1[0], p[1] = a1[1] + u * d1[1];
+                q[0] = a2[0] + u * d2[0], q[1] = a2[1] + u * d2[1];
+            } else {
+                int attempt, found = 0;
+                for (attempt = 0; attempt < 64 && !found; ++attempt) {
+                    const double u = uniform_open(&rng);
+                    const double sign = (splitmix64(&rng) >> 63) ? 1.0 : -1.0;
+                    const double e1[2] = {a1[0] + u * d1[0], a1[1] + u * d1[1]};
+                    const double e2[2] = {a2[0] + u * d2[0], a2[1] + u * d2[1]};
+                    const double len = sqrt(len2);
+                    int a, ok = 1;
+                    for (a = 0; a < 2 && ok; ++a) {
+                        /* An edge on a grid line (up to rounding) is left by the offset;
+                         * any other line must be clear of the point on both sides. */
+                        const int line1 = floor(a1[a] + 0.5) == floor(b1[a] + 0.5) &&
+                                          distance_to_integer(a1[a]) <= on_line && distance_to_integer(b1[a]) <= on_line;
+                        const int line2 = floor(a2[a] + 0.5) == floor(b2[a] + 0.5) &&
+                                          distance_to_integer(a2[a]) <= on_line && distance_to_integer(b2[a]) <= on_line;
+                        if (!line1 && distance_to_integer(e1[a]) < clearance) ok = 0;
+                        if (!line2 && distance_to_integer(e2[a]) < clearance) ok = 0;
+                    }
+                    if (!ok) continue;
+                    p[0] = e1[0] - sign * offset * d1[1] / len;
+                    p[1] = e1[1] + sign * offset * d1[0] / len;
+                    {
+                        /* z -> a2 + (z - a1) * d2 / d1, as complex numbers */
+                        const double z[2] = {p[0] - a1[0], p[1] - a1[1]};
+                        const double ratio[2] = {(d2[0] * d1[0] + d2[1] * d1[1]) / len2,
+                                                 (d2[1] * d1[0] - d2[0] * d1[1]) / len2};
+                        q[0] = a2[0] + z[0] * ratio[0] - z[1] * ratio[1];
+                        q[1] = a2[1] + z[0] * ratio[1] + z[1] * ratio[0];
+                    }
+                    found = 1;
+                }
+                if (!found) continue;
+            }
+            rs_sample(image, filter, p[0], p[1], v1);
+            rs_sample(image, filter, q[0], q[1], v2);
+            ++st.samples;
+            {
+                uint32_t c;
+                for (c = 0; c < image->channels; ++c) {
+                    const double e = fabs(v1[c] - v2[c]);
+                    if (e > st.max_error || isnan(e)) st.max_error = e;
+                }
+            }
+        }
+    }
+    return st;
+}
+
+/* ------------------------------------------------ the UV map is one-to-one */
+
+typedef struct ipt {
+    int64_t x, y;
+} ipt;
+
+static __int128 orient(ipt a, ipt b, ipt c) {
+    return (__int128)(b.x - a.x) * (c.y - a.y) - (__int128)(b.y - a.y) * (c.x - a.x);
+}
+
+/* Is there a line through an edge of the counter-clockwise triangle t with all
+ * of the points p on its closed outer side? */
+static int edge_separates(const ipt* t, const ipt* p, int np) {
+    int e, k;
+    for (e = 0; e < 3; ++e) {
+        int all = 1;
+        for (k = 0; k < np && all; ++k)
+            if (orient(t[e], t[(e + 1) % 3], p[k]) > 0) all = 0;
+        if (all) return 1;
+    }
+    return 0;
+}
+
+/* Do the open interiors of two triangles (either orientation) intersect? A
+ * collapsed one is a segment (or a point) and overlaps if it enters the other's
+ * interior. Separating axes of convex polygons: their edge normals. */
+static int interiors_overlap(ipt t[3], ipt u[3]) {
+    __int128 ot = orient(t[0], t[1], t[2]), ou = orient(u[0], u[1], u[2]);
+    if (ot < 0) {
+        ipt s = t[1];
+        t[1] = t[2], t[2] = s, ot = -ot;
+    }
+    if (ou < 0) {
+        ipt s = u[1];
+        u[1] = u[2], u[2] = s, ou = -ou;
+    }
+    if (ot == 0 && ou == 0) return 0;
+    if (ot == 0 || ou == 0) {
+        ipt* tri = ot == 0 ? u : t;
+        ipt* seg = ot == 0 ? t : u;
+        /* the collapsed triangle's extreme points: its longest side */
+        int a = 0, b = 1, k;
+        for (k = 0; k < 3; ++k) {
+            const int i = k, j = (k + 1) % 3;
+            const int64_t lij = llabs(seg[i].x - seg[j].x) + llabs(seg[i].y - seg[j].y);
+            const int64_t lab = llabs(seg[a].x - seg[b].x) + llabs(seg[a].y - seg[b].y);
+            if (lij > lab) a = i, b = j;
+        }
+        {
+            const ipt s2[2] = {seg[a], seg[b]};
+            if (edge_separates(tri, s2, 2)) return 0;
+            if (s2[0].x == s2[1].x && s2[0].y == s2[1].y) return 1; /* a point strictly inside */
+            {
+                int pos = 0, neg = 0;
+                for (k = 0; k < 3; ++k) {
+                    const __int128 o = orient(s2[0], s2[1], tri[k]);
+                    pos |= o > 0;
+                    neg |= o < 0;
+                }
+                return pos && neg;
+            }
+        }
+    }
+    return !edge_separates(t, u, 3) && !edge_separates(u, t, 3);
+}
+
+typedef struct tri_ref {
+    uint32_t facet;
+    ipt p[3];
+    int64_t lox, loy, hix, hiy;
+} tri_ref;
+
+/* Exact: texel coordinates are dyadic; scaled by 2^bits they are integers. */
+static int dyadic_bits(const double* v, size_t n) {
+    int bits = 0;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        double f = v[i] - floor(v[i]);
+        while (f != 0 && bits < 62) {
+            double s = ldexp(f, bits);
+            if (s == floor(s)) break;
+            ++bits;
+        }
+    }
+    return bits;
+}
+
+static void check_uv_map(const mc_topology* t, const double* tc, uint32_t W, uint32_t H, iseam_filter filter,
+                         size_t* out_pairs_tested) {
+    const int closed = filter == ISEAM_FILTER_NEAREST;
+    const double h = filter == ISEAM_FILTER_NEAREST ? 0.5
+                     : filter == ISEAM_FILTER_BILINEAR ? 1.0
+                     : filter == ISEAM_FILTER_BIQUADRATIC ? 1.5 : 2.0;
+    const double centre = (filter == ISEAM_FILTER_BILINEAR || filter == ISEAM_FILTER_BICUBIC) ? 0.0 : 0.5;
+    const int bits = dyadic_bits(tc, 2 * t->corner_count);
+    size_t f, ntri = 0, k, pairs = 0;
+    tri_ref* tris;
+    double extent = 0;
+    int64_t cell;
+    size_t gx, gy, *count, *start, *items;
+    ORACLE_CHECK(bits <= 40, "texel coordinates need %d fraction bits", bits);
+    if (bits > 40) return;
+    /* Every texel whose influence square meets the facet's bounding box is in the atlas. */
+    for (f = 0; f < t->facet_count; ++f) {
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+        uint32_t c;
+        int a;
+        for (c = t->facet_first[f]; c < t->facet_first[f + 1]; ++c)
+            for (a = 0; a < 2; ++a) {
+                lo[a] = fmin(lo[a], tc[2 * c + a]);
+                hi[a] = fmax(hi[a], tc[2 * c + a]);
+            }
+        for (a = 0; a < 2; ++a) {
+            /* texel i sits at i + centre; open square: |i + centre - x| < h, closed: <= h */
+            const double first = closed ? ceil(lo[a] - h - centre) : floor(lo[a] - h - centre) + 1;
+            const double last = closed ? floor(hi[a] + h - centre) : ceil(hi[a] + h - centre) - 1;
+            const double size = a == 0 ? W : H;
+            ORACLE_CHECK(first >= 0 && last <= size - 1,
+                         "facet %zu reads texels %.0f..%.0f along %c, outside the atlas [0, %.0f)", f, first, last,
+                         a == 0 ? 'x' : 'y', size);
+        }
+        ntri += t->facet_first[f + 1] - t->facet_first[f] - 2;
+        extent += (hi[0] - lo[0]) + (hi[1] - lo[1]);
+    }
+    /* Fan triangles of every facet in integers, bucketed on a grid. */
+    tris = (tri_ref*)malloc(ntri * sizeof *tris);
+    assert_non_null(tris);
+    ntri = 0;
+    for (f = 0; f < t->facet_count; ++f) {
+        const uint32_t b = t->facet_first[f];
+        uint32_t c;
+        for (c = b + 1; c + 1 < t->facet_first[f + 1]; ++c) {
+            const uint32_t cc[3] = {b, c, c + 1};
+            tri_ref* r = &tris[ntri++];
+            int i;
+            r->facet = (uint32_t)f;
+            for (i = 0; i < 3; ++i) {
+                r->p[i].x = (int64_t)ldexp(tc[2 * cc[i]], bits);
+                r->p[i].y = (int64_t)ldexp(tc[2 * cc[i] + 1], bits);
+            }
+            r->lox = r->hix = r->p[0].x;
+            r->loy = r->hiy = r->p[0].y;
+            for (i = 1; i < 3; ++i) {
+                if (r->p[i].x < r->lox) r->lox = r->p[i].x;
+                if (r->p[i].x > r->hix) r->hix = r->p[i].x;
+                if (r->p[i].y < r->loy) r->loy = r->p[i].y;
+                if (r->p[i].y > r->hiy) r->hiy = r->p[i].y;
+            }
+        }
+    }
+    /* Cell side: about the mean facet extent, in texels, at least 1. */
+    extent = extent / (2.0 * (double)t->facet_count);
+    cell = (int64_t)ceil(extent < 1 ? 1 : extent);
+    gx = (size_t)((W + cell - 1) / cell) + 1;
+    gy = (size_t)((H + cell - 1) / cell) + 1;
+    count = (size_t*)calloc(gx * gy + 1, sizeof(size_t));
+    start = (size_t*)calloc(gx * gy + 1, sizeof(size_t));
+    assert_non_null(count);
+    assert_non_null(start);
+#define CELL_OF(v, n) ((size_t)((v) < 0 ? 0 : ((v) >> bits) / cell >= (int64_t)(n) ? (int64_t)(n)-1 : ((v) >> bits) / cell))
+    for (k = 0; k < ntri; ++k) {
+        size_t x, y;
+        for (y = CELL_OF(tris[k].loy, gy); y <= CELL_OF(tris[k].hiy, gy); ++y)
+            for (x = CELL_OF(tris[k].lox, gx); x <= CELL_OF(tris[k].hix, gx); ++x) ++count[y * gx + x];
+    }
+    for (k = 0; k < gx * gy; ++k) start[k + 1] = start[k] + count[k];
+    items = (size_t*)malloc((start[gx * gy] + 1) * sizeof(size_t));
+    assert_non_null(items);
+    memset(count, 0, (gx * gy + 1) * sizeof(size_t));
+    for (k = 0; k < ntri; ++k) {
+        size_t x, y;
+        for (y = CELL_OF(tris[k].loy, gy); y <= CELL_OF(tris[k].hiy, gy); ++y)
+            for (x = CELL_OF(tris[k].lox, gx); x <= CELL_OF(tris[k].hix, gx); ++x)
+                items[start[y * gx + x] + count[y * gx + x]++] = k;
+    }
+    for (k = 0; k < gx * gy; ++k) {
+        size_t i, j;
+        const size_t cx = k % gx, cy = k / gx;
+        for (i = start[k]; i < start[k + 1]; ++i)
+            for (j = i + 1; j < start[k + 1]; ++j) {
+                tri_ref *p = &tris[items[i]], *q = &tris[items[j]];
+                ipt tp[3], tq[3];
+                if (p->facet == q->facet) continue;
+                /* Open bounding boxes must overlap for the interiors to. */
+                if (p->hix <= q->lox || q->hix <= p->lox || p->hiy <= q->loy || q->hiy <= p->loy) continue;
+                /* Count each pair once: in the first cell of the boxes' intersection. */
+                {
+                    const int64_t ix = p->lox > q->lox ? p->lox : q->lox, iy = p->loy > q->loy ? p->loy : q->loy;
+                    if (CELL_OF(ix, gx) != cx || CELL_OF(iy, gy) != cy) continue;
+                }
+                ++pairs;
+                memcpy(tp, p->p, sizeof tp);
+                memcpy(tq, q->p, sizeof tq);
+                if (interiors_overlap(tp, tq)) {
+                    ORACLE_CHECK(0, "facets %u and %u overlap in the atlas: (%.6f,%.6f) (%.6f,%.6f) (%.6f,%.6f) / (%.6f,%.6f) "
+                                 "(%.6f,%.6f) (%.6f,%.6f)",
+                                 p->facet, q->facet, ldexp((double)p->p[0].x, -bits), ldexp((double)p->p[0].y, -bits),
+                                 ldexp((double)p->p[1].x, -bits), ldexp((double)p->p[1].y, -bits),
+                                 ldexp((double)p->p[2].x, -bits), ldexp((double)p->p[2].y, -bits),
+                                 ldexp((double)q->p[0].x, -bits), ldexp((double)q->p[0].y, -bits),
+                                 ldexp((double)q->p[1].x, -bits), ldexp((double)q->p[1].y, -bits),
+                                 ldexp((double)q->p[2].x, -bits), ldexp((double)q->p[2].y, -bits));
+                }
+            }
+    }
+#undef CELL_OF
+    *out_pairs_tested = pairs;
+    free(items);
+    free(start);
+    free(count);
+    free(tris);
+}
+
+/* ---------------------------------------------------------------- images */
+
+typedef struct oracle_image {
+    iseam_image view;
+    size_t bytes;
+} oracle_image;
+
+static oracle_image random_image(uint32_t W, uint32_t H, iseam_format format, uint64_t seed) {
+    oracle_image im;
+    const size_t n = (size_t)W * H * 4;
+    size_t k;
+    uint64_t rng = seed;
+    im.bytes = n * (format == ISEAM_FORMAT_FLOAT32 ? 4 : 1);
+    im.view.data = malloc(im.bytes);
+    assert_non_null(im.view.data);
+    im.view.width = W;
+    im.view.height = H;
+    im.view.channels = 4;
+    im.view.format = format;
+    im.view.row_pitch = 0;
+    if (format == ISEAM_FORMAT_FLOAT32) {
+        float* p = (float*)im.view.data;
+        for (k = 0; k < n; ++k) p[k] = (float)((double)(splitmix64(&rng) >> 40) * 0x1p-24);
+    } else {
+        uint8_t* p = (uint8_t*)im.view.data;
+        for (k = 0; k < n; k += 8) {
+            uint64_t v = splitmix64(&rng);
+            size_t b;
+            for (b = 0; b < 8 && k + b < n; ++b) p[k + b] = (uint8_t)(v >> (8 * b));
+        }
+    }
+    return im;
+}
+
+/* Appends to a fixed line, truncating. */
+static void append(char* line, size_t size, size_t* len, const char* fmt, ...) {
+    va_list ap;
+    int n;
+    if (*len + 1 >= size) return;
+    va_start(ap, fmt);
+    n = vsnprintf(line + *len, size - *len, fmt, ap);
+    va_end(ap);
+    if (n > 0) *len = *len + (size_t)n < size ? *len + (size_t)n : size - 1;
+}
+
+static long long json_number(const char* json, const char* key) {
+    char pattern[128];
+    const char* p;
+    snprintf(pattern, sizeof pattern, "\"%s\"", key);
+    p = json ? strstr(json, pattern) : NULL;
+    if (!p) return -1;
+    p = strchr(p + strlen(pattern), ':');
+    return p ? strtoll(p + 1, NULL, 10) : -1;
+}
+
+/* --------------------------------------------------------- one build */
+
+static iseam_status build(const oracle_input* in, iseam_filter filter, uint32_t scale, int coalesce,
+                          iseam_atlas** out) {
+    iseam_build_options o;
+    iseam_build_options_init(&o);
+    o.filter = filter;
+    o.scale = scale;
+    o.coalesce = coalesce;
+    if (in->has_model) {
+        const iseam_mesh_desc d = model_desc(&in->model);
+        return iseam_atlas_build(&d, &o, out);
+    }
+    return iseam_atlas_build_from_file(in->path, &o, out);
+}
+
+enum { kExactSamples = 8, kUvSamples = 8 };
+
+/* ISEAM_ORACLE_MODELS=substring: only models whose name contains it. */
+static int model_selected(const char* name) {
+    const char* only = getenv("ISEAM_ORACLE_MODELS");
+    return !only || !*only || strstr(name, only) != NULL;
+}
+
+/* One build (default options but filter, scale and coalesce) and every check. */
+static void run_config(const oracle_input* in, iseam_filter filter, uint32_t scale, int coalesce,
+                       int check_determinism) {
+    iseam_atlas* atlas = NULL;
+    iseam_mesh_desc mesh;
+    mc_topology topo;
+    const double t0 = now_seconds();
+    double t_build;
+    uint32_t W, H, level_waves, w;
+    size_t nc, k, pairs = 0, dst_count = 0;
+    const double *uvs, *tc;
+    double* uvf;
+    uint8_t* is_dst;
+    char* json;
+    long long inner, flipped;
+    int fmt;
+    char line[1024];
+    size_t len = 0;
+    iseam_status status;
+
+    if (!model_selected(in->name)) return;
+    snprintf(g_ctx.model, sizeof g_ctx.model, "%.70s%s", in->name, coalesce ? "" : " (no coalescing)");
+    g_ctx.filter = iseam_filter_name(filter);
+    g_ctx.scale = scale;
+    g_ctx.failures = 0;
+
+    status = build(in, filter, scale, coalesce, &atlas);
+    t_build = now_seconds() - t0;
+    ORACLE_CHECK(status == ISEAM_STATUS_OK, "build failed: %s: %s", iseam_status_name(status), iseam_last_error());
+    if (status != ISEAM_STATUS_OK) return;
+    W = iseam_atlas_width(atlas);
+    H = iseam_atlas_height(atlas);
+    nc = iseam_atlas_corner_count(atlas);
+    uvs = iseam_atlas_uvs(atlas);
+    tc = iseam_atlas_texel_coords(atlas);
+    assert_int_equal(iseam_atlas_get_mesh(atlas, &mesh), ISEAM_STATUS_OK);
+    ORACLE_CHECK(iseam_atlas_filter(atlas) == filter, "atlas filter %d", (int)iseam_atlas_filter(atlas));
+    ORACLE_CHECK(scale == 0 || iseam_atlas_scale(atlas) == scale, "atlas scale %u, asked %u", iseam_atlas_scale(atlas),
+                 scale);
+    assert_int_equal(mc_topology_build(mesh.facet_sizes, mesh.corners, mesh.facet_count, mesh.vertex_count, &topo), 0);
+    assert_int_equal(topo.corner_count, nc);
+
+    /* The UVs agree with the exact texel coordinates (hardware convention). */
+    {
+        const double centre = (filter == ISEAM_FILTER_BILINEAR || filter == ISEAM_FILTER_BICUBIC) ? 0.5 : 0.0;
+        size_t bad = 0;
+        for (k = 0; k < nc; ++k)
+            if (fabs(uvs[2 * k] * W - centre - tc[2 * k]) > 1e-9 * W ||
+                fabs(uvs[2 * k + 1] * H - centre - tc[2 * k + 1]) > 1e-9 * H)
+                ++bad;
+        ORACLE_CHECK(bad == 0, "%zu corners whose UVs disagree with their texel coordinates", bad);
+    }
+
+    /* Deterministic: same input and options, same bytes. */
+    if (check_determinism) {
+        iseam_atlas* again = NULL;
+        void *m1 = NULL, *m2 = NULL;
+        size_t s1 = 0, s2 = 0;
+        ORACLE_CHECK(build(in, filter, scale, coalesce, &again) == ISEAM_STATUS_OK, "second build failed: %s", iseam_last_error());
+        if (again) {
+            ORACLE_CHECK(iseam_atlas_width(again) == W && iseam_atlas_height(again) == H, "second build has another size");
+            ORACLE_CHECK(memcmp(iseam_atlas_uvs(again), uvs, nc * 2 * sizeof(double)) == 0, "UVs differ between builds");
+            ORACLE_CHECK(memcmp(iseam_atlas_texel_coords(again), tc, nc * 2 * sizeof(double)) == 0,
+                         "texel coordinates differ between builds");
+            assert_int_equal(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(atlas), &m1, &s1), ISEAM_STATUS_OK);
+            assert_int_equal(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(again), &m2, &s2), ISEAM_STATUS_OK);
+            ORACLE_CHECK(s1 == s2 && memcmp(m1, m2, s1) == 0, "stitch maps differ between builds (%zu / %zu bytes)", s1, s2);
+            iseam_free(m1);
+            iseam_free(m2);
+            iseam_atlas_destroy(again);
+        }
+    }
+
+    check_uv_map(&topo, tc, W, H, filter, &pairs);
+
+    /* Report: bilinear with an even scale has no constrained inner texel
+     * (DESIGN §4.4), unless the GPP folds: a flipped facet's texels stand for
+     * two surface points each (the raw MIQ meshes have a few). */
+    json = iseam_atlas_report_json(atlas);
+    ORACLE_CHECK(json != NULL, "no report: %s", iseam_last_error());
+    inner = json_number(json, "constrained_inner_texels");
+    flipped = json_number(json, "flipped_facets");
+    ORACLE_CHECK(inner >= 0 && flipped >= 0, "report lacks constrained_inner_texels or flipped_facets");
+    if (filter == ISEAM_FILTER_BILINEAR && iseam_atlas_scale(atlas) % 2 == 0 && flipped == 0)
+        ORACLE_CHECK(inner == 0, "bilinear, even scale %u: %lld constrained inner texels", iseam_atlas_scale(atlas), inner);
+    iseam_free(json);
+
+    /* Texels the stitch map writes. */
+    is_dst = (uint8_t*)calloc((size_t)W * H, 1);
+    assert_non_null(is_dst);
+    level_waves = iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), 0);
+    for (w = 0; w < level_waves; ++w) {
+        iseam_wave_view wave;
+        uint32_t r;
+        assert_int_equal(iseam_stitch_map_get_wave(iseam_atlas_stitch_map(atlas), 0, w, &wave), ISEAM_STATUS_OK);
+        for (r = 0; r < wave.rows; ++r) {
+            ORACLE_CHECK(wave.dst[r] < (uint64_t)W * H, "wave %u row %u writes texel %u", w, r, wave.dst[r]);
+            if (wave.dst[r] < (uint64_t)W * H && !is_dst[wave.dst[r]]) {
+                is_dst[wave.dst[r]] = 1;
+                ++dst_count;
+            }
+        }
+    }
+
+    uvf = (double*)malloc(nc * 2 * sizeof(double));
+    assert_non_null(uvf);
+    for (k = 0; k < 2 * nc; ++k) uvf[k] = (double)(float)uvs[k];
+
+    append(line, sizeof line, &len, "oracle: %-30s %-11s k=%-2u %5ux%-5u rows %7zu", g_ctx.model,
+                            iseam_filter_name(filter), iseam_atlas_scale(atlas), W, H, dst_count);
+
+    for (fmt = 0; fmt < 2; ++fmt) {
+        const iseam_format format = fmt == 0 ? ISEAM_FORMAT_UINT8 : ISEAM_FORMAT_FLOAT32;
+        const uint64_t seed = 0x5eed0000u + (uint64_t)fmt * 7919 + (uint64_t)filter * 104729 + scale;
+        oracle_image im = random_image(W, H, format, seed);
+        void* original = malloc(im.bytes);
+        void* once;
+        const size_t pixel = format == ISEAM_FORMAT_FLOAT32 ? 16 : 4;
+        oracle_stats before, after, written;
+        iseam_seam_error_result metric_before, metric_after;
+        iseam_seam_error_options mo;
+        iseam_mesh_desc fdesc = mesh;
+        size_t untouched_changed = 0;
+        assert_non_null(original);
+        memcpy(original, im.view.data, im.bytes);
+        iseam_seam_error_options_init(&mo);
+        mo.seed = seed;
+
+        before = exact_seams(&topo, mesh.corners, tc, &im.view, filter, kExactSamples, seed, fmt == 0);
+        assert_int_equal(iseam_seam_error(&mesh, &im.view, filter, &mo, &metric_before), ISEAM_STATUS_OK);
+        if (before.seam_edges > 0 && before.samples > 0)
+            ORACLE_CHECK(before.max_error > 0.01, "seams invisible before stitching (max %.3g): the check cannot fail",
+                         before.max_error);
+        if (metric_before.samples > 0)
+            ORACLE_CHECK(metric_before.max_error > 0.01, "iseam_seam_error sees no seam before stitching (max %.3g)",
+                         metric_before.max_error);
+
+        status = iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &im.view, NULL);
+        ORACLE_CHECK(status == ISEAM_STATUS_OK, "stitch failed: %s", iseam_last_error());
+
+        /* Texels no row writes keep their bits. */
+        for (k = 0; k < (size_t)W * H; ++k)
+            if (!is_dst[k] && memcmp((uint8_t*)im.view.data + k * pixel, (uint8_t*)original + k * pixel, pixel) != 0)
+                ++untouched_changed;
+        ORACLE_CHECK(untouched_changed == 0, "%zu texels outside the stitch map changed", untouched_changed);
+
+        after = exact_seams(&topo, mesh.corners, tc, &im.view, filter, kExactSamples, seed + 1, 0);
+        ORACLE_CHECK(after.max_error <= 1e-9, "exact seam error %.3g after stitching (%zu seam edges)", after.max_error,
+                     after.seam_edges);
+        ORACLE_CHECK(after.samples + after.skipped_edges * kExactSamples >= after.seam_edges * kExactSamples / 2,
+                     "only %zu samples on %zu seam edges", after.samples, after.seam_edges);
+
+        written.max_error = 0;
+        written.samples = written.seam_edges = 0;
+        if (W <= 4096 && H <= 4096) {
+            written = float_uv_seams(&topo, uvf, &im.view, filter, kUvSamples, seed + 2);
+            ORACLE_CHECK(written.max_error < 0.25 / 255, "float32 UV seam error %.3g (x255 = %.3f)", written.max_error,
+                         written.max_error * 255);
+            fdesc.uvs = uvf;
+            mo.seed = seed + 3;
+            assert_int_equal(iseam_seam_error(&fdesc, &im.view, filter, &mo, &metric_after), ISEAM_STATUS_OK);
+            ORACLE_CHECK(metric_after.max_error < 0.25 / 255, "iseam_seam_error %.3g after stitching",
+                         metric_after.max_error);
+            ORACLE_CHECK(metric_after.seam_edges == written.seam_edges,
+                         "iseam_seam_error counts %zu seam edges, the oracle %zu", metric_after.seam_edges,
+                         written.seam_edges);
+            ORACLE_CHECK(written.seam_edges == after.seam_edges,
+                         "%zu seam edges in float32 UVs, %zu in texel coordinates", written.seam_edges, after.seam_edges);
+        } else {
+            metric_after.max_error = 0;
+        }
+
+        /* Idempotent: a second stitch changes nothing. */
+        once = malloc(im.bytes);
+        assert_non_null(once);
+        memcpy(once, im.view.data, im.bytes);
+        ORACLE_CHECK(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &im.view, NULL) == ISEAM_STATUS_OK,
+                     "second stitch failed");
+        ORACLE_CHECK(memcmp(once, im.view.data, im.bytes) == 0, "stitching twice differs from stitching once");
+
+        append(line, sizeof line, &len, " | %s seams %6zu samples %7zu before %.3f after %.1e uv %.1e",
+                                fmt == 0 ? "u8" : "f32", after.seam_edges, after.samples + written.samples,
+                                before.max_error, after.max_error, fmax(written.max_error, metric_after.max_error));
+        if (after.skipped_edges)
+            append(line, sizeof line, &len, " (skipped %zu)", after.skipped_edges);
+        free(once);
+        free(original);
+        free(im.view.data);
+    }
+    append(line, sizeof line, &len, " | inner %lld%s pairs %zu | %.2fs (build %.2fs)", inner,
+           flipped > 0 ? " (flipped facets)" : "", pairs,
+             now_seconds() - t0, t_build);
+    printf("%s%s\n", line, g_ctx.failures ? "  FAILED" : "");
+    fflush(stdout);
+    free(uvf);
+    free(is_dst);
+    mc_topology_free(&topo);
+    iseam_atlas_destroy(atlas);
+}
+
+/* Every filter at the automatic scale; bilinear also at even scale 2 and odd
+ * scale 3, the others at 3 when odd_scales_for_all. no_coalescing adds every
+ * filter with one chart per facet (every interior edge a seam, transitions of
+ * every rotation). */
+static void run_input(const oracle_input* in, int odd_scales_for_all, int no_coalescing) {
+    int n;
+    run_config(in, ISEAM_FILTER_BILINEAR, 0, 1, 1);
+    run_config(in, ISEAM_FILTER_BILINEAR, 2, 1, 0);
+    run_config(in, ISEAM_FILTER_BILINEAR, 3, 1, 0);
+    for (n = 0; n < 4; ++n) {
+        if (kFilters[n] != ISEAM_FILTER_BILINEAR) {
+            run_config(in, kFilters[n], 0, 1, 1);
+            if (odd_scales_for_all) run_config(in, kFilters[n], 3, 1, 0);
+        }
+        if (no_coalescing) run_config(in, kFilters[n], 0, 0, 0);
+    }
+}
+
+static int quick_mode(void) {
+    const char* q = getenv("ISEAM_TEST_QUICK");
+    return q && *q && strcmp(q, "0") != 0;
+}
+
+/* ------------------------------------------------------- the metric itself */
+
+/* Two triangles on the edge v0-v1, placed in an 8 x 4 atlas by a half turn
+ * tau(x, y) = (7 - x, 4 - y) in nearest texel space (tau(x, y) = (6 - x,
+ * 3 - y) in bilinear texel space, half a texel off): side 1 has the edge on
+ * the grid line x = 1 with its facet to the right, side 2 on x = 6 with its
+ * facet to the right too. */
+static void two_triangle_mesh(double* positions, uint32_t* corners, double* uvs, iseam_mesh_desc* d) {
+    static const double p[12] = {0, 0, 0, 0, 1, 0, 1, 0.5, 0, -1, 0.5, 0};
+    /* facet A = (v0, v2, v1), facet B = (v0, v1, v3); texel space (nearest) */
+    static const uint32_t c[6] = {0, 2, 1, 0, 1, 3};
+    static const double x[12] = {1, 1, 3, 2, 1, 3, 6, 3, 6, 1, 7.5, 2};
+    int k;
+    memcpy(positions, p, sizeof p);
+    memcpy(corners, c, sizeof c);
+    for (k = 0; k < 6; ++k) {
+        uvs[2 * k] = x[2 * k] / 8;
+        uvs[2 * k + 1] = x[2 * k + 1] / 4;
+    }
+    iseam_mesh_desc_init(d);
+    d->positions = positions;
+    d->vertex_count = 4;
+    d->corners = corners;
+    d->facet_count = 2;
+    d->uvs = uvs;
+}
+
+/* An image invariant under texel (i, j) -> (6 - i, 3 - j), the half turn. */
+static void symmetric_image(float* px) {
+    int i, j;
+    uint64_t rng = 99;
+    for (j = 0; j < 4; ++j)
+        for (i = 0; i < 8; ++i) px[(3 - j) * 8 + i] = (float)uniform_open(&rng);
+    for (j = 0; j < 4; ++j)
+        for (i = 0; i <= 6; ++i) px[(3 - (3 - j)) * 8 + (6 - i)] = px[(3 - j) * 8 + i];
+    /* Bicubic on side 1 reads column -1, clamped to 0; its image is column 7. */
+    for (j = 0; j < 4; ++j) px[j * 8 + 7] = px[(3 - j) * 8];
+}
+
+static void metric_is_zero_when_both_sides_read_the_same_texels(void** state) {
+    double positions[12], uvs[12];
+    uint32_t corners[6];
+    float px[32];
+    iseam_mesh_desc d;
+    iseam_image img = {px, 8, 4, 1, ISEAM_FORMAT_FLOAT32, 0};
+    iseam_seam_error_result r;
+    int n;
+    (void)state;
+    two_triangle_mesh(positions, corners, uvs, &d);
+    symmetric_image(px);
+    for (n = 0; n < 4; ++n) {
+        assert_int_equal(iseam_seam_error(&d, &img, kFilters[n], NULL, &r), ISEAM_STATUS_OK);
+        assert_int_equal(r.seam_edges, 1);
+        assert_int_equal(r.samples, 16);
+        /* NEAREST sampled exactly on the line x = 1 / x = 6 would read columns 1
+         * and 6, which differ: zero needs the perpendicular offset. */
+        assert_true(r.max_error == 0);
+    }
+    /* Breaking the symmetry in a column that touches the edge shows up. */
+    px[(3 - 1) * 8 + 5] += 0.5f; /* texel (5, 1): left of side 2's edge */
+    {
+        iseam_seam_error_options o;
+        iseam_seam_error_options_init(&o);
+        o.samples_per_edge = 64;
+        assert_int_equal(iseam_seam_error(&d, &img, ISEAM_FILTER_NEAREST, &o, &r), ISEAM_STATUS_OK);
+    }
+    assert_true(r.max_error > 0.49 && r.max_error < 0.51);
+    assert_true(r.rms_error > 0 && r.rms_error < r.max_error);
+}
+
+static void metric_measures_a_constant_offset_exactly(void** state) {
+    double positions[12], uvs[12];
+    uint32_t corners[6];
+    float px[32];
+    iseam_mesh_desc d;
+    iseam_image img = {px, 8, 4, 1, ISEAM_FORMAT_FLOAT32, 0};
+    iseam_seam_error_result r;
+    iseam_seam_error_options o;
+    int i, j;
+    (void)state;
+    two_triangle_mesh(positions, corners, uvs, &d);
+    symmetric_image(px);
+    /* Bilinear texel space: side 1's edge on x = 0.5 (columns 0 and 1), side
+     * 2's on x = 5.5 (columns 5 and 6). Raise those two by 0.25: every sample
+     * differs by exactly that. */
+    for (j = 0; j < 4; ++j) px[j * 8 + 5] += 0.25f, px[j * 8 + 6] += 0.25f;
+    iseam_seam_error_options_init(&o);
+    o.samples_per_edge = 40;
+    o.seed = 5;
+    assert_int_equal(iseam_seam_error(&d, &img, ISEAM_FILTER_BILINEAR, &o, &r), ISEAM_STATUS_OK);
+    assert_int_equal(r.samples, 40);
+    assert_true(fabs(r.max_error - 0.25) < 1e-6);
+    assert_true(fabs(r.rms_error - 0.25) < 1e-6);
+    /* uint8 is measured in units of 1/255 */
+    {
+        uint8_t px8[32];
+        iseam_image img8 = {px8, 8, 4, 1, ISEAM_FORMAT_UINT8, 0};
+        for (i = 0; i < 32; ++i) px8[i] = 100;
+        for (j = 0; j < 4; ++j) px8[j * 8 + 5] = px8[j * 8 + 6] = 103;
+        assert_int_equal(iseam_seam_error(&d, &img8, ISEAM_FILTER_BILINEAR, &o, &r), ISEAM_STATUS_OK);
+        assert_true(fabs(r.max_error - 3.0 / 255) < 1e-6);
+    }
+    /* Same seed, same answer; no UVs is an error. */
+    {
+        iseam_seam_error_result r2;
+        assert_int_equal(iseam_seam_error(&d, &img, ISEAM_FILTER_BILINEAR, &o, &r), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_seam_error(&d, &img, ISEAM_FILTER_BILINEAR, &o, &r2), ISEAM_STATUS_OK);
+        assert_memory_equal(&r, &r2, sizeof r);
+        d.uvs = NULL;
+        assert_int_equal(iseam_seam_error(&d, &img, ISEAM_FILTER_BILINEAR, &o, &r), ISEAM_STATUS_INVALID_MESH);
+    }
+}
+
+/* The oracle's own pieces must be able to fail. */
+static void oracle_detects_overlap_and_non_grid_transitions(void** state) {
+    /* Triangles that overlap, that share an edge, a collapsed one inside another. */
+    ipt a[3] = {{0, 0}, {4, 0}, {0, 4}}, b[3] = {{2, 0}, {6, 0}, {2, 4}}, c[3] = {{4, 0}, {4, 4}, {0, 4}};
+    ipt seg[3] = {{1, 1}, {3, 1}, {2, 1}}, far[3] = {{9, 9}, {10, 10}, {9, 10}};
+    const double a1[2] = {0.5, 0}, b1[2] = {0.5, 1}, a2[2] = {3.5, 2}, b2[2] = {2.5, 2};
+    const double b2_off[2] = {2.5, 2.25};
+    int r;
+    double t[2];
+    (void)state;
+    assert_true(interiors_overlap(a, b));
+    {
+        ipt a2c[3] = {{0, 0}, {4, 0}, {0, 4}};
+        assert_false(interiors_overlap(a2c, c)); /* share the hypotenuse */
+    }
+    {
+        ipt a3[3] = {{0, 0}, {4, 0}, {0, 4}};
+        assert_true(interiors_overlap(a3, seg)); /* collapsed facet inside */
+    }
+    {
+        ipt a4[3] = {{0, 0}, {0, 4}, {4, 0}}; /* clockwise */
+        assert_false(interiors_overlap(a4, far));
+    }
+    /* (0.5,0)-(0.5,1) onto (3.5,2)-(2.5,2): a quarter turn plus (3.5,2)-R(0.5,0) = (3.5,1.5): not integer */
+    assert_false(mc_transition(a1, b1, a2, b2, &r, t));
+    assert_false(mc_transition(a1, b1, a2, b2_off, &r, t));
+    {
+        const double a3[2] = {2, 2.5}, b3[2] = {1, 2.5};
+        assert_true(mc_transition(a1, b1, a3, b3, &r, t));
+        assert_int_equal(r, 1);
+        assert_true(t[0] == 2 && t[1] == 2);
+    }
+}
+
+/* The exact check sees a stitch map with rows missing (it can fail on a few
+ * texels, not only on an unstitched atlas). */
+static void oracle_detects_an_incomplete_stitch_map(void** state) {
+    model_mesh base, m;
+    int n;
+    (void)state;
+    assert_int_equal(model_cube_sphere(3, &base), 0);
+    assert_int_equal(model_rerandomize(&base, 1, 50, &m), 0);
+    for (n = 0; n < 4; ++n) {
+        oracle_input in;
+        iseam_atlas* atlas = NULL;
+        iseam_mesh_desc mesh;
+        mc_topology topo;
+        const iseam_stitch_map* full;
+        iseam_stitch_map* broken = NULL;
+        uint32_t waves, w, kept = 0, dropped = 0;
+        iseam_wave_view* views;
+        uint32_t** arrays;
+        float** weights;
+        oracle_image im;
+        oracle_stats st;
+        memset(&in, 0, sizeof in);
+        snprintf(in.name, sizeof in.name, "cube_sphere_3~r1");
+        in.model = m;
+        in.has_model = 1;
+        assert_int_equal(build(&in, kFilters[n], 0, 0, &atlas), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_atlas_get_mesh(atlas, &mesh), ISEAM_STATUS_OK);
+        assert_int_equal(mc_topology_build(mesh.facet_sizes, mesh.corners, mesh.facet_count, mesh.vertex_count, &topo), 0);
+        full = iseam_atlas_stitch_map(atlas);
+        waves = iseam_stitch_map_level_waves(full, 0);
+        views = (iseam_wave_view*)calloc(waves + 1, sizeof *views);
+        arrays = (uint32_t**)calloc(3 * (waves + 1), sizeof *arrays);
+        weights = (float**)calloc(waves + 1, sizeof *weights);
+        assert_true(views && arrays && weights);
+        /* Every fifth row left out. */
+        for (w = 0; w < waves; ++w) {
+            iseam_wave_view v;
+            uint32_t r, rows = 0, terms = 0, *dst, *off, *src;
+            float* wt;
+            assert_int_equal(iseam_stitch_map_get_wave(full, 0, w, &v), ISEAM_STATUS_OK);
+            dst = arrays[3 * w] = (uint32_t*)malloc((v.rows + 1) * sizeof(uint32_t));
+            off = arrays[3 * w + 1] = (uint32_t*)malloc((v.rows + 2) * sizeof(uint32_t));
+            src = arrays[3 * w + 2] = (uint32_t*)malloc((v.terms + 1) * sizeof(uint32_t));
+            wt = weights[w] = (float*)malloc((v.terms + 1) * sizeof(float));
+            assert_true(dst && off && src && wt);
+            off[0] = 0;
+            for (r = 0; r < v.rows; ++r) {
+                uint32_t k;
+                if (r % 5 == 2) {
+                    ++dropped;
+                    continue;
+                }
+                dst[rows] = v.dst[r];
+                for (k = v.offsets[r]; k < v.offsets[r + 1]; ++k) src[terms] = v.src[k], wt[terms++] = v.weights[k];
+                off[++rows] = terms;
+                ++kept;
+            }
+            views[w].rows = rows;
+            views[w].terms = terms;
+            views[w].dst = dst;
+            views[w].offsets = off;
+            views[w].src = src;
+            views[w].weights = wt;
+        }
+        assert_true(dropped > 0 && kept > 0);
+        assert_int_equal(iseam_stitch_map_create(kFilters[n], iseam_atlas_width(atlas), iseam_atlas_height(atlas), 1,
+                                                 &waves, views, &broken),
+                         ISEAM_STATUS_OK);
+        im = random_image(iseam_atlas_width(atlas), iseam_atlas_height(atlas), ISEAM_FORMAT_UINT8, 77);
+        assert_int_equal(iseam_stitch_map_apply(broken, 0, &im.view, NULL), ISEAM_STATUS_OK);
+        st = exact_seams(&topo, mesh.corners, iseam_atlas_texel_coords(atlas), &im.view, kFilters[n], kExactSamples, 5, 1);
+        printf("oracle: %s, %u of %u stitch rows dropped: exact seam error %.3f\n", iseam_filter_name(kFilters[n]),
+               dropped, dropped + kept, st.max_error);
+        assert_true(st.max_error > 0.01);
+        /* ... and the whole map closes the same seams. */
+        assert_int_equal(iseam_stitch_map_apply(full, 0, &im.view, NULL), ISEAM_STATUS_OK);
+        st = exact_seams(&topo, mesh.corners, iseam_atlas_texel_coords(atlas), &im.view, kFilters[n], kExactSamples, 5, 1);
+        assert_true(st.max_error <= 1e-9);
+        for (w = 0; w < 3 * waves; ++w) free(arrays[w]);
+        for (w = 0; w < waves; ++w) free(weights[w]);
+        free(arrays);
+        free(weights);
+        free(views);
+        free(im.view.data);
+        iseam_stitch_map_destroy(broken);
+        mc_topology_free(&topo);
+        iseam_atlas_destroy(atlas);
+    }
+    model_free(&m);
+    model_free(&base);
+}
+
+/* ------------------------------------------------------- model tests */
+
+static void add_generated(oracle_input* list, size_t* n, const char* name, int rc, model_mesh m) {
+    assert_int_equal(rc, 0);
+    snprintf(list[*n].name, sizeof list[*n].name, "%s", name);
+    list[*n].path[0] = 0;
+    list[*n].model = m;
+    list[*n].has_model = 1;
+    ++*n;
+}
+
+static size_t generated_inputs(oracle_input* list, int quick) {
+    size_t n = 0, base_count, k;
+    model_mesh m, base;
+    int rc;
+    rc = model_cube_sphere(2, &m), add_generated(list, &n, "cube_sphere_2", rc, m);
+    rc = model_cube_sphere(3, &m), add_generated(list, &n, "cube_sphere_3", rc, m);
+    if (!quick) rc = model_cube_sphere(6, &m), add_generated(list, &n, "cube_sphere_6", rc, m);
+    rc = model_torus(12, 7, &m), add_generated(list, &n, "torus_12x7", rc, m);
+    assert_int_equal(model_tetrahedron(&base), 0);
+    rc = model_catmull_clark(&base, 0, &m), add_generated(list, &n, "cc_tetrahedron_nouv", rc, m);
+    model_free(&base);
+    assert_int_equal(model_octahedron(&base), 0);
+    rc = model_catmull_clark(&base, 1, &m), add_generated(list, &n, "cc_octahedron_uv", rc, m);
+    if (!quick) rc = model_catmull_clark(&base, 0, &m), add_generated(list, &n, "cc_octahedron_nouv", rc, m);
+    model_free(&base);
+    rc = model_triangulate(&list[1].model, &m), add_generated(list, &n, "tri_cube_sphere_3", rc, m);
+    for (k = 0; k < n; ++k)
+        if (strcmp(list[k].name, "cc_octahedron_uv") == 0) break;
+    rc = model_triangulate(&list[k].model, &m), add_generated(list, &n, "tri_cc_octahedron", rc, m);
+    rc = model_cylinder(10, 3, &m), add_generated(list, &n, "cylinder_10x3", rc, m);
+    rc = model_grid(5, 4, &m), add_generated(list, &n, "grid_5x4", rc, m);
+    base_count = n;
+    for (k = 0; k < base_count; ++k) {
+        uint64_t seed;
+        if (quick && k % 2) continue;
+        for (seed = 1; seed <= (quick ? 1u : 2u); ++seed) {
+            char name[96];
+            snprintf(name, sizeof name, "%.80s~r%u", list[k].name, (unsigned)seed);
+            rc = model_rerandomize(&list[k].model, seed, 50, &m);
+            add_generated(list, &n, name, rc, m);
+        }
+    }
+    return n;
+}
+
+static void oracle_generated_models(void** state) {
+    oracle_input list[64];
+    const int quick = quick_mode();
+    size_t n, k;
+    const double t0 = now_seconds();
+    (void)state;
+    g_total_failures = 0;
+    n = generated_inputs(list, quick);
+    for (k = 0; k < n; ++k) {
+        run_input(&list[k], !quick, strstr(list[k].name, "~r1") != NULL);
+        model_free(&list[k].model);
+    }
+    printf("oracle: %zu generated models in %.1fs, %d failures\n", n, now_seconds() - t0, g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+static int name_cmp(const void* a, const void* b) { return strcmp(*(const char* const*)a, *(const char* const*)b); }
+
+/* The *.obj files of the shared folder: large ones (the 100k and
+ * bunny_7k_ccquad) only when large is set, the others only when it is not. */
+static size_t shared_files(char names[][128], size_t cap, int large) {
+    DIR* dir = opendir(ISEAM_SHARED_GPP_DIR);
+    struct dirent* e;
+    size_t n = 0;
+    char* ptrs[64];
+    char sorted[64][128];
+    size_t k;
+    if (!dir) return 0;
+    while ((e = readdir(dir)) != NULL && n < cap && n < 64) {
+        const size_t l = strlen(e->d_name);
+        int is_large;
+        if (l < 5 || strcmp(e->d_name + l - 4, ".obj") != 0) continue;
+        is_large = strstr(e->d_name, "100k") != NULL || strstr(e->d_name, "bunny_7k_ccquad") != NULL;
+        if (is_large != large) continue;
+        snprintf(sorted[n], sizeof sorted[n], "%.120s", e->d_name);
+        ptrs[n] = sorted[n];
+        ++n;
+    }
+    closedir(dir);
+    qsort(ptrs, n, sizeof ptrs[0], name_cmp);
+    for (k = 0; k < n; ++k) snprintf(names[k], 128, "%s", ptrs[k]);
+    return n;
+}
+
+static void run_shared(int large) {
+    static const char* quick_set[] = {"woody_1k_gpp.obj", "bumpy_2k_gpp.obj", "woody_1k_ccquad_gpp.obj"};
+    char names[64][128];
+    const int quick = quick_mode() && !large;
+    size_t n = shared_files(names, 64, large), k;
+    const double t0 = now_seconds();
+    g_total_failures = 0;
+    if (n == 0) {
+        printf("oracle: %s has no meshes: shared models skipped\n", ISEAM_SHARED_GPP_DIR);
+        skip();
+    }
+    for (k = 0; k < n; ++k) {
+        oracle_input in;
+        size_t q;
+        int selected = !quick;
+        for (q = 0; q < 3; ++q) selected |= strcmp(names[k], quick_set[q]) == 0;
+        if (!selected) continue;
+        memset(&in, 0, sizeof in);
+        snprintf(in.name, sizeof in.name, "%.*s", (int)(strlen(names[k]) - 4), names[k]);
+        snprintf(in.path, sizeof in.path, "%s/%s", ISEAM_SHARED_GPP_DIR, names[k]);
+        if (quick || large) {
+            int f;
+            run_config(&in, ISEAM_FILTER_BILINEAR, 0, 1, 1);
+            if (large) run_config(&in, ISEAM_FILTER_BILINEAR, 2, 1, 0);
+            for (f = 0; f < 4; ++f)
+                if (kFilters[f] != ISEAM_FILTER_BILINEAR) run_config(&in, kFilters[f], 0, 1, 0);
+        } else {
+            run_input(&in, 0, 0);
+        }
+        /* Re-randomised per facet: every edge becomes a seam. */
+        if (!large && strcmp(names[k], "bumpy_2k_gpp.obj") == 0) {
+            iseam_mesh* mesh = NULL;
+            iseam_mesh_desc d;
+            model_mesh view, re;
+            uint64_t seed;
+            size_t f;
+            assert_int_equal(iseam_mesh_read(in.path, &mesh), ISEAM_STATUS_OK);
+            assert_int_equal(iseam_mesh_get_desc(mesh, &d), ISEAM_STATUS_OK);
+            memset(&view, 0, sizeof view);
+            view.positions = (double*)d.positions;
+            view.vertex_count = d.vertex_count;
+            view.facet_sizes = (uint32_t*)d.facet_sizes;
+            view.corners = (uint32_t*)d.corners;
+            view.facet_count = d.facet_count;
+            view.uvs = (double*)d.uvs;
+            for (f = 0; f < d.facet_count; ++f) view.corner_count += d.facet_sizes ? d.facet_sizes[f] : 3;
+            for (seed = 1; seed <= (quick ? 1u : 2u); ++seed) {
+                oracle_input r;
+                int fi;
+                memset(&r, 0, sizeof r);
+                snprintf(r.name, sizeof r.name, "%.80s~r%u", in.name, (unsigned)seed);
+                assert_int_equal(model_rerandomize(&view, seed, 50, &re), 0);
+                r.model = re;
+                r.has_model = 1;
+                for (fi = 0; fi < 4; ++fi) run_config(&r, kFilters[fi], 0, 1, fi == 1);
+                if (seed == 1) run_config(&r, ISEAM_FILTER_BILINEAR, 0, 0, 0);
+                model_free(&r.model);
+            }
+            iseam_mesh_destroy(mesh);
+        }
+    }
+    printf("oracle: shared %s models in %.1fs, %d failures\n", large ? "large" : "default", now_seconds() - t0,
+           g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+static void oracle_shared_models(void** state) {
+    (void)state;
+    run_shared(0);
+}
+
+static void oracle_large_models(void** state) {
+    (void)state;
+    run_shared(1);
+}
+
+int main(int argc, char** argv) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(oracle_detects_overlap_and_non_grid_transitions),
+        cmocka_unit_test(metric_is_zero_when_both_sides_read_the_same_texels),
+        cmocka_unit_test(metric_measures_a_constant_offset_exactly),
+        cmocka_unit_test(oracle_detects_an_incomplete_stitch_map),
+        cmocka_unit_test(oracle_generated_models),
+        cmocka_unit_test(oracle_shared_models),
+    };
+    const struct CMUnitTest large_tests[] = {
+        cmocka_unit_test(oracle_large_models),
+    };
+    /* ISEAM_ORACLE_TESTS=pattern runs only the matching tests (cmocka's filter). */
+    if (getenv("ISEAM_ORACLE_TESTS")) cmocka_set_test_filter(getenv("ISEAM_ORACLE_TESTS"));
+    if (argc > 1 && strcmp(argv[1], "--large") == 0) return cmocka_run_group_tests(large_tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
