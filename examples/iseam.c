@@ -5,6 +5,7 @@
  *   iseam build MESH -o DIR     atlas.obj + atlas.ism + report.json
  *   iseam stitch MAP IN -o OUT  apply a stitch map to a painted atlas image
  *   iseam check MESH IMAGE      measure the seam error of a textured mesh
+ *   iseam info --devices        list the OpenCL devices `stitch --device` can use
  *
  * Exit status: 0 success, 1 error (message "iseam: ..." on stderr, from
  * iseam_last_error()), 2 usage error. `iseam check --max-error` exits 1 when
@@ -315,6 +316,13 @@ static void help_build(FILE* out) {
             "  --max-size N       fail if the atlas would be wider or taller than N texels\n"
             "                     (default 16384)\n"
             "  --no-coalesce      keep every facet its own chart (no merging)\n"
+            "  --no-firewalls     let charts grow across the whole surface (no segmentation into\n"
+            "                     compact disk-like regions first)\n"
+            "  --region-facets N  target facets per firewall region (default: automatic)\n"
+            "  --no-rotate        pack charts without quarter turns\n"
+            "  --power-of-two     round both atlas sides up to powers of two\n"
+            "  --square           make the atlas square\n"
+            "  --size WxH         exactly this atlas size; fails if the charts do not fit\n"
             "  --quiet            no progress on stderr\n"
             "  -h, --help         this help\n");
 }
@@ -367,6 +375,29 @@ static int cmd_build(int argc, char** argv) {
                 }
             } else if (strcmp(a, "--no-coalesce") == 0) {
                 options.coalesce = 0;
+            } else if (strcmp(a, "--no-firewalls") == 0) {
+                options.firewalls = 0;
+            } else if (is_option(a, "--region-facets", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--region-facets", v)) ||
+                    !parse_u32_option("--region-facets", v, &options.region_facets))
+                    return EXIT_USAGE;
+            } else if (strcmp(a, "--no-rotate") == 0) {
+                options.rotate_charts = 0;
+            } else if (strcmp(a, "--power-of-two") == 0) {
+                options.power_of_two = 1;
+            } else if (strcmp(a, "--square") == 0) {
+                options.square = 1;
+            } else if (is_option(a, "--size", &v)) {
+                char tail = 0;
+                unsigned w = 0, h = 0;
+                if (!(v = option_value(argc, argv, &i, "--size", v))) return EXIT_USAGE;
+                if (sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0) {
+                    usage_error("--size expects WxH with W, H >= 1 (got '%s')", v);
+                    return EXIT_USAGE;
+                }
+                options.fixed_width = w;
+                options.fixed_height = h;
+                if (options.max_size < w || options.max_size < h) options.max_size = w > h ? w : h;
             } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
                 quiet = 1;
             } else {
@@ -472,7 +503,7 @@ static int cmd_build(int argc, char** argv) {
 
 static void help_stitch(FILE* out) {
     fprintf(out,
-            "usage: iseam stitch MAP IN -o OUT [--srgb]\n"
+            "usage: iseam stitch MAP IN -o OUT [--srgb] [--device auto|cpu|opencl[:SPEC]]\n"
             "\n"
             "Applies the stitch map MAP (an atlas.ism from 'iseam build') to the painted atlas image\n"
             "IN and writes the seamless image OUT. IN must have the atlas size; its channels (1-4)\n"
@@ -484,7 +515,36 @@ static void help_stitch(FILE* out) {
             "  -o, --output OUT   output image (required; may be IN itself)\n"
             "  --srgb             the image is sRGB-encoded: weighted rows are computed in linear\n"
             "                     space (copies move bits unchanged either way)\n"
+            "  --device D         where to stitch (the results are bit-identical):\n"
+            "                       cpu      the C++ reference path\n"
+            "                       opencl   an OpenCL device (GPU if any, else CPU); fails without one\n"
+            "                       opencl:SPEC  the device of 'iseam info --devices' with that index,\n"
+            "                                or whose name contains SPEC (e.g. opencl:1, opencl:nvidia)\n"
+            "                       auto     OpenCL if a device is there, else the reference path,\n"
+            "                                saying so on stderr (default)\n"
             "  -h, --help         this help\n");
+}
+
+/* Stitches level 0 of map into image on an OpenCL device. spec: NULL for the
+ * default device, digits for a device index, else a name substring. Returns
+ * the status; on ISEAM_STATUS_NO_DEVICE nothing was touched. */
+static iseam_status stitch_opencl(const iseam_stitch_map* map, const iseam_image* image,
+                                  const iseam_stitch_options* options, const char* spec) {
+    iseam_runtime_options ro;
+    iseam_runtime* rt = NULL;
+    iseam_device_map* dmap = NULL;
+    iseam_status s;
+    iseam_runtime_options_init(&ro);
+    if (spec && spec[0]) {
+        if (strspn(spec, "0123456789") == strlen(spec)) ro.device_index = (int32_t)atoi(spec);
+        else ro.device_name = spec;
+    }
+    if ((s = iseam_runtime_create(&ro, &rt)) != ISEAM_STATUS_OK) return s;
+    s = iseam_runtime_upload(rt, map, &dmap);
+    if (s == ISEAM_STATUS_OK) s = iseam_runtime_apply(rt, dmap, 0, image, options);
+    iseam_device_map_destroy(dmap);
+    iseam_runtime_destroy(rt);
+    return s;
 }
 
 static int cmd_stitch(int argc, char** argv) {
@@ -495,6 +555,7 @@ static int cmd_stitch(int argc, char** argv) {
     iseam_stitch_options options;
     iseam_stitch_map* map = NULL;
     iseam_image image;
+    const char* device = "auto";
 
     if (wants_help(argc, argv)) {
         help_stitch(stdout);
@@ -511,6 +572,13 @@ static int cmd_stitch(int argc, char** argv) {
                 if (!(out_path = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
             } else if (strcmp(a, "--srgb") == 0) {
                 options.srgb = 1;
+            } else if (is_option(a, "--device", &v)) {
+                if (!(device = option_value(argc, argv, &i, "--device", v))) return EXIT_USAGE;
+                if (strcmp(device, "auto") != 0 && strcmp(device, "cpu") != 0 && strcmp(device, "opencl") != 0 &&
+                    strncmp(device, "opencl:", 7) != 0) {
+                    usage_error("--device must be auto, cpu, opencl or opencl:SPEC, not '%s'", device);
+                    return EXIT_USAGE;
+                }
             } else {
                 usage_error("unknown option '%s'", a);
                 return EXIT_USAGE;
@@ -539,9 +607,19 @@ static int cmd_stitch(int argc, char** argv) {
         iseam_stitch_map_destroy(map);
         return library_error();
     }
-    if (iseam_stitch_map_apply(map, 0, &image, &options) != ISEAM_STATUS_OK ||
-        iseam_image_write(out_path, &image) != ISEAM_STATUS_OK)
-        rc = library_error();
+    {
+        iseam_status s = ISEAM_STATUS_OK;
+        if (strcmp(device, "cpu") == 0) {
+            s = iseam_stitch_map_apply(map, 0, &image, &options);
+        } else {
+            s = stitch_opencl(map, &image, &options, strncmp(device, "opencl:", 7) == 0 ? device + 7 : NULL);
+            if (s == ISEAM_STATUS_NO_DEVICE && strcmp(device, "auto") == 0) {
+                fprintf(stderr, "iseam: %s; stitching with the reference path instead\n", iseam_last_error());
+                s = iseam_stitch_map_apply(map, 0, &image, &options);
+            }
+        }
+        if (s != ISEAM_STATUS_OK || iseam_image_write(out_path, &image) != ISEAM_STATUS_OK) rc = library_error();
+    }
     iseam_free(image.data);
     iseam_stitch_map_destroy(map);
     return rc;
@@ -661,6 +739,55 @@ static int cmd_check(int argc, char** argv) {
     return rc;
 }
 
+/* ----------------------------------------------------------------- info */
+
+static void help_info(FILE* out) {
+    fprintf(out,
+            "usage: iseam info [--devices]\n"
+            "\n"
+            "Prints the library version and, with --devices, the OpenCL devices 'iseam stitch\n"
+            "--device opencl:INDEX' can use (index, type, name, platform, version, compute units,\n"
+            "memory). No OpenCL platform is not an error: the list is then empty.\n"
+            "\n"
+            "options:\n"
+            "  --devices    list the OpenCL devices\n"
+            "  -h, --help   this help\n");
+}
+
+static int cmd_info(int argc, char** argv) {
+    int i, devices = 0;
+    size_t count = 0, d;
+    static const char* const types[] = {"default", "gpu", "cpu", "accelerator", "other"};
+    if (wants_help(argc, argv)) {
+        help_info(stdout);
+        return EXIT_SUCCESS;
+    }
+    for (i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--devices") == 0) {
+            devices = 1;
+        } else {
+            usage_error("unknown argument '%s'", argv[i]);
+            return EXIT_USAGE;
+        }
+    }
+    printf("iseam %s\n", iseam_version_string());
+    if (!devices) return EXIT_SUCCESS;
+    if (iseam_device_count(&count) != ISEAM_STATUS_OK) return library_error();
+    if (count == 0) {
+        printf("no OpenCL device ('iseam stitch' uses the reference path)\n");
+        return EXIT_SUCCESS;
+    }
+    for (d = 0; d < count; ++d) {
+        iseam_device_info info;
+        info.struct_size = sizeof info;
+        if (iseam_device_get_info(d, &info) != ISEAM_STATUS_OK) return library_error();
+        printf("[%u] %-11s %s\n      platform %s; %s; %u compute units, %.1f GiB\n", info.index,
+               (unsigned)info.type <= 4 ? types[info.type] : "other", info.name, info.platform, info.version,
+               info.compute_units, (double)info.global_memory / (1024.0 * 1024.0 * 1024.0));
+    }
+    return EXIT_SUCCESS;
+}
+
 /* ------------------------------------------------------------- dispatch */
 
 typedef struct command {
@@ -670,12 +797,12 @@ typedef struct command {
     const char* summary;
 } command;
 
-/* One row per subcommand; `iseam --help` lists them in this order. New
- * commands (info, and a --device option for stitch) are added here. */
+/* One row per subcommand; `iseam --help` lists them in this order. */
 static const command kCommands[] = {
     {"build", cmd_build, help_build, "build an atlas and its stitch map from a mesh with a GPP"},
     {"stitch", cmd_stitch, help_stitch, "apply a stitch map to a painted atlas image"},
     {"check", cmd_check, help_check, "measure the seam error of a textured mesh and image"},
+    {"info", cmd_info, help_info, "print the version and, with --devices, the OpenCL devices"},
 };
 #define COMMAND_COUNT (sizeof kCommands / sizeof kCommands[0])
 

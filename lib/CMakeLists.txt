@@ -8,6 +8,7 @@ add_library(iseam_objects OBJECT
   transitions.cpp
   texels.cpp
   classes.cpp
+  segment.cpp
   coalesce.cpp
   pack.cpp
   stitch_map.cpp
@@ -42,11 +43,6 @@ target_sources(iseam_objects PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)
 target_compile_definitions(iseam_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(iseam_objects PUBLIC OpenCL::OpenCL)
-# The shared library is made from the objects, which carry no link
-# dependencies: link OpenCL into every target this directory defines after
-# this point (iseam). Equivalent to adding OpenCL::OpenCL to iseam's
-# target_link_libraries below.
-link_libraries(OpenCL::OpenCL)
 # end runtime
 
 add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)
@@ -55,7 +51,8 @@ target_include_directories(iseam PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/
 set_target_properties(iseam PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
-target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB)
+# The objects carry no link dependencies into the shared library: name them.
+target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB OpenCL::OpenCL)
 
 include(GNUInstallDirs)
 install(TARGETS iseam EXPORT iseamTargets

@@ -4,6 +4,7 @@
 
 #include "atlas.hpp"
 #include "error.hpp"
+#include "handles.hpp"
 #include "input.hpp"
 #include "io/image_io.hpp"
 #include "io/mesh_io.hpp"
@@ -18,23 +19,10 @@
 #include <memory>
 #include <string>
 
-struct iseam_mesh {
-    iseam::Mesh mesh;
-};
-struct iseam_atlas {
-    iseam::Atlas atlas;
-    iseam_stitch_map* map_handle = nullptr;
-};
-struct iseam_stitch_map {
-    iseam::StitchMap map;
-};
 
 using namespace iseam;
 
 namespace {
-
-#define ISEAM_REQUIRE_ARG(cond) \
-    ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)
 
 iseam_mesh_desc desc_of(const Mesh& mesh) {
     iseam_mesh_desc d;

@@ -5,6 +5,8 @@
 #include "coalesce.hpp"
 #include "error.hpp"
 #include "pack.hpp"
+#include "segment.hpp"
+#include <algorithm>
 
 #include <chrono>
 #include <cmath>
@@ -50,11 +52,11 @@ double gpp_area(const Mesh& m, const Gpp& gpp) {
 
 // Default scale (documented in iseam.h and README): the largest even k in
 // [2, 64] such that an atlas of twice the facets' texel area (a fill ratio of
-// one half) has a side of at most 1024 texels. Even k keeps inner texels
-// unconstrained around singularities for bilinear (DESIGN §2).
-uint32_t automatic_scale(double area) {
+// one half) has a side of at most min(1024, max_size) texels. Even k keeps
+// inner texels unconstrained around singularities for bilinear (DESIGN §2).
+uint32_t automatic_scale(double area, uint32_t side) {
     if (area <= 0) return 2;
-    double k = 1024.0 / std::sqrt(2.0 * area);
+    double k = double(side) / std::sqrt(2.0 * area);
     uint32_t even = uint32_t(std::floor(k / 2)) * 2;
     return std::min(64u, std::max(2u, even));
 }
@@ -82,62 +84,106 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     const Gpp gpp = compute_gpp(mesh, conn, o.gpp_tolerance);
     r.gpp_stats = gpp.stats;
     const double area = gpp_area(mesh, gpp);
-    const uint32_t k = o.scale ? o.scale : automatic_scale(area);
+    uint32_t k = o.scale ? o.scale : automatic_scale(area, std::min(1024u, o.max_size));
     clock.lap("transitions");
 
-    progress("texels", 0);
-    const FilterGeometry g = filter_geometry(o.filter);
-    const std::vector<P2> corners = texel_space_corners(mesh, gpp, k);
-    const TexelGrid texels = required_texels(mesh, corners, g, progress);
-    r.required_texels = texels.size();
-    clock.lap("texels");
+    progress("segment", 0);
+    SegmentOptions so;
+    so.enabled = o.firewalls && o.coalesce;
+    so.facets_per_region = o.region_facets;
+    const Segmentation regions = segment_surface(mesh, conn, so, progress);
+    r.regions = regions.regions;
+    r.firewall_edges = 0;
+    for (uint32_t c = 0; c < regions.firewall.size(); ++c)
+        if (regions.firewall[c] && uint32_t(conn.opposite[c]) > c) ++r.firewall_edges;
+    clock.lap("segment");
 
-    progress("classes", 0);
-    const Classes classes = compute_classes(mesh, conn, gpp, corners, texels, g, k, progress);
+    // Texels to packing depend on the scale. An automatic scale that makes the
+    // atlas exceed max_size is halved and the stages rerun.
+    const FilterGeometry g = filter_geometry(o.filter);
+    const size_t laps_before = r.seconds.size();
+    std::vector<P2> corners;
+    TexelGrid texels;
+    Classes classes;
+    Charts charts;
+    FootprintPacking packing;
+    for (;;) {
+        try {
+            progress("texels", 0);
+            corners = texel_space_corners(mesh, gpp, k);
+            texels = required_texels(mesh, corners, g, progress);
+            clock.lap("texels");
+
+            progress("classes", 0);
+            classes = compute_classes(mesh, conn, gpp, corners, texels, g, k, progress);
+            clock.lap("classes");
+
+            progress("coalesce", 0);
+            charts = coalesce_charts(mesh, conn, gpp, corners, texels, classes, g, k, regions.firewall, o.coalesce,
+                                     progress);
+            clock.lap("coalesce");
+
+            progress("pack", 0);
+            // Footprint of every chart: the distinct chart-frame indices of its texels.
+            std::vector<Footprint> footprints(charts.count);
+            for (uint32_t t = 0; t < texels.size(); ++t) {
+                const uint32_t f = texels.facet[t];
+                const P2 ij = apply_index(g, charts.facet_xform[f], texels.index[t]);
+                footprints[charts.facet_chart[f]].push_back({int32_t(ij.x), int32_t(ij.y)});
+            }
+            for (Footprint& fp : footprints) {
+                std::sort(fp.begin(), fp.end());
+                fp.erase(std::unique(fp.begin(), fp.end()), fp.end());
+            }
+            PackOptions po;
+            po.max_size = o.max_size;
+            po.power_of_two = o.power_of_two;
+            po.square = o.square;
+            po.fixed_width = o.fixed_width;
+            po.fixed_height = o.fixed_height;
+            po.rotate = o.rotate_charts;
+            packing = pack_footprints(footprints, po, progress);
+            clock.lap("pack");
+            break;
+        } catch (const Error& e) {
+            if (o.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == 1) throw;
+            k = k > 2 ? std::max(2u, (k / 2) & ~1u) : 1;
+            r.seconds.resize(laps_before);
+        }
+    }
+    r.required_texels = texels.size();
     r.classes = classes.count;
     r.constrained_inner_classes = classes.constrained_inner_classes;
     r.constrained_inner_texels = classes.constrained_inner_texels;
-    clock.lap("classes");
-
-    progress("coalesce", 0);
-    const Charts charts = coalesce_charts(mesh, conn, gpp, corners, texels, classes, g, k, o.coalesce, progress);
     r.charts = charts.count;
-    clock.lap("coalesce");
-
-    progress("pack", 0);
-    // Footprint box of every chart: its texels' indices in the chart frame.
-    std::vector<Rect> boxes(charts.count);
-    std::vector<P2> lo(charts.count, P2{INT64_MAX, INT64_MAX}), hi(charts.count, P2{INT64_MIN, INT64_MIN});
-    std::vector<P2> chart_index(texels.size());
-    std::vector<size_t> chart_facets(charts.count, 0);
-    for (uint32_t t = 0; t < texels.size(); ++t) {
-        const uint32_t f = texels.facet[t], ch = charts.facet_chart[f];
-        const P2 ij = apply_index(g, charts.facet_xform[f], texels.index[t]);
-        chart_index[t] = ij;
-        lo[ch].x = std::min(lo[ch].x, ij.x), lo[ch].y = std::min(lo[ch].y, ij.y);
-        hi[ch].x = std::max(hi[ch].x, ij.x), hi[ch].y = std::max(hi[ch].y, ij.y);
+    {
+        std::vector<size_t> chart_facets(charts.count, 0);
+        for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[charts.facet_chart[f]];
+        for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
     }
-    for (size_t ch = 0; ch < charts.count; ++ch) boxes[ch] = {lo[ch].x, lo[ch].y, hi[ch].x - lo[ch].x + 1, hi[ch].y - lo[ch].y + 1};
-    for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[charts.facet_chart[f]];
-    for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
-    const Packing packing = pack_boxes(boxes, o.max_size);
     a.width = packing.width;
     a.height = packing.height;
-    // Chart frame -> atlas texel space: a translation by whole texels.
-    std::vector<P2> shift(charts.count);
-    for (size_t ch = 0; ch < charts.count; ++ch)
-        shift[ch] = {packing.placed[ch].x - boxes[ch].x, packing.placed[ch].y - boxes[ch].y};
-    clock.lap("pack");
+    // Facet frame -> atlas texel space: the chart's placement after the
+    // facet's chart transform. The packer speaks texel indices
+    // (R^r ij + d); for centred texels the index shift of a turn is c_r.
+    std::vector<Xform> facet_atlas(mesh.facet_count());
+    for (uint32_t f = 0; f < mesh.facet_count(); ++f) {
+        const ChartPlacement& p = packing.placed[charts.facet_chart[f]];
+        Xform place{p.r & 3, p.dx, p.dy};
+        const P2 c_r = apply_index(g, Xform{p.r & 3, 0, 0}, P2{0, 0});  // index image of (0, 0)
+        place.sx -= c_r.x;
+        place.sy -= c_r.y;
+        facet_atlas[f] = compose(place, charts.facet_xform[f]);
+    }
 
     progress("stitch map", 0);
     std::vector<uint32_t> memory(texels.size());
     for (uint32_t t = 0; t < texels.size(); ++t) {
-        const P2 s = shift[charts.facet_chart[texels.facet[t]]];
-        const i64 i = chart_index[t].x + s.x, j = chart_index[t].y + s.y;
-        ISEAM_CHECK(i >= 0 && j >= 0 && i < a.width && j < a.height, ISEAM_STATUS_INTERNAL_ERROR,
-                    "texel of facet %u placed outside the atlas at (%lld, %lld)", texels.facet[t], (long long)i,
-                    (long long)j);
-        memory[t] = uint32_t((int64_t(a.height) - 1 - j) * a.width + i);  // row 0 = top row
+        const P2 ij = apply_index(g, facet_atlas[texels.facet[t]], texels.index[t]);
+        ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < a.width && ij.y < a.height, ISEAM_STATUS_INTERNAL_ERROR,
+                    "texel of facet %u placed outside the atlas at (%lld, %lld)", texels.facet[t], (long long)ij.x,
+                    (long long)ij.y);
+        memory[t] = uint32_t((int64_t(a.height) - 1 - ij.y) * a.width + ij.x);  // row 0 = top row
     }
     a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, classes, memory);
     r.constrained_texels = a.stitch_map.levels[0].waves.empty() ? 0 : a.stitch_map.levels[0].waves[0].dst.size();
@@ -149,8 +195,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     mesh.uvs.resize(2 * nc);
     const double half = g.centred ? 0.0 : 0.5;
     for (uint32_t f = 0; f < mesh.facet_count(); ++f) {
-        const Xform x = {charts.facet_xform[f].r, charts.facet_xform[f].sx + shift[charts.facet_chart[f]].x,
-                         charts.facet_xform[f].sy + shift[charts.facet_chart[f]].y};
+        const Xform& x = facet_atlas[f];
         for (uint32_t c = mesh.facet_offsets[f]; c < mesh.facet_offsets[f + 1]; ++c) {
             const P2 p = apply(x, corners[c]);
             const double px = double(p.x) / double(kTexelOne), py = double(p.y) / double(kTexelOne);
@@ -219,6 +264,8 @@ std::string report_json(const Atlas& a) {
     count("constrained_texels", r.constrained_texels);
     count("constrained_inner_classes", r.constrained_inner_classes);
     count("constrained_inner_texels", r.constrained_inner_texels);
+    count("regions", r.regions);
+    count("firewall_edges", r.firewall_edges);
     count("charts", r.charts);
     count("largest_chart_facets", r.largest_chart_facets);
     num("fill_ratio", r.fill_ratio);

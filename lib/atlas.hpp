@@ -15,6 +15,11 @@ struct BuildOptions {
     uint32_t scale = 0;  // 0 = automatic
     uint32_t max_size = 16384;
     bool coalesce = true;
+    bool firewalls = true;
+    uint32_t region_facets = 0;  // 0 = automatic
+    bool rotate_charts = true;
+    bool power_of_two = false, square = false;
+    uint32_t fixed_width = 0, fixed_height = 0;
     double gpp_tolerance = 1e-4;
     iseam_progress_fn progress = nullptr;
     void* progress_user_data = nullptr;
@@ -26,6 +31,7 @@ struct Report {
     GppStats gpp_stats;
     size_t required_texels = 0, classes = 0, constrained_texels = 0;
     size_t constrained_inner_classes = 0, constrained_inner_texels = 0;
+    size_t regions = 0, firewall_edges = 0;
     size_t charts = 0, largest_chart_facets = 0;
     double fill_ratio = 0, texel_utilisation = 0;
     std::vector<std::pair<std::string, double>> seconds;  // per stage, in order

@@ -267,8 +267,8 @@ private:
 }  // namespace
 
 Charts coalesce_charts(const Mesh& m, const Connectivity& k, const Gpp& gpp, const std::vector<P2>& corners,
-                       const TexelGrid& tx, const Classes& cl, const FilterGeometry& g, uint32_t scale, bool enabled,
-                       const Progress& progress) {
+                       const TexelGrid& tx, const Classes& cl, const FilterGeometry& g, uint32_t scale,
+                       const std::vector<uint8_t>& firewall, bool enabled, const Progress& progress) {
     Coalescer co(m, gpp, corners, tx, cl, g, scale);
     if (enabled) {
         // Min-heap of (merged size, half-edge); stale entries are re-queued with
@@ -278,7 +278,7 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const Gpp& gpp, con
         const size_t nc = m.corner_count();
         for (uint32_t c = 0; c < nc; ++c) {
             int32_t o = k.opposite[c];
-            if (o >= 0 && uint32_t(o) > c) heap.push({2, c});
+            if (o >= 0 && uint32_t(o) > c && (firewall.empty() || !firewall[c])) heap.push({2, c});
         }
         const size_t total = heap.size();
         size_t tried = 0;

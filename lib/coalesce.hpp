@@ -16,10 +16,11 @@ struct Charts {
 // index), so charts grow evenly and stay compact; the smaller chart is mapped
 // into the larger one's frame through the edge's transition. A merge happens
 // only if every pair of required texels landing on one chart position has the
-// same class and no two facets' interiors overlap (exact tests). With
+// same class and no two facets' interiors overlap (exact tests). Half-edges
+// with firewall[c] set are never crossed (empty: no firewall). With
 // enabled = false every facet stays its own chart.
 Charts coalesce_charts(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp, const std::vector<P2>& corners,
                        const TexelGrid& texels, const Classes& classes, const FilterGeometry& g, uint32_t scale,
-                       bool enabled, const Progress& progress);
+                       const std::vector<uint8_t>& firewall, bool enabled, const Progress& progress);
 
 }  // namespace iseam

@@ -1,11 +1,76 @@
 // Stage 7 (DESIGN §4.7): chart footprints placed in the atlas by integer
-// translations, without overlap.
+// translations and quarter turns (both keep the texel grid, hence the seams),
+// without overlap.
 #pragma once
 
+#include "progress.hpp"
+
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace iseam {
+
+struct PackOptions {
+    uint32_t max_size = 16384;   // largest atlas side, texels; ISEAM_STATUS_LIMIT_EXCEEDED beyond
+    bool power_of_two = false;   // round each side up to a power of two
+    uint32_t fixed_width = 0;    // fixed_width and fixed_height both nonzero: exactly this size
+    uint32_t fixed_height = 0;   // (ISEAM_STATUS_LIMIT_EXCEEDED if the charts do not fit); wins over
+                                 // square and power_of_two
+    bool square = false;         // width == height
+    bool rotate = true;          // allow quarter turns of charts
+    uint32_t padding = 0;        // free texels kept between two footprints (0: they may touch; they
+                                 // already carry their border texels); none at the atlas edges
+};
+
+// Atlas texel index of chart texel (i, j) = R^r (i, j) + (dx, dy), where
+// R (i, j) = (-j, i) is a quarter turn counter-clockwise.
+struct ChartPlacement {
+    int r = 0;  // 0..3
+    int64_t dx = 0, dy = 0;
+};
+
+struct FootprintPacking {
+    uint32_t width = 0, height = 0;
+    std::vector<ChartPlacement> placed;  // per chart
+};
+
+// Chart texel (i, j) -> atlas texel index under placement p.
+inline std::pair<int64_t, int64_t> place_texel(const ChartPlacement& p, int64_t i, int64_t j) {
+    switch (p.r & 3) {
+        case 1: return {-j + p.dx, i + p.dy};
+        case 2: return {-i + p.dx, -j + p.dy};
+        case 3: return {j + p.dx, -i + p.dy};
+        default: return {i + p.dx, j + p.dy};
+    }
+}
+
+using Footprint = std::vector<std::pair<int32_t, int32_t>>;
+
+// Raster packing of chart footprints (in the spirit of xatlas's bitmap packer).
+// footprints[c]: the required texels of chart c as integer (i, j) indices in
+// the chart's own frame (any origin, no duplicates; an empty footprint is
+// placed at the identity and occupies nothing).
+//
+// Charts go in one by one, most texels first (ties: longer bounding-box side,
+// then chart index), into a strip of a trial width. For each chart and each
+// allowed quarter turn (r = 0..3, turns that give the same shape as a smaller r
+// are skipped) the lowest row, then leftmost column, where the exact texel set
+// meets no placed texel (and keeps `padding` free texels to them) is found on
+// a bitmap of the atlas; of these the chart takes the one with the smallest
+// resulting atlas height, then lowest row, leftmost column, smallest r. A few
+// trial widths around the square root of the total area are packed and the
+// smallest final atlas kept (ties: the earlier trial; see pack.cpp).
+//
+// Every footprint texel lands in [0, width) x [0, height); no two footprints
+// share a texel. Deterministic. Calls progress("pack", fraction) now and then.
+// Throws ISEAM_STATUS_LIMIT_EXCEEDED when a side would exceed max_size or the
+// charts do not fit the fixed size (the message gives the area needed and the
+// area available), ISEAM_STATUS_INVALID_ARGUMENT for inconsistent options.
+FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
+                                 const Progress& progress);
+
+// --- Boxes: the first packer's interface, kept for its callers. ---
 
 struct Rect {
     int64_t x = 0, y = 0;  // lower-left texel index
@@ -17,11 +82,10 @@ struct Packing {
     std::vector<Rect> placed;  // per chart: where its footprint box lands (w, h as given)
 };
 
-// Skyline bottom-left packing of the charts' footprint boxes, tallest first
-// (ties: wider, then chart index). The width is chosen close to the square root
-// of the total box area (at least the widest box); the atlas then grows upwards.
-// Throws ISEAM_STATUS_LIMIT_EXCEEDED, naming the sizes, when either side would
-// exceed max_size.
+// Packs full w x h boxes with the raster packer above (no turns, no padding,
+// free aspect ratio, no progress reports). Throws ISEAM_STATUS_LIMIT_EXCEEDED,
+// naming the sizes and "maximum size <max_size>", when a side would exceed
+// max_size.
 Packing pack_boxes(const std::vector<Rect>& boxes, uint32_t max_size);
 
 }  // namespace iseam

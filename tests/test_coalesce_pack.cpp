@@ -50,13 +50,23 @@ static Atlas build(const Mesh& mesh, iseam_filter filter, uint32_t k, bool coale
     return build_atlas(mesh, o);
 }
 
-static void torus_coalesces_into_one_chart(void** state) {
+static void torus_coalesces_into_one_chart_without_firewalls(void** state) {
     (void)state;
     model_mesh m;
     assert_int_equal(model_torus(8, 5, &m), 0);
-    Atlas a = build(mesh_of(m), ISEAM_FILTER_BILINEAR, 4);
+    BuildOptions o;
+    o.scale = 4;
+    o.firewalls = false;
+    Atlas a = build_atlas(mesh_of(m), o);
     assert_int_equal(a.report.charts, 1);
     assert_int_equal(a.report.seam_edges, 8 + 5);  // the two wrap seams
+    // Firewalls cut the torus into disks: at least two charts, every region
+    // boundary a seam.
+    o.firewalls = true;
+    Atlas f = build_atlas(mesh_of(m), o);
+    assert_true(f.report.regions >= 2);
+    assert_true(f.report.charts >= f.report.regions);
+    assert_true(f.report.seam_edges >= f.report.firewall_edges);
     Atlas b = build(mesh_of(m), ISEAM_FILTER_BILINEAR, 4, false);
     assert_int_equal(b.report.charts, 40);
     assert_int_equal(b.report.seam_edges, b.report.interior_edges);
@@ -141,7 +151,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(packed_boxes_never_overlap_and_fit_the_atlas),
         cmocka_unit_test(packing_beyond_the_maximum_size_is_an_error),
-        cmocka_unit_test(torus_coalesces_into_one_chart),
+        cmocka_unit_test(torus_coalesces_into_one_chart_without_firewalls),
         cmocka_unit_test(coalescing_refuses_a_fold),
         cmocka_unit_test(atlas_facets_do_not_overlap),
         cmocka_unit_test(builds_are_byte_identical),

@@ -166,6 +166,16 @@ typedef struct iseam_build_options {
     double gpp_tolerance;      /* largest accepted transition residual, grid units; default 1e-4 */
     iseam_progress_fn progress; /* default NULL */
     void* progress_user_data;  /* default NULL */
+    /* Charts and packing (DESIGN §4.6-4.7). */
+    int firewalls;             /* segment the surface into compact disk-like regions whose
+                                  boundaries coalescing may not cross; default 1 */
+    uint32_t region_facets;    /* target facets per firewall region; 0 = automatic (default) */
+    int rotate_charts;         /* let the packer turn charts by quarter turns (keeps the grid); default 1 */
+    int power_of_two;          /* round both atlas sides up to powers of two; default 0 */
+    int square;                /* make the atlas square; default 0 */
+    uint32_t fixed_width;      /* fixed_width and fixed_height both nonzero: exactly this atlas size,
+                                  ISEAM_STATUS_LIMIT_EXCEEDED if the charts do not fit; default 0 */
+    uint32_t fixed_height;
 } iseam_build_options;
 
 ISEAM_API void iseam_build_options_init(iseam_build_options* options);
@@ -336,6 +346,140 @@ typedef struct iseam_seam_error_result {
  * similarity the two sides' edge UVs define. */
 ISEAM_API iseam_status iseam_seam_error(const iseam_mesh_desc* mesh, const iseam_image* image, iseam_filter filter,
                                         const iseam_seam_error_options* options, iseam_seam_error_result* out_result);
+
+/* ====================================================== Runtime (OpenCL)
+ *
+ * Applies stitch maps with OpenCL kernels (DESIGN §6): one launch per wave,
+ * waves in order on an in-order queue, the same arithmetic as
+ * iseam_stitch_map_apply(), so the results are bit-identical on conforming
+ * devices (float products and sums correctly rounded, float denormals kept).
+ * That arithmetic, on both paths: uint8 / uint16 read as v / 255.0f and
+ * v / 65535.0f, half exactly; weighted sums in term order without fused
+ * multiply-add; integer results scaled, clamped and rounded half to even;
+ * half results rounded to nearest even; a NaN result is written as the
+ * canonical quiet NaN. With the sRGB option, uint8 channels 0-2 are decoded
+ * to linear and re-encoded (the alpha of RGBA stays linear, as in
+ * GL_SRGB8_ALPHA8). Copies move bits.
+ *
+ *      iseam_runtime* rt;
+ *      if (iseam_runtime_create(NULL, &rt) != ISEAM_STATUS_OK) {    // GPU if any, else CPU
+ *          ... ISEAM_STATUS_NO_DEVICE: use iseam_stitch_map_apply() instead ...
+ *      }
+ *      iseam_device_map* dmap;
+ *      iseam_runtime_upload(rt, map, &dmap);                       // once
+ *      iseam_runtime_apply(rt, dmap, 0, &image, NULL);             // per frame, host memory
+ *      iseam_device_map_destroy(dmap);
+ *      iseam_runtime_destroy(rt);
+ *
+ * OpenCL handles (cl_context, cl_command_queue, cl_mem) pass as void* so this
+ * header needs no OpenCL headers. The kernels are embedded in the library; the
+ * program is built once per (context, device) and shared by every runtime on
+ * that pair while one of them lives. OpenCL failures give
+ * ISEAM_STATUS_DEVICE_ERROR with the OpenCL error number and name (and the
+ * build log for a failed program build). A runtime may be used by one thread
+ * at a time; distinct runtimes may be used from distinct threads. */
+
+typedef enum iseam_device_type {
+    ISEAM_DEVICE_DEFAULT = 0,     /* choose: the first GPU, else the first CPU, else the first device */
+    ISEAM_DEVICE_GPU = 1,
+    ISEAM_DEVICE_CPU = 2,
+    ISEAM_DEVICE_ACCELERATOR = 3,
+    ISEAM_DEVICE_ANY = 4,         /* the first device of any type (also: type of other devices) */
+    ISEAM_DEVICE_MAX_ENUM = 0x7fffffff
+} iseam_device_type;
+
+typedef struct iseam_device_info {
+    size_t struct_size;           /* sizeof(iseam_device_info), set by the caller */
+    uint32_t index;               /* position in the device list (platform order, then device order) */
+    iseam_device_type type;       /* GPU, CPU, ACCELERATOR, or ANY for other kinds */
+    char name[256];               /* CL_DEVICE_NAME, NUL-terminated (truncated if longer) */
+    char platform[256];           /* CL_PLATFORM_NAME */
+    char version[128];            /* CL_DEVICE_VERSION, e.g. "OpenCL 3.0 PoCL ..." */
+    uint32_t compute_units;
+    uint64_t global_memory;       /* bytes */
+} iseam_device_info;
+
+/* Number of OpenCL devices on all platforms; 0 (and ISEAM_STATUS_OK) when
+ * there is no platform. */
+ISEAM_API iseam_status iseam_device_count(size_t* out_count);
+/* Device `index` of that list; out->struct_size must be set. */
+ISEAM_API iseam_status iseam_device_get_info(size_t index, iseam_device_info* out);
+
+typedef struct iseam_runtime_options {
+    size_t struct_size;           /* sizeof(iseam_runtime_options) */
+    iseam_device_type device_type; /* default ISEAM_DEVICE_DEFAULT */
+    int32_t device_index;         /* >= 0: that entry of the device list, overriding type and name;
+                                     default -1 */
+    const char* device_name;      /* case-insensitive substring of the device or platform name
+                                     (borrowed during the call); default NULL (any) */
+} iseam_runtime_options;
+
+ISEAM_API void iseam_runtime_options_init(iseam_runtime_options* options);
+
+typedef struct iseam_runtime iseam_runtime;
+
+/* Creates a context and an in-order queue on the chosen device and builds
+ * (or reuses) the program. options NULL = defaults. No platform or no
+ * matching device: ISEAM_STATUS_NO_DEVICE with a message saying what was
+ * found. On failure *out_runtime is unchanged. */
+ISEAM_API iseam_status iseam_runtime_create(const iseam_runtime_options* options, iseam_runtime** out_runtime);
+/* A runtime on the application's own cl_context and cl_command_queue (the
+ * queue's device is used; the queue must be in-order). Both are retained
+ * until iseam_runtime_destroy(). */
+ISEAM_API iseam_status iseam_runtime_create_from_cl(void* context, void* command_queue,
+                                                    iseam_runtime** out_runtime);
+/* Waits for the runtime's pending work, then releases it. NULL is fine. */
+ISEAM_API void iseam_runtime_destroy(iseam_runtime* runtime);
+
+typedef struct iseam_runtime_info {
+    size_t struct_size;           /* sizeof(iseam_runtime_info), set by the caller */
+    iseam_device_info device;     /* the runtime's device (index is its position in the device list) */
+    int owns_context;             /* 1: created by iseam_runtime_create(); 0: the application's */
+    int program_reused;           /* 1: the program was already built for this context and device */
+    uint64_t program_builds;      /* OpenCL programs this process has built so far, all runtimes */
+    void* context;                /* the runtime's cl_context and cl_command_queue, borrowed */
+    void* command_queue;
+} iseam_runtime_info;
+
+ISEAM_API iseam_status iseam_runtime_get_info(const iseam_runtime* runtime, iseam_runtime_info* out_info);
+
+/* A stitch map uploaded to a runtime's context: every level and wave, in
+ * device buffers, reused across calls. It may outlive the runtime, but is
+ * only usable by runtimes on the same cl_context. */
+typedef struct iseam_device_map iseam_device_map;
+
+ISEAM_API iseam_status iseam_runtime_upload(iseam_runtime* runtime, const iseam_stitch_map* map,
+                                            iseam_device_map** out_map);
+ISEAM_API void iseam_device_map_destroy(iseam_device_map* map);
+
+/* Applies one level in place to an image in host memory, like
+ * iseam_stitch_map_apply(), and returns when the image holds the result.
+ * Size mismatch: ISEAM_STATUS_SIZE_MISMATCH, image untouched. On
+ * ISEAM_STATUS_DEVICE_ERROR the image may be partly stitched. */
+ISEAM_API iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                           const iseam_image* image, const iseam_stitch_options* options);
+
+/* An image in an application-owned cl_mem buffer (borrowed). */
+typedef struct iseam_cl_image {
+    void* buffer;                 /* cl_mem of the runtime's context, not CL_MEM_READ_ONLY */
+    size_t offset;                /* bytes from the buffer's start to row 0 */
+    uint32_t width, height;
+    uint32_t channels;            /* 1..4 */
+    iseam_format format;
+    size_t row_pitch;             /* bytes; 0 = tightly packed */
+} iseam_cl_image;
+
+/* Enqueues the level's waves on the runtime's queue and returns without
+ * waiting: nothing is copied to or from the host. Later work on the same
+ * (in-order) queue sees the result; iseam_runtime_finish() waits for it.
+ * The buffer must hold offset + (height-1)*row_pitch + width*pixel bytes. */
+ISEAM_API iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map,
+                                                     uint32_t level, const iseam_cl_image* image,
+                                                     const iseam_stitch_options* options);
+/* Waits until everything enqueued on the runtime's queue has completed. */
+ISEAM_API iseam_status iseam_runtime_finish(iseam_runtime* runtime);
+
+/* ================================================== end Runtime (OpenCL) */
 
 #ifdef __cplusplus
 }

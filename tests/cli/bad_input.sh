@@ -105,7 +105,9 @@ scale_zero)
     ;;
 atlas_too_large)
     write_grid_obj grid.obj
-    expect_build_failure "maximum size" grid.obj --max-size 4
+    # An explicit scale is kept; the automatic one shrinks to fit (k = 1
+    # gives a 4x4 atlas for the 3x3 grid), so it must be explicit here.
+    expect_build_failure "maximum size" grid.obj --scale 2 --max-size 4
     ;;
 write_failure_rolls_back)
     # atlas.obj is written, then atlas.ism cannot replace a directory of that

@@ -1,0 +1,127 @@
+/* Shared helpers of the stitch kernels (DESIGN section 6), OpenCL C 1.2.
+ * Every conversion here mirrors lib/runtime/reference.cpp and lib/half.hpp
+ * operation for operation, so both paths give the same bits. This file is
+ * prepended to the others when the program is built. */
+#pragma OPENCL FP_CONTRACT OFF
+
+/* Formats, as iseam_format. */
+#define ISEAM_UINT8 0
+#define ISEAM_UINT16 1
+#define ISEAM_HALF 2
+#define ISEAM_FLOAT32 3
+
+/* Offsets into the conversion table (lib/runtime/tables.hpp). */
+#define LUT_UNORM8 0
+#define LUT_SRGB_DECODE 256
+#define LUT_SRGB_ENCODE 512
+#define LUT_UNORM16 768
+
+/* Little-endian loads and stores through bytes: pixels have no alignment
+ * guarantee when the row pitch is arbitrary. */
+inline uint load_u16(__global const uchar* p) { return (uint)p[0] | ((uint)p[1] << 8); }
+inline uint load_u32(__global const uchar* p) {
+    return (uint)p[0] | ((uint)p[1] << 8) | ((uint)p[2] << 16) | ((uint)p[3] << 24);
+}
+inline void store_u16(__global uchar* p, uint v) {
+    p[0] = (uchar)v;
+    p[1] = (uchar)(v >> 8);
+}
+inline void store_u32(__global uchar* p, uint v) {
+    p[0] = (uchar)v;
+    p[1] = (uchar)(v >> 8);
+    p[2] = (uchar)(v >> 16);
+    p[3] = (uchar)(v >> 24);
+}
+
+/* half.hpp: half_to_float, exact. */
+inline float iseam_half_to_float(uint h) {
+    uint sign = (h & 0x8000u) << 16;
+    uint e = (h >> 10) & 0x1fu, m = h & 0x3ffu, bits;
+    if (e == 0x1fu) {
+        bits = sign | 0x7f800000u | (m << 13);
+    } else if (e != 0u) {
+        bits = sign | ((e + 112u) << 23) | (m << 13);
+    } else if (m == 0u) {
+        bits = sign;
+    } else {
+        e = 113u;
+        while (!(m & 0x400u)) {
+            m <<= 1;
+            --e;
+        }
+        bits = sign | (e << 23) | ((m & 0x3ffu) << 13);
+    }
+    return as_float(bits);
+}
+
+/* half.hpp: float_to_half, round to nearest even. */
+inline uint iseam_float_to_half(float f) {
+    uint x = as_uint(f);
+    uint sign = (x >> 16) & 0x8000u;
+    uint a = x & 0x7fffffffu;
+    if (a >= 0x7f800000u) return a > 0x7f800000u ? (sign | 0x7e00u | ((a >> 13) & 0x3ffu)) : (sign | 0x7c00u);
+    if (a >= 0x477ff000u) return sign | 0x7c00u;
+    if (a >= 0x38800000u) {
+        uint m = a - 0x38000000u;
+        return sign | ((m + 0x0fffu + ((m >> 13) & 1u)) >> 13);
+    }
+    uint e = a >> 23;
+    if (e < 102u) return sign;
+    uint mant = (a & 0x7fffffu) | 0x800000u, shift = 126u - e;
+    uint r = mant >> shift;
+    uint rem = mant & ((1u << shift) - 1u), halfway = 1u << (shift - 1u);
+    if (rem > halfway || (rem == halfway && (r & 1u))) ++r;
+    return sign | r;
+}
+
+/* tables.hpp: srgb_encode, the same binary search over the same thresholds. */
+inline uint iseam_srgb_encode(__global const float* thresholds, float x) {
+    uint lo = 0u, hi = 255u;
+    while (lo < hi) {
+        uint mid = (lo + hi + 1u) >> 1;
+        if (x >= thresholds[mid]) lo = mid;
+        else hi = mid - 1u;
+    }
+    return lo;
+}
+
+inline float iseam_clamp_scaled(float acc, float maxv) {
+    float s = acc * maxv;
+    if (!(s > 0.0f)) s = 0.0f;
+    if (s > maxv) s = maxv;
+    return rint(s);
+}
+
+/* Channel c of a pixel as float. srgb_c: this channel goes through the sRGB
+ * decode table (uint8 colour channels with the option on). */
+inline float iseam_decode(__global const uchar* p, uint c, int format, int srgb_c, __global const float* lut) {
+    if (format == ISEAM_UINT8) return lut[(srgb_c ? LUT_SRGB_DECODE : LUT_UNORM8) + p[c]];
+    if (format == ISEAM_UINT16) return lut[LUT_UNORM16 + load_u16(p + 2u * c)];
+    if (format == ISEAM_HALF) return iseam_half_to_float(load_u16(p + 2u * c));
+    return as_float(load_u32(p + 4u * c));
+}
+
+/* A NaN result is written as the canonical quiet NaN (reference.cpp). */
+inline void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c, __global const float* lut) {
+    if (format == ISEAM_UINT8) {
+        p[c] = srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
+    } else if (format == ISEAM_UINT16) {
+        store_u16(p + 2u * c, (uint)iseam_clamp_scaled(acc, 65535.0f));
+    } else if (format == ISEAM_HALF) {
+        store_u16(p + 2u * c, acc != acc ? 0x7e00u : iseam_float_to_half(acc));
+    } else {
+        store_u32(p + 4u * c, acc != acc ? 0x7fc00000u : as_uint(acc));
+    }
+}
+
+/* Byte offset of texel `index` (memory order, row * W + column), or -1 when
+ * the index or the resulting pixel falls outside the image: the kernels never
+ * trust the map (DESIGN section 5). */
+inline long iseam_texel_offset(uint index, uint width, ulong texels, ulong pitch, uint pixel, ulong limit) {
+    if ((ulong)index >= texels) return -1;
+    /* tightly packed rows (the common case) need no division */
+    ulong off = pitch == (ulong)width * pixel ? (ulong)index * pixel
+                                              : (ulong)(index / width) * pitch + (ulong)(index % width) * pixel;
+    if (off + pixel > limit) return -1;
+    return (long)off;
+}

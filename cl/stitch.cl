@@ -1,0 +1,101 @@
+/* Stitch kernels (DESIGN section 6): one launch per wave, work-items over rows.
+ * Map layout in one uint buffer per level: for a copy wave dst[rows] and
+ * src[rows]; for a weighted wave dst[rows], offsets[rows + 1] (relative to the
+ * wave's src), src[terms], weights[terms] (float bits). The host passes each
+ * wave's bases and counts; every value read from the map is range-checked
+ * here before it is used, so a map that was never validated can at worst
+ * stitch wrong texels of this image, never touch memory outside it. */
+
+/* Copy waves: dst pixel <- src pixel, moved as `units` words of UNIT_T (the
+ * largest of 4, 2, 1 bytes dividing the pixel size, the pitch and the image's
+ * byte offset `base` in the buffer, chosen by the host). `limit`: bytes of the
+ * image from `base` on. Each work-item does `per_item` consecutive rows: 1 on
+ * GPUs (coalesced), more on CPUs, where a work-item is a loop iteration and a
+ * tight loop over rows is what runs fast. */
+#define ISEAM_COPY_KERNEL(NAME, UNIT_T, UNIT_BYTES)                                                              \
+    __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
+                       uint pixel, uint units, __global const uint* map, uint map_words, uint dst_base,          \
+                       uint src_base, uint rows, uint per_item) {                                                \
+        image += base;                                                                                            \
+        ulong first = (ulong)get_global_id(0) * per_item;                                                         \
+        ulong end = min(first + per_item, (ulong)rows);                                                           \
+        for (ulong r = first; r < end; ++r) {                                                                     \
+            if (dst_base + r >= map_words || src_base + r >= map_words) return;                                   \
+            long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \
+            long s = iseam_texel_offset(map[src_base + r], width, texels, pitch, pixel, limit);                   \
+            if (d < 0 || s < 0) continue;                                                                          \
+            __global UNIT_T* out = (__global UNIT_T*)(image + d);                                                 \
+            __global const UNIT_T* in = (__global const UNIT_T*)(image + s);                                      \
+            for (uint u = 0; u < units; ++u) out[u] = in[u];                                                      \
+        }                                                                                                          \
+    }
+
+ISEAM_COPY_KERNEL(stitch_copy_1, uchar, 1)
+ISEAM_COPY_KERNEL(stitch_copy_2, ushort, 2)
+ISEAM_COPY_KERNEL(stitch_copy_4, uint, 4)
+
+/* Weighted rows, the arithmetic of lib/runtime/reference.cpp. A row of one
+ * term with weight 1.0f is a bit copy there, so here too. The channels are
+ * summed as float4 lanes: each lane's product and sum is the same correctly
+ * rounded float operation as the reference's scalar one. With sRGB, channels
+ * 0-2 are colour; channel 3 exists only in RGBA and is alpha (linear). One
+ * pass: a bad source index abandons the row before anything is written. */
+inline float4 iseam_decode4(__global const uchar* p, uint channels, int format, int srgb,
+                            __global const float* lut) {
+    float4 v = (float4)(0.0f);
+    v.x = iseam_decode(p, 0u, format, srgb, lut);
+    if (channels > 1u) v.y = iseam_decode(p, 1u, format, srgb, lut);
+    if (channels > 2u) v.z = iseam_decode(p, 2u, format, srgb, lut);
+    if (channels > 3u) v.w = iseam_decode(p, 3u, format, 0, lut);
+    return v;
+}
+
+inline void iseam_weighted_row(__global uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
+                               uint pixel, uint channels, int srgb, __global const uint* map, uint map_words,
+                               uint dst_base, uint off_base, uint src_base, uint weight_base, uint r, uint terms,
+                               __global const float* lut, const int format) {
+    if ((ulong)off_base + r + 1u >= map_words || (ulong)dst_base + r >= map_words) return;
+    uint k0 = map[off_base + r], k1 = map[off_base + r + 1u];
+    if (k0 >= k1 || k1 > terms || (ulong)src_base + k1 > map_words || (ulong)weight_base + k1 > map_words) return;
+    long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);
+    if (d < 0) return;
+    __global uchar* out = image + d;
+    long s = iseam_texel_offset(map[src_base + k0], width, texels, pitch, pixel, limit);
+    if (s < 0) return;
+    float w = as_float(map[weight_base + k0]);
+    if (k1 - k0 == 1u && w == 1.0f) {
+        __global const uchar* in = image + s;
+        for (uint b = 0; b < pixel; ++b) out[b] = in[b];
+        return;
+    }
+    float4 acc = w * iseam_decode4(image + s, channels, format, srgb, lut);
+    for (uint k = k0 + 1u; k < k1; ++k) {
+        s = iseam_texel_offset(map[src_base + k], width, texels, pitch, pixel, limit);
+        if (s < 0) return;
+        w = as_float(map[weight_base + k]);
+        float4 term = w * iseam_decode4(image + s, channels, format, srgb, lut);
+        acc = acc + term;
+    }
+    iseam_encode(out, 0u, acc.x, format, srgb, lut);
+    if (channels > 1u) iseam_encode(out, 1u, acc.y, format, srgb, lut);
+    if (channels > 2u) iseam_encode(out, 2u, acc.z, format, srgb, lut);
+    if (channels > 3u) iseam_encode(out, 3u, acc.w, format, 0, lut);
+}
+
+#define ISEAM_WEIGHTED_KERNEL(NAME, FORMAT)                                                                       \
+    __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
+                       uint pixel, uint channels, int srgb, __global const uint* map, uint map_words,            \
+                       uint dst_base, uint off_base, uint src_base, uint weight_base, uint rows, uint terms,     \
+                       __global const float* lut, uint per_item) {                                               \
+        image += base;                                                                                            \
+        ulong first = (ulong)get_global_id(0) * per_item;                                                         \
+        ulong end = min(first + per_item, (ulong)rows);                                                           \
+        for (ulong r = first; r < end; ++r)                                                                       \
+            iseam_weighted_row(image, limit, width, texels, pitch, pixel, channels, srgb, map, map_words,        \
+                               dst_base, off_base, src_base, weight_base, (uint)r, terms, lut, FORMAT);          \
+    }
+
+ISEAM_WEIGHTED_KERNEL(stitch_weighted_u8, ISEAM_UINT8)
+ISEAM_WEIGHTED_KERNEL(stitch_weighted_u16, ISEAM_UINT16)
+ISEAM_WEIGHTED_KERNEL(stitch_weighted_f16, ISEAM_HALF)
+ISEAM_WEIGHTED_KERNEL(stitch_weighted_f32, ISEAM_FLOAT32)

@@ -1,0 +1,22 @@
+// The opaque handles of include/iseam/iseam.h, shared by lib/api.cpp and
+// lib/runtime/runtime_api.cpp.
+#pragma once
+
+#include "iseam/iseam.h"
+
+#include "atlas.hpp"
+#include "error.hpp"
+
+struct iseam_mesh {
+    iseam::Mesh mesh;
+};
+struct iseam_stitch_map {
+    iseam::StitchMap map;
+};
+struct iseam_atlas {
+    iseam::Atlas atlas;
+    iseam_stitch_map* map_handle = nullptr;
+};
+
+#define ISEAM_REQUIRE_ARG(cond) \
+    ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)

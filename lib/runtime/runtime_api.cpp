@@ -1,0 +1,240 @@
+// The "Runtime (OpenCL)" section of include/iseam/iseam.h, each function
+// behind the exception barrier iseam::guarded() (STYLE.md).
+#include "iseam/iseam.h"
+
+#include "error.hpp"
+#include "handles.hpp"
+#include "runtime/opencl.hpp"
+#include "runtime/testing.h"
+#include "stitch_map.hpp"
+
+#include <cstring>
+#include <memory>
+
+struct iseam_runtime {
+    std::unique_ptr<iseam::opencl::Runtime> rt;
+};
+struct iseam_device_map {
+    std::unique_ptr<iseam::opencl::DeviceMap> map;
+};
+
+using namespace iseam;
+
+namespace {
+
+
+void copy_string(char* out, size_t capacity, const std::string& s) {
+    const size_t n = std::min(capacity - 1, s.size());
+    std::memcpy(out, s.data(), n);
+    out[n] = '\0';
+}
+
+void fill_device_info(const opencl::Device& d, iseam_device_info* out) {
+    iseam_device_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    info.index = d.index;
+    info.type = d.type;
+    copy_string(info.name, sizeof info.name, d.name);
+    copy_string(info.platform, sizeof info.platform, d.platform_name);
+    copy_string(info.version, sizeof info.version, d.version);
+    info.compute_units = d.compute_units;
+    info.global_memory = d.global_memory;
+    *out = info;
+}
+
+bool srgb_of(const iseam_stitch_options* o) {
+    if (!o) return false;
+    ISEAM_CHECK(o->struct_size == sizeof(iseam_stitch_options), ISEAM_STATUS_INVALID_ARGUMENT,
+                "iseam_stitch_options.struct_size is %zu, expected %zu", o->struct_size, sizeof(iseam_stitch_options));
+    return o->srgb != 0;
+}
+
+void check_image_fields(uint32_t width, uint32_t height, uint32_t channels, iseam_format format) {
+    ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "image size %ux%u is empty", width, height);
+    ISEAM_CHECK(channels >= 1 && channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT, "image has %u channels, expected 1 to 4",
+                channels);
+    ISEAM_CHECK(iseam_format_size(format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "unknown image format %d", int(format));
+}
+
+}  // namespace
+
+extern "C" {
+
+iseam_status iseam_device_count(size_t* out_count) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_count != nullptr);
+        *out_count = opencl::list_devices().size();
+    });
+}
+
+iseam_status iseam_device_get_info(size_t index, iseam_device_info* out) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out != nullptr);
+        ISEAM_CHECK(out->struct_size == sizeof(iseam_device_info), ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_device_info.struct_size is %zu, expected %zu", out->struct_size, sizeof(iseam_device_info));
+        const std::vector<opencl::Device> all = opencl::list_devices();
+        ISEAM_CHECK(index < all.size(), ISEAM_STATUS_INVALID_ARGUMENT, "device index %zu: %zu OpenCL devices found",
+                    index, all.size());
+        fill_device_info(all[index], out);
+    });
+}
+
+void iseam_runtime_options_init(iseam_runtime_options* o) {
+    if (!o) return;
+    std::memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->device_type = ISEAM_DEVICE_DEFAULT;
+    o->device_index = -1;
+    o->device_name = nullptr;
+}
+
+iseam_status iseam_runtime_create(const iseam_runtime_options* options, iseam_runtime** out_runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_runtime != nullptr);
+        iseam_runtime_options defaults;
+        iseam_runtime_options_init(&defaults);
+        if (!options) options = &defaults;
+        ISEAM_CHECK(options->struct_size == sizeof(iseam_runtime_options), ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_runtime_options.struct_size is %zu, expected %zu (call iseam_runtime_options_init)",
+                    options->struct_size, sizeof(iseam_runtime_options));
+        ISEAM_CHECK(options->device_type >= ISEAM_DEVICE_DEFAULT && options->device_type <= ISEAM_DEVICE_ANY,
+                    ISEAM_STATUS_INVALID_ARGUMENT, "unknown device type %d", int(options->device_type));
+        opencl::Selection sel;
+        sel.type = options->device_type;
+        sel.index = options->device_index;
+        if (options->device_name) sel.name = options->device_name;
+        auto handle = std::make_unique<iseam_runtime>();
+        handle->rt = std::make_unique<opencl::Runtime>(sel);
+        *out_runtime = handle.release();
+    });
+}
+
+iseam_status iseam_runtime_create_from_cl(void* context, void* command_queue, iseam_runtime** out_runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_runtime != nullptr);
+        auto handle = std::make_unique<iseam_runtime>();
+        handle->rt = std::make_unique<opencl::Runtime>(static_cast<cl_context>(context),
+                                                       static_cast<cl_command_queue>(command_queue));
+        *out_runtime = handle.release();
+    });
+}
+
+void iseam_runtime_destroy(iseam_runtime* runtime) { delete runtime; }
+
+iseam_status iseam_runtime_get_info(const iseam_runtime* runtime, iseam_runtime_info* out_info) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && out_info != nullptr);
+        ISEAM_CHECK(out_info->struct_size == sizeof(iseam_runtime_info), ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_runtime_info.struct_size is %zu, expected %zu", out_info->struct_size,
+                    sizeof(iseam_runtime_info));
+        iseam_runtime_info info;
+        std::memset(&info, 0, sizeof info);
+        info.struct_size = sizeof info;
+        fill_device_info(runtime->rt->device(), &info.device);
+        info.owns_context = runtime->rt->owns_context() ? 1 : 0;
+        info.program_reused = runtime->rt->program_reused() ? 1 : 0;
+        info.program_builds = opencl::program_build_count();
+        info.context = runtime->rt->context();
+        info.command_queue = runtime->rt->queue();
+        *out_info = info;
+    });
+}
+
+iseam_status iseam_runtime_upload(iseam_runtime* runtime, const iseam_stitch_map* map, iseam_device_map** out_map) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && out_map != nullptr);
+        auto handle = std::make_unique<iseam_device_map>();
+        handle->map.reset(runtime->rt->upload(map->map));
+        *out_map = handle.release();
+    });
+}
+
+void iseam_device_map_destroy(iseam_device_map* map) { delete map; }
+
+iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                 const iseam_image* image, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr && image->data != nullptr);
+        const bool srgb = srgb_of(options);
+        check_image_fields(image->width, image->height, image->channels, image->format);
+        ImageView v;
+        v.data = static_cast<uint8_t*>(image->data);
+        v.width = image->width;
+        v.height = image->height;
+        v.channels = image->channels;
+        v.format = image->format;
+        v.row_pitch = image->row_pitch ? image->row_pitch
+                                       : size_t(image->width) * image->channels * iseam_format_size(image->format);
+        runtime->rt->apply_host(*map->map, level, v, srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                           const iseam_cl_image* image, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
+        const bool srgb = srgb_of(options);
+        check_image_fields(image->width, image->height, image->channels, image->format);
+        opencl::ImageGeometry g;
+        g.width = image->width;
+        g.height = image->height;
+        g.channels = image->channels;
+        g.format = image->format;
+        g.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * g.pixel();
+        runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
+    });
+}
+
+iseam_status iseam_runtime_finish(iseam_runtime* runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr);
+        runtime->rt->finish();
+    });
+}
+
+iseam_status iseam_testing_upload_unvalidated(iseam_runtime* runtime, uint32_t width, uint32_t height,
+                                              uint32_t wave_count, const iseam_wave_view* waves,
+                                              iseam_device_map** out_map) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && out_map != nullptr && (wave_count == 0 || waves != nullptr));
+        StitchMap m;
+        m.width = width;
+        m.height = height;
+        StitchLevel level;
+        level.width = width;
+        level.height = height;
+        for (uint32_t k = 0; k < wave_count; ++k) {
+            const iseam_wave_view& v = waves[k];
+            ISEAM_REQUIRE_ARG(v.rows == 0 || (v.dst && v.offsets));
+            ISEAM_REQUIRE_ARG(v.terms == 0 || (v.src && v.weights));
+            StitchWave w;
+            w.dst.assign(v.dst, v.dst + v.rows);
+            if (v.offsets) w.offsets.assign(v.offsets, v.offsets + v.rows + 1);
+            else w.offsets.assign(1, 0);
+            w.src.assign(v.src, v.src + v.terms);
+            w.weights.assign(v.weights, v.weights + v.terms);
+            level.waves.push_back(std::move(w));
+        }
+        m.levels.push_back(std::move(level));
+        auto handle = std::make_unique<iseam_device_map>();
+        handle->map.reset(runtime->rt->upload(m));
+        *out_map = handle.release();
+    });
+}
+
+iseam_status iseam_testing_build_program(iseam_runtime* runtime, const char* source) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && source != nullptr);
+        runtime->rt->build_for_test(source);
+    });
+}
+
+iseam_status iseam_testing_set_launch_shape(iseam_runtime* runtime, uint32_t rows_per_item, size_t local_size) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr);
+        runtime->rt->set_launch_shape(rows_per_item, local_size);
+    });
+}
+
+}  // extern "C"

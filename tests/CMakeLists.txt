@@ -1,0 +1,168 @@
+# --- runtime tests (runtime)
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+add_executable(test_stitch_reference test_stitch_reference.c)
+target_link_libraries(test_stitch_reference PRIVATE iseam::iseam PkgConfig::CMOCKA m)
+add_test(NAME stitch_reference COMMAND test_stitch_reference)
+
+# OpenCL runtime against the reference path (PoCL in CI). Exit 77 = no
+# OpenCL platform here: skipped. opencl_no_device points the ICD loader
+# (ocl-icd: OCL_ICD_VENDORS; Khronos loader: OCL_ICD_FILENAMES) at nothing.
+find_package(OpenCL REQUIRED)
+add_executable(test_opencl test_opencl.c)
+target_include_directories(test_opencl PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_compile_definitions(test_opencl PRIVATE CL_TARGET_OPENCL_VERSION=120)
+target_link_libraries(test_opencl PRIVATE iseam::iseam OpenCL::OpenCL PkgConfig::CMOCKA m)
+add_test(NAME opencl COMMAND test_opencl)
+set_tests_properties(opencl PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set(ISEAM_EMPTY_ICD_DIR ${CMAKE_CURRENT_BINARY_DIR}/empty_icd_vendors)
+file(MAKE_DIRECTORY ${ISEAM_EMPTY_ICD_DIR})
+add_test(NAME opencl_no_device COMMAND test_opencl --no-device)
+set_tests_properties(opencl_no_device PROPERTIES
+  ENVIRONMENT "OCL_ICD_VENDORS=${ISEAM_EMPTY_ICD_DIR};OCL_ICD_FILENAMES=;OPENCL_VENDOR_PATH=${ISEAM_EMPTY_ICD_DIR}"
+  TIMEOUT 60)
+# --- end runtime tests (runtime)
+# --- python tests (python)
+# pytest over bindings/python/tests, one ctest per file, against the library and
+# command-line tool of this build. The interpreter needs numpy and pytest
+# (scripts/setup makes .venv with them).
+set(ISEAM_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python with numpy and pytest for the binding tests")
+if(EXISTS "${ISEAM_PYTHON}")
+  set(iseam_python_env
+    "ISEAM_LIBRARY=$<TARGET_FILE:iseam>"
+    "PYTHONPATH=${PROJECT_SOURCE_DIR}/bindings/python"
+    "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET iseam_cli)
+    list(APPEND iseam_python_env "ISEAM_CLI=$<TARGET_FILE:iseam_cli>")
+  endif()
+  if(ISEAM_SANITIZE)
+    # An ASan-built library loaded into an uninstrumented python needs the
+    # runtime preloaded, with libstdc++ (else ASan's __cxa_throw interceptor
+    # finds no real one and aborts at the first C++ exception); python's own
+    # allocations are not ours to leak-check.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE iseam_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE iseam_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND iseam_python_env "LD_PRELOAD=${iseam_libasan} ${iseam_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  # Globbed, so that a new test file cannot be left out of ctest by mistake.
+  file(GLOB iseam_python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bindings/python/tests/test_*.py)
+  foreach(file ${iseam_python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME python_${name}
+      COMMAND ${ISEAM_PYTHON} -m pytest -q -p no:cacheprovider tests/test_${name}.py
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/bindings/python)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${iseam_python_env}" TIMEOUT 300 LABELS python)
+  endforeach()
+else()
+  message(STATUS "iseam: no Python at ${ISEAM_PYTHON} (set ISEAM_PYTHON): Python binding tests skipped")
+endif()
+# --- end python tests (python)
+
+# --- CLI tests (io)
+# Mesh and image files through the public API (lib/io/).
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+add_executable(test_io test_io.c)
+target_compile_options(test_io PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_io PRIVATE iseam::iseam PkgConfig::CMOCKA m)
+if(ISEAM_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_definitions(test_io PRIVATE ISEAM_TEST_SLOW_BUILD=1)  # relaxes the OBJ speed check
+endif()
+add_test(NAME io COMMAND test_io)
+set_tests_properties(io PROPERTIES LABELS "io" TIMEOUT 60)
+
+# Shell tests of the command-line tool (tests/cli/*.sh, fixtures written
+# inline). Each bad input is its own test: non-zero exit below 128, a specific
+# word on stderr, nothing left in the -o directory. Exit 77 = skipped (no oiiotool).
+set(ISEAM_CLI_BAD_INPUTS
+  missing_file garbage_file truncated_mesh no_uvs nan_position inf_uv
+  non_manifold_edge non_manifold_off not_grid_preserving scale_zero atlas_too_large
+  write_failure_rolls_back corrupted_stitch_map truncated_stitch_map wrong_image_size)
+set(ISEAM_CLI_TESTS)
+foreach(case IN LISTS ISEAM_CLI_BAD_INPUTS)
+  add_test(NAME cli_bad_${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:iseam_cli> ${case})
+  list(APPEND ISEAM_CLI_TESTS cli_bad_${case})
+endforeach()
+foreach(script usage stitch_roundtrip determinism)
+  add_test(NAME cli_${script}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:iseam_cli>)
+  list(APPEND ISEAM_CLI_TESTS cli_${script})
+endforeach()
+set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES LABELS "cli;io" TIMEOUT 60 SKIP_RETURN_CODE 77)
+# --- end CLI tests (io)
+
+# --- stage tests (lead): C++ tests of lib/ internals, linked to the objects
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+foreach(stage geometry transitions classes coalesce_pack)
+  add_executable(test_${stage} test_${stage}.cpp)
+  target_link_libraries(test_${stage} PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
+  target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  add_test(NAME ${stage} COMMAND test_${stage})
+endforeach()
+# --- end stage tests (lead)
+
+# --- oracle tests (oracle)
+# The generated models, the shared sampler, half floats, and the seam oracle
+# (DESIGN §8). The oracle reads ../shared/gpp when present; ISEAM_TEST_QUICK=1
+# trims its model list (sanitizer runs); the large models are a separate test.
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+add_library(iseam_oracle_support STATIC support/mesh_check.c support/ref_sampler.c)
+target_include_directories(iseam_oracle_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(iseam_oracle_support PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(iseam_oracle_support PUBLIC m)
+
+add_executable(test_models test_models.c)
+target_include_directories(test_models PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_options(test_models PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_models PRIVATE iseam_models iseam_oracle_support PkgConfig::CMOCKA m)
+add_test(NAME models COMMAND test_models)
+
+add_executable(test_half test_half.cpp)
+target_include_directories(test_half PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(test_half PRIVATE ${ISEAM_WARNING_FLAGS})
+add_test(NAME half COMMAND test_half)
+set_tests_properties(half PROPERTIES SKIP_RETURN_CODE 77)
+
+add_executable(test_sampler test_sampler.c)
+target_compile_options(test_sampler PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_sampler PRIVATE iseam::iseam PkgConfig::CMOCKA m)
+add_test(NAME sampler COMMAND test_sampler)
+
+add_executable(test_seam_oracle test_seam_oracle.c)
+target_include_directories(test_seam_oracle PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_definitions(test_seam_oracle PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp")
+target_compile_options(test_seam_oracle PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_seam_oracle PRIVATE iseam::iseam iseam_models iseam_oracle_support PkgConfig::CMOCKA m)
+add_test(NAME seam_oracle COMMAND test_seam_oracle)
+set_tests_properties(seam_oracle PROPERTIES LABELS "oracle" TIMEOUT 900)
+add_test(NAME seam_oracle_large COMMAND test_seam_oracle --large)
+set_tests_properties(seam_oracle_large PROPERTIES LABELS "oracle;large" TIMEOUT 900)
+if(ISEAM_SANITIZE)
+  # ASan + UBSan make the oracle 3-5x slower: the trimmed model list.
+  set_tests_properties(seam_oracle PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")
+endif()
+# --- end oracle tests (oracle)
+
+# --- segment tests (segment)
+# Firewall segmentation (lib/segment.*): C++ test of the stage, linked to the objects.
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+add_executable(test_segment test_segment.cpp)
+target_link_libraries(test_segment PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
+target_include_directories(test_segment PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_compile_options(test_segment PRIVATE ${ISEAM_WARNING_FLAGS})
+add_test(NAME segment COMMAND test_segment)
+set_tests_properties(segment PROPERTIES TIMEOUT 60)
+# --- end segment tests (segment)
