@@ -107,6 +107,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     Classes classes;
     Charts charts;
     FootprintPacking packing;
+    std::vector<Footprint> footprints;
     for (;;) {
         try {
             progress("texels", 0);
@@ -125,7 +126,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
 
             progress("pack", 0);
             // Footprint of every chart: the distinct chart-frame indices of its texels.
-            std::vector<Footprint> footprints(charts.count);
+            footprints.assign(charts.count, {});
             for (uint32_t t = 0; t < texels.size(); ++t) {
                 const uint32_t f = texels.facet[t];
                 const P2 ij = apply_index(g, charts.facet_xform[f], texels.index[t]);
@@ -160,6 +161,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
         std::vector<size_t> chart_facets(charts.count, 0);
         for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[charts.facet_chart[f]];
         for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
+        for (const Footprint& fp : footprints) r.largest_chart_texels = std::max(r.largest_chart_texels, fp.size());
     }
     a.width = packing.width;
     a.height = packing.height;
@@ -268,6 +270,7 @@ std::string report_json(const Atlas& a) {
     count("firewall_edges", r.firewall_edges);
     count("charts", r.charts);
     count("largest_chart_facets", r.largest_chart_facets);
+    count("largest_chart_texels", r.largest_chart_texels);
     num("fill_ratio", r.fill_ratio);
     num("texel_utilisation", r.texel_utilisation);
     count("stitch_waves", a.stitch_map.levels.empty() ? 0 : a.stitch_map.levels[0].waves.size());

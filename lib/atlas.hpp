@@ -32,7 +32,7 @@ struct Report {
     size_t required_texels = 0, classes = 0, constrained_texels = 0;
     size_t constrained_inner_classes = 0, constrained_inner_texels = 0;
     size_t regions = 0, firewall_edges = 0;
-    size_t charts = 0, largest_chart_facets = 0;
+    size_t charts = 0, largest_chart_facets = 0, largest_chart_texels = 0;
     double fill_ratio = 0, texel_utilisation = 0;
     std::vector<std::pair<std::string, double>> seconds;  // per stage, in order
 };

@@ -2,6 +2,7 @@
 // DESIGN §4.6-4.8.
 #include "atlas.hpp"
 #include "pack.hpp"
+#include "segment.hpp"
 #include "stitch_map.hpp"
 #include "stage_test.hpp"
 
@@ -126,6 +127,53 @@ static void builds_are_byte_identical(void** state) {
     model_free(&m), model_free(&r);
 }
 
+static void charts_never_cross_a_firewall(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_cube_sphere(8, &m), 0);
+    BuildOptions o;
+    o.scale = 2;
+    o.region_facets = 40;
+    Mesh mesh = mesh_of(m);
+    Atlas a = build_atlas(mesh, o);
+    assert_true(a.report.regions >= 6);
+    // The same segmentation the build used (deterministic).
+    Mesh quads = mesh;
+    Connectivity conn = build_connectivity(quads);
+    SegmentOptions so;
+    so.facets_per_region = 40;
+    Segmentation seg = segment_surface(quads, conn, so, Progress(nullptr, nullptr));
+    assert_int_equal(seg.regions, a.report.regions);
+    std::vector<uint32_t> chart_region(a.report.charts, UINT32_MAX);
+    for (size_t f = 0; f < mesh.facet_count(); ++f) {
+        uint32_t& r = chart_region[a.facet_chart[f]];
+        if (r == UINT32_MAX) r = seg.facet_region[f];
+        assert_int_equal(r, seg.facet_region[f]);
+    }
+    model_free(&m);
+}
+
+static void fixed_size_too_small_is_an_error(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_torus(8, 5, &m), 0);
+    BuildOptions o;
+    o.scale = 4;
+    o.fixed_width = 16, o.fixed_height = 16;
+    Error e = expect_error([&] { build_atlas(mesh_of(m), o); });
+    assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
+    o.fixed_width = 128, o.fixed_height = 64;
+    Atlas a = build_atlas(mesh_of(m), o);
+    assert_int_equal(a.width, 128);
+    assert_int_equal(a.height, 64);
+    o.fixed_width = o.fixed_height = 0;
+    o.power_of_two = true;
+    Atlas p = build_atlas(mesh_of(m), o);
+    assert_int_equal(p.width & (p.width - 1), 0);
+    assert_int_equal(p.height & (p.height - 1), 0);
+    model_free(&m);
+}
+
 static int cancel_at_coalesce(void* user, const char* stage, double fraction) {
     (void)fraction;
     ++*static_cast<int*>(user);
@@ -156,6 +204,8 @@ int main(void) {
         cmocka_unit_test(atlas_facets_do_not_overlap),
         cmocka_unit_test(builds_are_byte_identical),
         cmocka_unit_test(progress_callback_can_cancel),
+        cmocka_unit_test(charts_never_cross_a_firewall),
+        cmocka_unit_test(fixed_size_too_small_is_an_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
