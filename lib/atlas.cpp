@@ -173,8 +173,8 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
         const ChartPlacement& p = packing.placed[charts.facet_chart[f]];
         Xform place{p.r & 3, p.dx, p.dy};
         const P2 c_r = apply_index(g, Xform{p.r & 3, 0, 0}, P2{0, 0});  // index image of (0, 0)
-        place.sx -= c_r.x;
-        place.sy -= c_r.y;
+        place.tx -= c_r.x;
+        place.ty -= c_r.y;
         facet_atlas[f] = compose(place, charts.facet_xform[f]);
     }
 

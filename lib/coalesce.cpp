@@ -129,7 +129,7 @@ public:
         // remain), and chart ids and frames persist: every other edge between
         // them with the same relative map is skipped.
         const Xform lo_to_hi = cq < cp ? q_to_p : inverse(q_to_p);
-        const auto memo_key = std::make_tuple(std::min(cp, cq), std::max(cp, cq), lo_to_hi.r, lo_to_hi.sx, lo_to_hi.sy);
+        const auto memo_key = std::make_tuple(std::min(cp, cq), std::max(cp, cq), lo_to_hi.r, lo_to_hi.tx, lo_to_hi.ty);
         if (failed_.count(memo_key)) return false;
         uint32_t big = cp, small = cq;
         Xform small_to_big = q_to_p;

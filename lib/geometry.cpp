@@ -41,6 +41,17 @@ bool separated_by_edges_of(const P2 t[3], const P2 u[3]) {
 
 }  // namespace
 
+GridMap compose(const GridMap& a, const GridMap& b) {
+    P2 t = rotate({b.tx, b.ty}, a.r);
+    return {(a.r + b.r) & 3, t.x + a.tx, t.y + a.ty};
+}
+
+GridMap inverse(const GridMap& m) {
+    int r = (4 - m.r) & 3;
+    P2 s = rotate({-m.tx, -m.ty}, r);
+    return {r, s.x, s.y};
+}
+
 bool triangle_interiors_overlap(const P2 t_in[3], const P2 u_in[3]) {
     P2 t[3] = {t_in[0], t_in[1], t_in[2]}, u[3] = {u_in[0], u_in[1], u_in[2]};
     i128 ot = orient(t[0], t[1], t[2]), ou = orient(u[0], u[1], u[2]);

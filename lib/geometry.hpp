@@ -90,6 +90,16 @@ inline bool square_meets_triangle(P2 c, i64 h, bool closed, P2 a, P2 b, P2 d) {
     return true;
 }
 
+// x -> R^r x + (tx, ty): a quarter turn, then an integer shift — the maps that
+// keep a grid (DESIGN §2). Exact to compose and invert. Its unit is the
+// caller's: grid units for GPP transitions, whole texels in texel space.
+struct GridMap {
+    int r = 0;
+    i64 tx = 0, ty = 0;
+};
+GridMap compose(const GridMap& outer, const GridMap& inner);
+GridMap inverse(const GridMap& m);
+
 // Is p on the closed segment [a, b]?
 inline bool point_on_segment(P2 p, P2 a, P2 b) {
     if (orient(a, b, p) != 0) return false;

@@ -17,21 +17,10 @@ FilterGeometry filter_geometry(iseam_filter filter) {
     return g;
 }
 
-Xform compose(const Xform& a, const Xform& b) {
-    P2 t = rotate({b.sx, b.sy}, a.r);
-    return {(a.r + b.r) & 3, t.x + a.sx, t.y + a.sy};
-}
-
-Xform inverse(const Xform& x) {
-    int r = (4 - x.r) & 3;
-    P2 s = rotate({-x.sx, -x.sy}, r);
-    return {r, s.x, s.y};
-}
-
 P2 apply_index(const FilterGeometry& g, const Xform& x, P2 ij) {
     P2 q = rotate(ij, x.r);
-    q.x += x.sx;
-    q.y += x.sy;
+    q.x += x.tx;
+    q.y += x.ty;
     if (g.centred) {
         // R^r (½, ½) - (½, ½) for r = 0..3.
         static const int cx[4] = {0, -1, -1, 0}, cy[4] = {0, 0, -1, -1};

@@ -26,15 +26,10 @@ inline P2 texel_centre(const FilterGeometry& g, i64 i, i64 j) {
 
 // A map between texel-space frames that keeps the texel grid: x -> R^r x + s,
 // s in whole texels (DESIGN §4.6-4.7: quarter turns and integer translations).
-struct Xform {
-    int r = 0;
-    i64 sx = 0, sy = 0;
-};
-Xform compose(const Xform& outer, const Xform& inner);
-Xform inverse(const Xform& x);
+using Xform = GridMap;
 inline P2 apply(const Xform& x, P2 p) {
     P2 q = rotate(p, x.r);
-    return {q.x + x.sx * kTexelOne, q.y + x.sy * kTexelOne};
+    return {q.x + x.tx * kTexelOne, q.y + x.ty * kTexelOne};
 }
 // The same map on texel indices: for centred texels the quarter turn of
 // (i+½, j+½) adds a shift of c_r.

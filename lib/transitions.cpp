@@ -7,17 +7,6 @@
 
 namespace iseam {
 
-Transition compose(const Transition& a, const Transition& b) {
-    P2 t = rotate({b.tx, b.ty}, a.r);
-    return {(a.r + b.r) & 3, t.x + a.tx, t.y + a.ty};
-}
-
-Transition inverse(const Transition& t) {
-    int r = (4 - t.r) & 3;
-    P2 s = rotate({-t.tx, -t.ty}, r);
-    return {r, s.x, s.y};
-}
-
 namespace {
 
 struct D2 {

@@ -7,12 +7,8 @@
 
 namespace iseam {
 
-// x -> R^r x + t, with t in whole grid units. Maps one facet's GPP frame onto
-// its neighbour's.
-struct Transition {
-    int r = 0;
-    i64 tx = 0, ty = 0;
-};
+// Maps one facet's GPP frame onto its neighbour's; shift in whole grid units.
+using Transition = GridMap;
 
 struct GppStats {
     size_t singular_vertices = 0;
@@ -41,9 +37,6 @@ struct Gpp {
 // singularity indices of its endpoints stay smallest, and welds.
 Gpp compute_gpp(const Mesh& mesh, const Connectivity& conn, double tolerance);
 
-// Composition and inverse of transitions (exact).
-Transition compose(const Transition& outer, const Transition& inner);
-Transition inverse(const Transition& t);
 inline P2 apply_fixed(const Transition& t, P2 x) {
     P2 r = rotate(x, t.r);
     return {r.x + t.tx * kFixedOne, r.y + t.ty * kFixedOne};
