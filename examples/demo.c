@@ -9,7 +9,9 @@
  * Builds the atlas, fills it with random texels (the hardest texture for a
  * seam: no two neighbours agree), measures the seam error, stitches, measures
  * again, and writes OUTPUT_DIR/{atlas.obj, atlas.ism, report.json,
- * atlas-before.png, atlas-after.png}.
+ * atlas-before.png, atlas-after.png}. Then the pictures of docs/pictures.md:
+ * the "noise" pattern baked into a bicubic atlas, rendered close up at a seam
+ * before and after stitching (seam-before.png, seam-after.png).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -43,6 +45,77 @@ static char* join(const char* dir, const char* name) {
     char* p = malloc(n);
     if (p) snprintf(p, n, "%s/%s", dir, name);
     return p;
+}
+
+/* Renders the atlas mesh close up at its longest seam edge, textured with
+ * image (unshaded, so only the texture shows), into a 320 x 240 PNG. */
+static int render_picture(const iseam_mesh_desc* mesh, const iseam_image* image, iseam_filter filter,
+                          const char* path) {
+    iseam_render_options ro;
+    iseam_image pic = {0};
+    iseam_render_options_init(&ro);
+    ro.filter = filter;
+    ro.zoom_on_seams = 1;
+    ro.shading = 0;
+    pic.width = 320;
+    pic.height = 240;
+    pic.channels = 3;
+    pic.format = ISEAM_FORMAT_UINT8;
+    pic.data = malloc(320 * 240 * 3);
+    if (!pic.data) return 0;
+    int ok = iseam_render(mesh, image, &ro, &pic) == ISEAM_STATUS_OK && iseam_image_write(path, &pic) == ISEAM_STATUS_OK;
+    free(pic.data);
+    return ok;
+}
+
+/* The pictures of the README (docs/pictures.md): the smooth "noise" pattern
+ * baked into a bicubic atlas of the same model (k = 2, 10 noise cells per
+ * world unit), rendered close up at a seam before and after stitching.
+ * Bicubic because a B-spline reads texels outside each facet, whose
+ * values a baker can only extrapolate: that is where seams show. (With
+ * bilinear and even k a baked smooth pattern has no visible seam to begin
+ * with, DESIGN §4.4.) Returns 0 after a message on failure. */
+static int seam_pictures(const char* out_dir, const iseam_mesh_desc* desc) {
+    const double frequency = 10;
+    iseam_build_options o;
+    iseam_build_options_init(&o);
+    o.filter = ISEAM_FILTER_BICUBIC;
+    o.scale = 2;
+    iseam_atlas* atlas = NULL;
+    if (iseam_atlas_build(desc, &o, &atlas) != ISEAM_STATUS_OK) return fail("pictures: build"), 0;
+    iseam_image image = {0};
+    image.width = iseam_atlas_width(atlas);
+    image.height = iseam_atlas_height(atlas);
+    image.channels = 4;
+    image.format = ISEAM_FORMAT_UINT8;
+    image.data = malloc((size_t)image.width * image.height * 4);
+    if (!image.data) return 0;
+    iseam_bake_options bo;
+    iseam_bake_options_init(&bo);
+    bo.frequency = frequency;
+    iseam_mesh_desc mesh;
+    iseam_atlas_get_mesh(atlas, &mesh);
+    iseam_seam_error_result before, after;
+    char* paths[2] = {join(out_dir, "seam-before.png"), join(out_dir, "seam-after.png")};
+    int ok = paths[0] && paths[1];
+    if (ok && iseam_atlas_bake_procedural(atlas, "noise", &bo, &image) != ISEAM_STATUS_OK) ok = (fail("bake"), 0);
+    if (ok && iseam_seam_error(&mesh, &image, o.filter, NULL, &before) != ISEAM_STATUS_OK) ok = (fail("seam error"), 0);
+    if (ok && !render_picture(&mesh, &image, o.filter, paths[0])) ok = (fail("render"), 0);
+    if (ok && iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &image, NULL) != ISEAM_STATUS_OK)
+        ok = (fail("stitch"), 0);
+    if (ok && iseam_seam_error(&mesh, &image, o.filter, NULL, &after) != ISEAM_STATUS_OK) ok = (fail("seam error"), 0);
+    if (ok && !render_picture(&mesh, &image, o.filter, paths[1])) ok = (fail("render"), 0);
+    if (ok) {
+        printf("\nbaked \"noise\" into a bicubic atlas (k = %u, %u x %u), seam error (8-bit steps):\n", o.scale,
+               image.width, image.height);
+        printf("  before stitching: max %.3f  rms %.3f\n", before.max_error * 255.0, before.rms_error * 255.0);
+        printf("  after stitching:  max %.3f  rms %.3f\n", after.max_error * 255.0, after.rms_error * 255.0);
+        printf("wrote %s/{seam-before.png, seam-after.png}\n", out_dir);
+    }
+    for (int i = 0; i < 2; ++i) free(paths[i]);
+    free(image.data);
+    iseam_atlas_destroy(atlas);
+    return ok;
 }
 
 int main(int argc, char** argv) {
@@ -134,6 +207,8 @@ int main(int argc, char** argv) {
     printf("  before stitching: max %.3f  rms %.3f\n", before.max_error * 255.0, before.rms_error * 255.0);
     printf("  after stitching:  max %.3f  rms %.3f\n", after.max_error * 255.0, after.rms_error * 255.0);
     printf("wrote %s/{atlas.obj, atlas.ism, report.json, atlas-before.png, atlas-after.png}\n", out_dir);
+
+    if (!seam_pictures(out_dir, &desc)) return 1;
 
     free(before_png), free(after_png), free(obj), free(ism), free(json);
     free(image.data);

@@ -5,6 +5,8 @@
  *   iseam build MESH -o DIR     atlas.obj + atlas.ism + report.json
  *   iseam stitch MAP IN -o OUT  apply a stitch map to a painted atlas image
  *   iseam check MESH IMAGE      measure the seam error of a textured mesh
+ *   iseam bake ATLAS -o IMAGE   fill an atlas image (pattern, textured mesh, vertex colours)
+ *   iseam render ATLAS IMAGE -o PNG   draw the textured mesh in software
  *   iseam info --devices        list the OpenCL devices `stitch --device` can use
  *
  * Exit status: 0 success, 1 error (message "iseam: ..." on stderr, from
@@ -739,6 +741,386 @@ static int cmd_check(int argc, char** argv) {
     return rc;
 }
 
+/* ----------------------------------------------------------------- bake */
+
+/* The stitch map beside an atlas mesh: map_path if given, else atlas.ism in
+ * the mesh's directory. Fills *info; returns 0 after a message on failure
+ * (quiet = 0) or when there is none (quiet = 1, then nothing is printed). */
+static int atlas_map_info(const char* mesh_path, const char* map_path, int quiet, iseam_stitch_map_info* info) {
+    iseam_stitch_map* map = NULL;
+    char* guess = NULL;
+    iseam_status s;
+    if (!map_path) {
+        const char* slash = strrchr(mesh_path, '/');
+        size_t n = slash ? (size_t)(slash - mesh_path) + 1 : 0;
+        guess = (char*)malloc(n + sizeof "atlas.ism");
+        if (!guess) return error("out of memory"), 0;
+        memcpy(guess, mesh_path, n);
+        memcpy(guess + n, "atlas.ism", sizeof "atlas.ism");
+        if (!exists(guess)) {
+            free(guess);
+            if (!quiet) error("%s: no atlas.ism beside the mesh: give --map MAP or --size WxH and --filter F", mesh_path);
+            return 0;
+        }
+        map_path = guess;
+    }
+    s = iseam_stitch_map_load(map_path, &map);
+    free(guess);
+    if (s != ISEAM_STATUS_OK) return library_error(), 0;
+    info->struct_size = sizeof *info;
+    s = iseam_stitch_map_get_info(map, info);
+    iseam_stitch_map_destroy(map);
+    if (s != ISEAM_STATUS_OK) return library_error(), 0;
+    return 1;
+}
+
+/* Whether path names a format that holds floats (EXR, TIFF, HDR). */
+static int is_float_format(const char* path) {
+    const char* dot = strrchr(path, '.');
+    if (!dot) return 0;
+    return strcmp(dot, ".exr") == 0 || strcmp(dot, ".tif") == 0 || strcmp(dot, ".tiff") == 0 || strcmp(dot, ".hdr") == 0;
+}
+
+static int parse_size_option(const char* v, uint32_t* w, uint32_t* h) {
+    char tail = 0;
+    unsigned a = 0, b = 0;
+    if (sscanf(v, "%ux%u%c", &a, &b, &tail) != 2 || a == 0 || b == 0 || a > 16384 || b > 16384) {
+        usage_error("--size expects WxH with 1 <= W, H <= 16384 (got '%s')", v);
+        return 0;
+    }
+    *w = a;
+    *h = b;
+    return 1;
+}
+
+static int parse_double_option(const char* name, const char* v, double lo, double* out) {
+    char* end = NULL;
+    double x = strtod(v, &end);
+    if (end == v || *end != '\0' || !(x > lo) || x > 1e300) {
+        usage_error("%s expects a number > %g, got '%s'", name, lo, v);
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+static void help_bake(FILE* out) {
+    fprintf(out,
+            "usage: iseam bake ATLAS_MESH -o IMAGE (--procedural NAME | --from SOURCE --texture TEX |\n"
+            "                  --vertex-colors [--from SOURCE]) [options]\n"
+            "\n"
+            "Fills an atlas image for ATLAS_MESH (the atlas.obj of 'iseam build'): every texel a facet\n"
+            "needs under the atlas's filter gets the value of the source at the texel's 3D surface point\n"
+            "(border texels outside a facet get extrapolated values, which 'iseam stitch' then makes\n"
+            "seamless). Texels no facet needs are 0. The atlas size and filter come from the atlas.ism\n"
+            "beside ATLAS_MESH (or --map, or --size and --filter). IMAGE is RGBA, 8-bit for .png and\n"
+            "other formats, float for .exr and .tif. On failure nothing is written.\n"
+            "\n"
+            "sources:\n"
+            "  --procedural NAME  a built-in 3D pattern: checker, noise (smooth value noise) or stripes\n"
+            "  --from SOURCE --texture TEX\n"
+            "                     an existing textured mesh of the same surface (the same mesh with\n"
+            "                     other UVs, or a remeshed copy): the closest point of SOURCE, its UV,\n"
+            "                     and a bilinear lookup in TEX\n"
+            "  --vertex-colors    per-vertex colours (OBJ 'v x y z r g b') of SOURCE when --from is given,\n"
+            "                     else of ATLAS_MESH, interpolated at the closest point\n"
+            "\n"
+            "options:\n"
+            "  -o, --output IMAGE   output image (required)\n"
+            "  --map MAP            the atlas's stitch map (default: atlas.ism beside ATLAS_MESH)\n"
+            "  --size WxH           atlas size, instead of the map's\n"
+            "  --filter F           the atlas's filter, instead of the map's\n"
+            "  --frequency F        pattern cells or stripe periods per world unit (default 4)\n"
+            "  --max-distance D     largest accepted distance to SOURCE, world units (default: 2%% of\n"
+            "                       the atlas mesh's bounding-box diagonal)\n"
+            "  -h, --help           this help\n");
+}
+
+static int cmd_bake(int argc, char** argv) {
+    const char* mesh_path = NULL;
+    const char* out_path = NULL;
+    const char* pattern = NULL;
+    const char* source_path = NULL;
+    const char* texture_path = NULL;
+    const char* map_path = NULL;
+    int vertex_colors = 0, have_filter = 0, have_size = 0, i, positional_only = 0, rc = EXIT_SUCCESS;
+    iseam_filter filter = ISEAM_FILTER_BILINEAR;
+    uint32_t w = 0, h = 0;
+    iseam_bake_options options;
+    iseam_mesh* mesh = NULL;
+    iseam_mesh* source = NULL;
+    iseam_mesh_desc desc, source_desc;
+    iseam_image texture, image;
+    iseam_status s;
+
+    if (wants_help(argc, argv)) {
+        help_bake(stdout);
+        return EXIT_SUCCESS;
+    }
+    iseam_bake_options_init(&options);
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = NULL;
+        if (!positional_only && a[0] == '-' && a[1] != '\0') {
+            if (strcmp(a, "--") == 0) {
+                positional_only = 1;
+            } else if (strcmp(a, "-o") == 0 || is_option(a, "--output", &v)) {
+                if (!(out_path = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--procedural", &v)) {
+                if (!(pattern = option_value(argc, argv, &i, "--procedural", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--from", &v)) {
+                if (!(source_path = option_value(argc, argv, &i, "--from", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--texture", &v)) {
+                if (!(texture_path = option_value(argc, argv, &i, "--texture", v))) return EXIT_USAGE;
+            } else if (strcmp(a, "--vertex-colors") == 0) {
+                vertex_colors = 1;
+            } else if (is_option(a, "--map", &v)) {
+                if (!(map_path = option_value(argc, argv, &i, "--map", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--size", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--size", v)) || !parse_size_option(v, &w, &h))
+                    return EXIT_USAGE;
+                have_size = 1;
+            } else if (is_option(a, "--filter", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--filter", v)) || !parse_filter_option(v, &filter))
+                    return EXIT_USAGE;
+                have_filter = 1;
+            } else if (is_option(a, "--frequency", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--frequency", v)) ||
+                    !parse_double_option("--frequency", v, 0.0, &options.frequency))
+                    return EXIT_USAGE;
+            } else if (is_option(a, "--max-distance", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--max-distance", v)) ||
+                    !parse_double_option("--max-distance", v, 0.0, &options.max_distance))
+                    return EXIT_USAGE;
+            } else {
+                usage_error("unknown option '%s'", a);
+                return EXIT_USAGE;
+            }
+        } else if (!mesh_path) {
+            mesh_path = a;
+        } else {
+            usage_error("unexpected argument '%s' (one ATLAS_MESH only)", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!mesh_path) {
+        usage_error("missing ATLAS_MESH");
+        return EXIT_USAGE;
+    }
+    if (!out_path) {
+        usage_error("missing -o IMAGE");
+        return EXIT_USAGE;
+    }
+    if ((pattern != NULL) + (texture_path != NULL) + vertex_colors != 1) {
+        usage_error("give exactly one source: --procedural NAME, --from SOURCE --texture TEX, or --vertex-colors");
+        return EXIT_USAGE;
+    }
+    if (texture_path && !source_path) {
+        usage_error("--texture needs --from SOURCE (the mesh whose UVs the texture belongs to)");
+        return EXIT_USAGE;
+    }
+    if (pattern && source_path) {
+        usage_error("--from is for --texture and --vertex-colors, not --procedural");
+        return EXIT_USAGE;
+    }
+    if (!have_size || !have_filter) {
+        iseam_stitch_map_info info;
+        if (!atlas_map_info(mesh_path, map_path, 0, &info)) return EXIT_FAILURE;
+        if (!have_size) w = info.width, h = info.height;
+        if (!have_filter) filter = info.filter;
+    }
+
+    if (iseam_mesh_read(mesh_path, &mesh) != ISEAM_STATUS_OK) return library_error();
+    iseam_mesh_desc_init(&desc);
+    iseam_mesh_get_desc(mesh, &desc);
+    memset(&texture, 0, sizeof texture);
+    memset(&image, 0, sizeof image);
+    image.width = w;
+    image.height = h;
+    image.channels = 4;
+    image.format = is_float_format(out_path) ? ISEAM_FORMAT_FLOAT32 : ISEAM_FORMAT_UINT8;
+    image.data = malloc((size_t)w * h * 4 * iseam_format_size(image.format));
+    if (!image.data) {
+        iseam_mesh_destroy(mesh);
+        return error("out of memory for a %ux%u image", w, h);
+    }
+    if (pattern) {
+        s = iseam_bake_procedural(&desc, filter, pattern, &options, &image);
+    } else {
+        iseam_bake_source src;
+        iseam_bake_source_init(&src);
+        src.mesh = &desc;
+        s = ISEAM_STATUS_OK;
+        if (source_path) {
+            s = iseam_mesh_read(source_path, &source);
+            if (s == ISEAM_STATUS_OK) {
+                iseam_mesh_desc_init(&source_desc);
+                iseam_mesh_get_desc(source, &source_desc);
+                src.mesh = &source_desc;
+            }
+        }
+        if (s == ISEAM_STATUS_OK && texture_path) {
+            s = iseam_image_read(texture_path, &texture);
+            src.texture = &texture;
+        }
+        if (s == ISEAM_STATUS_OK && vertex_colors) {
+            src.vertex_colors = iseam_mesh_vertex_colors(source ? source : mesh);
+            if (!src.vertex_colors) {
+                rc = error("%s: no per-vertex colours (expected OBJ 'v x y z r g b' lines)",
+                           source_path ? source_path : mesh_path);
+                s = ISEAM_STATUS_INVALID_MESH;
+            }
+        }
+        if (s == ISEAM_STATUS_OK) s = iseam_bake_from_source(&desc, filter, &src, &options, &image);
+        else if (rc == EXIT_SUCCESS) rc = library_error();
+    }
+    if (s == ISEAM_STATUS_OK) {
+        if (iseam_image_write(out_path, &image) != ISEAM_STATUS_OK) rc = library_error();
+        else printf("baked %ux%u atlas (%s) into %s\n", w, h, iseam_filter_name(filter), out_path);
+    } else if (rc == EXIT_SUCCESS) {
+        rc = library_error();
+    }
+    free(image.data);
+    iseam_free(texture.data);
+    iseam_mesh_destroy(source);
+    iseam_mesh_destroy(mesh);
+    return rc;
+}
+
+/* --------------------------------------------------------------- render */
+
+static void help_render(FILE* out) {
+    fprintf(out,
+            "usage: iseam render ATLAS_MESH IMAGE -o PICTURE [options]\n"
+            "\n"
+            "Draws ATLAS_MESH textured with IMAGE in software (z-buffer, perspective camera framing\n"
+            "the mesh), sampling IMAGE with the library's sampler for the filter, i.e. exactly what\n"
+            "hardware filtering shows; no GPU needed. PICTURE is 8-bit RGB (PNG, ...). On failure\n"
+            "nothing is written.\n"
+            "\n"
+            "options:\n"
+            "  -o, --output PICTURE   output picture (required)\n"
+            "  --filter F             nearest, bilinear, biquadratic or bicubic (default: the filter\n"
+            "                         of the atlas.ism beside ATLAS_MESH, else bilinear)\n"
+            "  --view AZ,EL           camera azimuth and elevation in degrees (default 30,20)\n"
+            "  --size WxH             picture size (default 640x480)\n"
+            "  --zoom-on-seams        look closely at the longest seam edge instead\n"
+            "  --diff-procedural NAME colour |IMAGE - pattern NAME at the 3D point| x gain per channel,\n"
+            "                         so that seams (and any baking error) stand out\n"
+            "  --frequency F          of the pattern, as in 'iseam bake' (default 4)\n"
+            "  --gain G               amplification of the difference (default 8)\n"
+            "  --no-shading           no Lambert shading (never shaded in diff mode)\n"
+            "  -h, --help             this help\n");
+}
+
+static int cmd_render(int argc, char** argv) {
+    const char* mesh_path = NULL;
+    const char* image_path = NULL;
+    const char* out_path = NULL;
+    int have_filter = 0, i, positional_only = 0, rc = EXIT_SUCCESS;
+    uint32_t w = 640, h = 480;
+    iseam_render_options options;
+    iseam_mesh* mesh = NULL;
+    iseam_mesh_desc desc;
+    iseam_image texture, picture;
+
+    if (wants_help(argc, argv)) {
+        help_render(stdout);
+        return EXIT_SUCCESS;
+    }
+    iseam_render_options_init(&options);
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = NULL;
+        if (!positional_only && a[0] == '-' && a[1] != '\0') {
+            if (strcmp(a, "--") == 0) {
+                positional_only = 1;
+            } else if (strcmp(a, "-o") == 0 || is_option(a, "--output", &v)) {
+                if (!(out_path = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--filter", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--filter", v)) || !parse_filter_option(v, &options.filter))
+                    return EXIT_USAGE;
+                have_filter = 1;
+            } else if (is_option(a, "--view", &v)) {
+                char tail = 0;
+                if (!(v = option_value(argc, argv, &i, "--view", v))) return EXIT_USAGE;
+                if (sscanf(v, "%lf,%lf%c", &options.azimuth, &options.elevation, &tail) != 2 ||
+                    !(fabs(options.azimuth) <= 1e6) || !(fabs(options.elevation) <= 90)) {
+                    usage_error("--view expects AZIMUTH,ELEVATION in degrees, elevation in [-90, 90] (got '%s')", v);
+                    return EXIT_USAGE;
+                }
+            } else if (is_option(a, "--size", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--size", v)) || !parse_size_option(v, &w, &h))
+                    return EXIT_USAGE;
+            } else if (strcmp(a, "--zoom-on-seams") == 0) {
+                options.zoom_on_seams = 1;
+            } else if (is_option(a, "--diff-procedural", &v)) {
+                if (!(options.diff_pattern = option_value(argc, argv, &i, "--diff-procedural", v))) return EXIT_USAGE;
+            } else if (is_option(a, "--frequency", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--frequency", v)) ||
+                    !parse_double_option("--frequency", v, 0.0, &options.frequency))
+                    return EXIT_USAGE;
+            } else if (is_option(a, "--gain", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--gain", v)) ||
+                    !parse_double_option("--gain", v, 0.0, &options.diff_gain))
+                    return EXIT_USAGE;
+            } else if (strcmp(a, "--no-shading") == 0) {
+                options.shading = 0;
+            } else {
+                usage_error("unknown option '%s'", a);
+                return EXIT_USAGE;
+            }
+        } else if (!mesh_path) {
+            mesh_path = a;
+        } else if (!image_path) {
+            image_path = a;
+        } else {
+            usage_error("unexpected argument '%s'", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!mesh_path || !image_path) {
+        usage_error("expected ATLAS_MESH and IMAGE");
+        return EXIT_USAGE;
+    }
+    if (!out_path) {
+        usage_error("missing -o PICTURE");
+        return EXIT_USAGE;
+    }
+    if (!have_filter) {
+        iseam_stitch_map_info info;
+        if (atlas_map_info(mesh_path, NULL, 1, &info)) options.filter = info.filter;
+    }
+
+    if (iseam_mesh_read(mesh_path, &mesh) != ISEAM_STATUS_OK) return library_error();
+    iseam_mesh_desc_init(&desc);
+    iseam_mesh_get_desc(mesh, &desc);
+    memset(&texture, 0, sizeof texture);
+    if (iseam_image_read(image_path, &texture) != ISEAM_STATUS_OK) {
+        iseam_mesh_destroy(mesh);
+        return library_error();
+    }
+    memset(&picture, 0, sizeof picture);
+    picture.width = w;
+    picture.height = h;
+    picture.channels = 3;
+    picture.format = ISEAM_FORMAT_UINT8;
+    picture.data = malloc((size_t)w * h * 3);
+    if (!picture.data) {
+        rc = error("out of memory for a %ux%u picture", w, h);
+    } else if (iseam_render(&desc, &texture, &options, &picture) != ISEAM_STATUS_OK ||
+               iseam_image_write(out_path, &picture) != ISEAM_STATUS_OK) {
+        rc = library_error();
+    } else {
+        printf("rendered %ux%u (%s%s) into %s\n", w, h, iseam_filter_name(options.filter),
+               options.diff_pattern ? ", difference" : "", out_path);
+    }
+    free(picture.data);
+    iseam_free(texture.data);
+    iseam_mesh_destroy(mesh);
+    return rc;
+}
+
 /* ----------------------------------------------------------------- info */
 
 static void help_info(FILE* out) {
@@ -801,6 +1183,8 @@ typedef struct command {
 static const command kCommands[] = {
     {"build", cmd_build, help_build, "build an atlas and its stitch map from a mesh with a GPP"},
     {"stitch", cmd_stitch, help_stitch, "apply a stitch map to a painted atlas image"},
+    {"bake", cmd_bake, help_bake, "fill an atlas image from a pattern, a textured mesh or vertex colours"},
+    {"render", cmd_render, help_render, "draw a textured mesh in software with the library's samplers"},
     {"check", cmd_check, help_check, "measure the seam error of a textured mesh and image"},
     {"info", cmd_info, help_info, "print the version and, with --devices, the OpenCL devices"},
 };

@@ -19,6 +19,9 @@ add_library(iseam_objects OBJECT
   runtime/reference.cpp
   io/mesh_io.cpp
   io/image_io.cpp
+  bake.cpp
+  render.cpp
+  bake_api.cpp
 )
 target_include_directories(iseam_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -82,6 +82,7 @@ RunRows runs_of(size_t n, uint32_t w, uint32_t h, RowOf row_of, ColOf col_of) {
     RunRows s;
     s.w = w, s.h = h;
     s.start.assign(size_t(h) + 1, 0);
+    s.runs.reserve(h + n / 8);
     uint32_t row = 0;
     for (uint32_t t : by_row) {
         const uint32_t y = row_of(t), x = col_of(t);
@@ -139,16 +140,34 @@ RunRows dilated(const RunRows& s, uint32_t p) {
 // b and chart row cy, a free run in the OR of atlas rows y + cy .. y + cy + b - 1
 // at least as long as the longest run in the AND of chart rows cy .. cy + b - 1
 // (a 2D necessary condition, cheap to test).
-constexpr int kBands = 3;
-constexpr uint32_t kBandRows[kBands] = {1, 4, 16};
+constexpr int kBands = 6;  // band b: 2^b rows
+
+// Block heights of the eroded tests (coarsest first): the test shape eroded
+// downwards by B rows (its texels present in B consecutive rows) lies inside
+// the shape put at any of B consecutive rows, so if it fits nowhere at row y,
+// the shape fits nowhere in rows y .. y + B - 1.
+constexpr uint32_t kErosions[] = {16, 4};
+
+// Rows tested together against the atlas, `dy` rows above the candidate row.
+struct Probe {
+    RunRows rows;
+    uint32_t dy = 0;
+    std::vector<uint32_t> order;  // non-empty rows, longest run first (ties: lower row)
+    struct Word {
+        uint32_t level, shift;  // read level `level`'s word mask from word `shift` on
+        bool two;               // the run starts inside a word: its window also reaches the next word
+    };
+    std::vector<Word> word;       // per entry of order, from the row's longest run
+};
 
 // One quarter turn of one chart.
 struct Shape {
     RunRows test;                  // the footprint dilated by the padding: what must be free
     RunRows raw;                   // the footprint, at (padding, padding) inside test; empty when padding == 0
-    std::array<std::vector<uint32_t>, kBands> need;  // per band and test row (see kBandRows)
+    std::array<std::vector<uint32_t>, kBands> need;  // per band and test row (see kBands)
     std::array<uint32_t, kBands> key{};  // per band: the lowest row with the largest need
-    std::vector<uint32_t> probe;   // test rows, longest run first (ties: lower row): the order of the bit tests
+    Probe exact;                   // test itself
+    std::vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
     uint32_t raw_w = 0, raw_h = 0;
     int64_t min_i = 0, min_j = 0;  // the turned chart index that lands on raw column 0, row 0
     bool usable = false;           // allowed and not the same shape as a smaller turn
@@ -164,48 +183,79 @@ struct Chart {
     bool empty = true;
 };
 
-// Intersection of two sorted run lists.
-void and_runs(const std::vector<Run>& x, const std::vector<Run>& y, std::vector<Run>& out) {
-    out.clear();
-    size_t i = 0, j = 0;
-    while (i < x.size() && j < y.size()) {
-        const uint32_t a = std::max(x[i].a, y[j].a), b = std::min(x[i].b, y[j].b);
-        if (a < b) out.push_back({a, b});
-        if (x[i].b < y[j].b) ++i;
-        else ++j;
+// Row y of the result: the AND of rows y and y + gap of s (rows y + gap < s.h).
+RunRows and_rows(const RunRows& s, uint32_t gap) {
+    RunRows o;
+    o.w = s.w, o.h = s.h > gap ? s.h - gap : 0;
+    o.start.assign(size_t(o.h) + 1, 0);
+    o.runs.reserve(s.runs.size());
+    for (uint32_t y = 0; y < o.h; ++y) {
+        uint32_t i = s.start[y], j = s.start[y + gap];
+        const uint32_t ie = s.start[y + 1], je = s.start[y + gap + 1];
+        while (i < ie && j < je) {
+            const Run x = s.runs[i], z = s.runs[j];
+            const uint32_t a = std::max(x.a, z.a), b = std::min(x.b, z.b);
+            if (a < b) o.runs.push_back({a, b});
+            if (x.b < z.b) ++i;
+            else ++j;
+        }
+        o.start[y + 1] = uint32_t(o.runs.size());
     }
+    return o;
 }
 
-uint32_t longest_run(const std::vector<Run>& runs) {
-    uint32_t m = 0;
-    for (const Run& r : runs) m = std::max(m, r.b - r.a);
-    return m;
+Probe probe_of(const RunRows& rows, uint32_t dy) {
+    Probe p;
+    p.dy = dy;
+    std::vector<uint32_t> longest(rows.h, 0), count(size_t(rows.w) + 2, 0);
+    for (uint32_t y = 0; y < rows.h; ++y) {
+        for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k) longest[y] = std::max(longest[y], rows.runs[k].b - rows.runs[k].a);
+        if (longest[y]) ++count[rows.w - longest[y] + 1];
+    }
+    // Counting sort: longest first, ties by row.
+    for (uint32_t v = 0; v <= rows.w; ++v) count[v + 1] += count[v];
+    p.order.resize(count[rows.w + 1]);
+    for (uint32_t y = 0; y < rows.h; ++y)
+        if (longest[y]) p.order[count[rows.w - longest[y]]++] = y;
+    for (uint32_t y : p.order) {
+        const Run* best = nullptr;
+        for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k)
+            if (!best || rows.runs[k].b - rows.runs[k].a > best->b - best->a) best = &rows.runs[k];
+        p.word.push_back({floor_log2(best->b - best->a), best->a >> 6, (best->a & 63) != 0});
+    }
+    p.rows = rows;
+    return p;
 }
 
 void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     s.raw_w = raw.w, s.raw_h = raw.h;
-    s.test = dilated(raw, padding);
-    if (padding) s.raw = std::move(raw);
+    if (padding) {
+        s.test = dilated(raw, padding);
+        s.raw = std::move(raw);
+    } else {
+        s.test = std::move(raw);
+    }
     const uint32_t h = s.test.h;
-    // and_of[cy]: the AND of rows cy .. cy + 2^e - 1, for e = 0, 1, 2, ...
-    std::vector<std::vector<Run>> and_of(h), next(h);
-    for (uint32_t y = 0; y < h; ++y) and_of[y].assign(s.test.runs.begin() + s.test.start[y], s.test.runs.begin() + s.test.start[y + 1]);
     for (int b = 0; b < kBands; ++b) s.need[b].assign(h, 0);
-    for (uint32_t rows = 1, b = 0; b < uint32_t(kBands) && rows <= h; rows *= 2) {
-        if (rows == kBandRows[b]) {
-            for (uint32_t y = 0; y + rows <= h; ++y) s.need[b][y] = longest_run(and_of[y]);
-            ++b;
-        }
-        if (b == uint32_t(kBands)) break;
-        for (uint32_t y = 0; y + 2 * rows <= h; ++y) and_runs(and_of[y], and_of[y + rows], next[y]);
-        std::swap(and_of, next);
+    // band: row y is the AND of test rows y .. y + rows - 1.
+    RunRows band;
+    std::vector<std::pair<uint32_t, Probe>> eroded;
+    for (uint32_t b = 0, rows = 1; b < uint32_t(kBands) && rows <= h; ++b, rows *= 2) {
+        const RunRows& cur = b ? band : s.test;
+        for (uint32_t y = 0; y < cur.h; ++y)
+            for (uint32_t k = cur.start[y]; k < cur.start[y + 1]; ++k)
+                s.need[b][y] = std::max(s.need[b][y], cur.runs[k].b - cur.runs[k].a);
+        if (rows > 1 && !cur.runs.empty() &&
+            std::find(std::begin(kErosions), std::end(kErosions), rows) != std::end(kErosions))
+            eroded.emplace_back(rows, probe_of(cur, rows - 1));
+        if (2 * rows <= h) band = and_rows(cur, rows);
     }
     for (int b = 0; b < kBands; ++b)
         for (uint32_t y = 0; y < h; ++y)
             if (s.need[b][y] > s.need[b][s.key[b]]) s.key[b] = y;
-    s.probe.resize(h);
-    std::iota(s.probe.begin(), s.probe.end(), 0u);
-    std::stable_sort(s.probe.begin(), s.probe.end(), [&](uint32_t a, uint32_t b) { return s.need[0][a] > s.need[0][b]; });
+    std::sort(eroded.begin(), eroded.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    s.eroded = std::move(eroded);
+    s.exact = probe_of(s.test, 0);
 }
 
 // The four turns of a footprint (DESIGN §2: R (i, j) = (-j, i)). With the
@@ -271,20 +321,31 @@ inline u64 bits_at_bounded(const u64* row, uint32_t s, uint32_t words) {
 }
 
 // The atlas being filled: rows of occupancy bits with their OR levels (see
-// the top of the file), grown upwards on demand, and per band (kBandRows) the
-// longest free run of each row's band.
+// the top of the file), grown upwards on demand, and per band (kBands) the
+// OR of each row's band and its longest free run.
 class Bitmap {
 public:
     Bitmap(uint32_t width, uint32_t levels)
-        : width_(width), words_((width + 63) / 64), stride_(words_ + 1), levels_(levels) {}
+        : width_(width), words_((width + 63) / 64), stride_(words_ + 1), levels_(levels), masks_((words_ + 63) / 64) {
+        // The word mask of an empty row: a bit per word.
+        empty_mask_.assign(masks_, 0);
+        for (uint32_t w = 0; w < words_; ++w) empty_mask_[w >> 6] |= u64(1) << (w & 63);
+    }
 
     void ensure_rows(uint32_t rows) {
         if (rows <= rows_) return;
-        bits_.resize(size_t(rows) * levels_ * stride_, 0);
-        scratch_.resize(stride_);
-        or4_.resize(size_t(rows) * stride_, 0);
+        level_.resize(levels_);
+        open_.resize(levels_);
+        for (uint32_t k = 0; k < levels_; ++k) {
+            level_[k].resize(size_t(rows) * stride_, 0);
+            open_[k].resize(size_t(rows) * masks_);
+            for (size_t r = rows_; r < rows; ++r) std::copy(empty_mask_.begin(), empty_mask_.end(), open_[k].begin() + r * masks_);
+        }
+        scratch_.resize(size_t(masks_) + 1);
+        for (int b = 1; b < kBands; ++b) band_[b].resize(size_t(rows) * stride_, 0);
         for (int b = 0; b < kBands; ++b) {
             free_[b].resize(rows, width_);
+            free_at_[b].resize(rows, 0);
             blocks_[b].resize((size_t(rows) + 63) / 64, 0);
             for (size_t k = rows_ / 64; k < blocks_[b].size(); ++k) blocks_[b][k] = width_;  // new rows are empty
         }
@@ -307,7 +368,7 @@ public:
         return y;
     }
 
-    // Cheap necessary condition for s at row y (see kBandRows), widest bands first.
+    // Cheap necessary condition for s at row y (see kBands), widest bands first.
     bool rows_may_fit(const Shape& s, uint32_t y) const {
         for (int b = kBands - 1; b >= 0; --b) {
             const uint32_t* f = &free_[b][y];
@@ -318,43 +379,68 @@ public:
         return true;
     }
 
-    // Leftmost column x in [0, xmax] where t put at (x, y) meets no occupied
-    // bit, or -1. Rows go in `probe` order, each over the words of candidate
-    // columns still open (a run's reads share one shift, so the word loop has
-    // no branches). Requires rows y .. y + t.h - 1.
-    int64_t leftmost(const RunRows& t, const std::vector<uint32_t>& probe, uint32_t y, uint32_t xmax) const {
-        u64* f = scratch_.data();  // bit x - 64q of f[q]: column x collides
-        uint32_t lo = 0, hi = xmax >> 6;
-        std::fill(f, f + hi + 1, u64(0));
-        if ((xmax & 63) != 63) f[hi] = kAll << ((xmax & 63) + 1);
-        const u64* at_y = &bits_[size_t(y) * levels_ * stride_];
-        const size_t row_stride = size_t(levels_) * stride_;
-        for (uint32_t cy : probe) {
-            const u64* row = at_y + cy * row_stride;
-            for (uint32_t k = t.start[cy]; k < t.start[cy + 1]; ++k) {
-                const Run run = t.runs[k];
-                uint32_t lv = floor_log2(run.b - run.a);
-                if (lv < levels_) {
-                    const u64* d = row + size_t(lv) * stride_;
-                    or_shifted(f, lo, hi, d, run.a);
-                    if (run.b - run.a != (1u << lv)) or_shifted(f, lo, hi, d, run.b - (1u << lv));
-                } else {
-                    // Longer than the widest level: cover it in overlapping windows.
-                    lv = levels_ - 1;
-                    const u64* d = row + size_t(lv) * stride_;
-                    const uint32_t span = 1u << lv;
-                    for (uint32_t s = run.a;; s += span) {
-                        const uint32_t at = std::min(s, run.b - span);
-                        or_shifted(f, lo, hi, d, at);
-                        if (at + span >= run.b) break;
+    // Leftmost column x in [0, xmax] where shape s put at (x, y) meets no
+    // occupied bit, or -1. Requires rows y .. y + s.test.h - 1.
+    //
+    // Two steps. Word level: x can lie in word q only if, for every row, the
+    // row's longest run fits in a free window that starts within 64 columns of
+    // 64q + a, i.e. its level has a word there that is not all occupied (the
+    // `open_` masks: one AND of a mask per chart row). Bit level: the exact test
+    // of the surviving words, rows in probe order, stopping at a full mask.
+    int64_t leftmost(const Probe& pr, uint32_t y, uint32_t xmax) const {
+        const RunRows& t = pr.rows;
+        y += pr.dy;
+        const uint32_t last = xmax >> 6;
+        u64* cand = scratch_.data();
+        for (uint32_t m = 0; m < masks_; ++m) {
+            const uint32_t lo = 64 * m;
+            cand[m] = last < lo ? 0 : last - lo >= 63 ? kAll : (u64(2) << (last - lo)) - 1;
+        }
+        cand[masks_] = 0;
+        const uint32_t top_level = levels_ - 1;
+        for (size_t n = 0; n < pr.order.size(); ++n) {
+            const Probe::Word& wp = pr.word[n];
+            const u64* open = &open_[std::min(wp.level, top_level)][(size_t(y) + pr.order[n]) * masks_];
+            u64 any = 0;
+            for (uint32_t m = 0; m < masks_; ++m) {
+                // Bit q of the result: word q + shift (or + shift + 1 when two) is open.
+                u64 v = mask_bits(open, m * 64 + wp.shift);
+                if (wp.two) v |= mask_bits(open, m * 64 + wp.shift + 1);
+                any |= (cand[m] &= v);
+            }
+            if (!any) return -1;
+        }
+        for (uint32_t m = 0; m < masks_; ++m) {
+            for (u64 c = cand[m]; c; c &= c - 1) {
+                const uint32_t base = 64 * (64 * m + uint32_t(__builtin_ctzll(c)));
+                u64 f = 0;  // bit x - base: column x collides
+                if (base + 63 > xmax) f = kAll << (xmax - base + 1);
+                for (size_t n = 0; n < pr.order.size() && f != kAll; ++n) {
+                    const size_t row = (size_t(y) + pr.order[n]) * stride_;
+                    const uint32_t cy = pr.order[n];
+                    for (uint32_t k = t.start[cy]; k < t.start[cy + 1]; ++k) {
+                        const Run run = t.runs[k];
+                        uint32_t lv = floor_log2(run.b - run.a);
+                        if (lv < levels_) {
+                            const u64* d = &level_[lv][row];
+                            f |= bits_at(d, base + run.a) | bits_at(d, base + run.b - (1u << lv));
+                        } else {
+                            // Longer than the widest level: cover it in overlapping windows.
+                            lv = top_level;
+                            const u64* d = &level_[lv][row];
+                            const uint32_t span = 1u << lv;
+                            for (uint32_t a = run.a;; a += span) {
+                                const uint32_t at = std::min(a, run.b - span);
+                                f |= bits_at(d, base + at);
+                                if (at + span >= run.b) break;
+                            }
+                        }
                     }
                 }
+                if (f != kAll) return int64_t(base) + __builtin_ctzll(~f);
             }
-            while (lo <= hi && f[lo] == kAll) ++lo;
-            if (lo > hi) return -1;
-            while (f[hi] == kAll) --hi;
         }
-        return int64_t(64) * lo + __builtin_ctzll(~f[lo]);
+        return -1;
     }
 
     // Marks t's texels at (x, y) occupied; they must be free. Rows up to
@@ -363,37 +449,34 @@ public:
         uint32_t c0 = UINT32_MAX, c1 = 0;
         for (uint32_t cy = 0; cy < t.h; ++cy) {
             if (t.start[cy] == t.start[cy + 1]) continue;
-            u64* row = &bits_[size_t(y + cy) * levels_ * stride_];
+            u64* row = &level_[0][size_t(y + cy) * stride_];
             for (uint32_t k = t.start[cy]; k < t.start[cy + 1]; ++k) set_bits(row, x + t.runs[k].a, x + t.runs[k].b);
             const uint32_t r0 = x + t.runs[t.start[cy]].a, r1 = x + t.runs[t.start[cy + 1] - 1].b;
-            update_levels(row, r0, r1);
-            free_[0][y + cy] = longest_free_run(row);
+            for (uint32_t w = r0 >> 6; w <= (r1 - 1) >> 6; ++w) refresh_mask(y + cy, 0, w, row[w]);
+            update_levels(y + cy, r0, r1);
+            refresh_free(0, y + cy, row, r0, r1);
             c0 = std::min(c0, r0), c1 = std::max(c1, r1);
         }
         if (c1 == 0) return;
-        // Band of 4 rows: its OR row, kept where it changed; band of 16 rows: four of those.
+        // Band b's OR rows where they changed: OR of two rows of band b - 1.
         const uint32_t y1 = y + t.h;
         const uint32_t w0 = c0 >> 6, w1 = (c1 - 1) >> 6;
-        for (uint32_t yy = y >= 3 ? y - 3 : 0; yy < y1; ++yy) {
-            u64* o = &or4_[size_t(yy) * stride_];
-            for (uint32_t w = w0; w <= w1; ++w) {
-                u64 v = 0;
-                for (uint32_t d = 0; d < 4 && yy + d < rows_; ++d) v |= bits_[size_t(yy + d) * levels_ * stride_ + w];
-                o[w] = v;
+        for (int b = 1; b < kBands; ++b) {
+            const uint32_t half = 1u << (b - 1), reach = (1u << b) - 1;
+            for (uint32_t r = y >= reach ? y - reach : 0; r < y1; ++r) {
+                u64* o = &band_[b][size_t(r) * stride_];
+                const u64* x0 = band_row(b - 1, r);
+                if (r + half < rows_) {
+                    const u64* x1 = band_row(b - 1, r + half);
+                    for (uint32_t w = w0; w <= w1; ++w) o[w] = x0[w] | x1[w];
+                } else {
+                    for (uint32_t w = w0; w <= w1; ++w) o[w] = x0[w];
+                }
+                refresh_free(b, r, o, c0, c1);
             }
-            free_[1][yy] = longest_free_run(o);
-        }
-        u64* tmp = scratch_.data();
-        for (uint32_t yy = y >= 15 ? y - 15 : 0; yy < y1; ++yy) {
-            for (uint32_t w = 0; w < words_; ++w) {
-                u64 v = 0;
-                for (uint32_t d = 0; d < 16 && yy + d < rows_; d += 4) v |= or4_[size_t(yy + d) * stride_ + w];
-                tmp[w] = v;
-            }
-            free_[2][yy] = longest_free_run(tmp);
         }
         for (int b = 0; b < kBands; ++b) {
-            const uint32_t from = y >= kBandRows[b] - 1 ? y - (kBandRows[b] - 1) : 0;
+            const uint32_t reach = (1u << b) - 1, from = y >= reach ? y - reach : 0;
             for (uint32_t k = from / 64; k <= (y1 - 1) / 64 && k < blocks_[b].size(); ++k) {
                 uint32_t m = 0;
                 for (uint32_t r = 64 * k; r < std::min(rows_, 64 * k + 64); ++r) m = std::max(m, free_[b][r]);
@@ -403,11 +486,24 @@ public:
     }
 
 private:
-    // f[q] |= 64 bits of d from bit 64q + s, for q in [lo, hi].
-    static void or_shifted(u64* f, uint32_t lo, uint32_t hi, const u64* d, uint32_t s) {
-        const u64* src = d + (s >> 6);
-        const uint32_t o = s & 63;
-        for (uint32_t q = lo; q <= hi; ++q) f[q] |= (src[q] >> o) | ((src[q + 1] << 1) << (63 - o));
+    const u64* band_row(int b, uint32_t r) const {
+        return &(b ? band_[b] : level_[0])[size_t(r) * stride_];
+    }
+
+    // 64 bits of a word mask from bit s on (0 past its end).
+    u64 mask_bits(const u64* mask, uint32_t s) const {
+        const uint32_t m = s >> 6, o = s & 63;
+        if (m >= masks_) return 0;
+        u64 v = mask[m] >> o;
+        if (o && m + 1 < masks_) v |= mask[m + 1] << (64 - o);
+        return v;
+    }
+
+    // Word w of level k of row r changed: its bit in the row's word mask.
+    void refresh_mask(uint32_t r, uint32_t k, uint32_t w, u64 word) {
+        u64& m = open_[k][size_t(r) * masks_ + (w >> 6)];
+        const u64 bit = u64(1) << (w & 63);
+        m = word == kAll ? m & ~bit : m | bit;
     }
 
     void set_bits(u64* row, uint32_t from, uint32_t to) {
@@ -422,18 +518,31 @@ private:
 
     // Level k of a row: D_k(x) = D_(k-1)(x) | D_(k-1)(x + 2^(k-1)). Columns
     // [c0, c1) changed, so D_k changed in [c0 - 2^k + 1, c1).
-    void update_levels(u64* row, uint32_t c0, uint32_t c1) {
+    void update_levels(uint32_t r, uint32_t c0, uint32_t c1) {
         for (uint32_t k = 1; k < levels_; ++k) {
             const uint32_t span = 1u << (k - 1), reach = (1u << k) - 1;
             const uint32_t lo = (c0 > reach ? c0 - reach : 0) >> 6, hi = (c1 - 1) >> 6;
-            const u64* prev = row + size_t(k - 1) * stride_;
-            u64* cur = row + size_t(k) * stride_;
-            for (uint32_t w = lo; w <= hi; ++w) cur[w] = prev[w] | bits_at_bounded(prev, 64 * w + span, words_);
+            const u64* prev = &level_[k - 1][size_t(r) * stride_];
+            u64* cur = &level_[k][size_t(r) * stride_];
+            for (uint32_t w = lo; w <= hi; ++w) {
+                cur[w] = prev[w] | bits_at_bounded(prev, 64 * w + span, words_);
+                refresh_mask(r, k, w, cur[w]);
+            }
         }
     }
 
-    uint32_t longest_free_run(const u64* row) const {
+    // Columns [c0, c1) of row r of band b got occupied: its longest free run
+    // changes only if it met them (free runs elsewhere did not change).
+    void refresh_free(int b, uint32_t r, const u64* row, uint32_t c0, uint32_t c1) {
+        const uint32_t a = free_at_[b][r], e = a + free_[b][r];
+        if (e <= c0 || a >= c1) return;
+        free_[b][r] = longest_free_run(row, free_at_[b][r]);
+    }
+
+    // The longest run of free columns of a row, and where it starts (the first such run).
+    uint32_t longest_free_run(const u64* row, uint32_t& at) const {
         uint32_t best = 0, cur = 0;
+        at = 0;
         for (uint32_t w = 0; w < words_; ++w) {
             u64 v = row[w];
             const uint32_t valid = std::min<uint32_t>(64, width_ - 64 * w);
@@ -449,22 +558,30 @@ private:
                     const uint32_t z = s ? uint32_t(__builtin_ctzll(s)) : 64 - pos;
                     cur += z, pos += z;
                 } else {
-                    best = std::max(best, cur), cur = 0;
+                    if (cur > best) best = cur, at = 64 * w + pos - cur;
+                    cur = 0;
                     pos += uint32_t(__builtin_ctzll(~s));
                 }
             }
         }
-        return std::max(best, cur);
+        if (cur > best) best = cur, at = width_ - cur;
+        return best;
     }
 
-    uint32_t width_, words_, stride_, levels_;
+    uint32_t width_, words_, stride_, levels_, masks_;
     uint32_t rows_ = 0;
-    std::vector<u64> bits_;  // [row][level][word]
-    std::vector<u64> or4_;   // [row][word]: OR of rows row .. row + 3
+    std::vector<std::vector<u64>> level_;  // [level][row][word]: level 0 = occupancy
+    std::array<std::vector<u64>, kBands> band_;  // b >= 1: [row][word], OR of rows row .. row + 2^b - 1
     std::array<std::vector<uint32_t>, kBands> free_;    // per band and row: longest free run
+    std::array<std::vector<uint32_t>, kBands> free_at_; // and its first column
     std::array<std::vector<uint32_t>, kBands> blocks_;  // per band and 64 rows: the largest free_
-    mutable std::vector<u64> scratch_;  // leftmost's masks, then blit's band row
+    std::vector<std::vector<u64>> open_;  // [level][row][masks_]: bit w set when word w of the level is not all ones
+    std::vector<u64> empty_mask_;  // open_ of an empty row
+    mutable std::vector<u64> scratch_;  // leftmost's candidate words
 };
+
+constexpr uint32_t kHoleRows = 16, kHoleTries = 16;
+constexpr double kHoleShrink = 0.75;
 
 struct Spot {
     uint32_t x = 0, y = 0;  // test shape's corner in the bitmap (= the raw footprint's in the atlas)
@@ -473,6 +590,7 @@ struct Spot {
 
 struct Strip {
     bool complete = false;
+    size_t placed = 0;                    // charts placed (all of them when complete)
     uint32_t used_width = 0, height = 0;  // atlas texels covered by the footprints
     std::vector<Spot> spot;
 };
@@ -487,6 +605,14 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
     out.spot.resize(charts.size());
     const uint32_t p = padding, wb = width + 2 * p;  // bitmap column = atlas column + p, row likewise
     Bitmap bm(wb, levels);
+    // Hole memory (a heuristic, the one inexact step of the search): a block of
+    // kHoleRows atlas rows that kHoleTries charts in a row passed over (placed
+    // higher up) is skipped by charts with more than kHoleShrink times the
+    // texels of the last of them. Without it every small chart would test every
+    // near-miss hole of the whole atlas again; sizes only fall, so each block
+    // is retried a few times per size class.
+    std::vector<uint64_t> hole_cap;     // per block: charts with more texels skip it
+    std::vector<uint32_t> hole_misses;  // per block: charts in a row that passed over it
     uint32_t top = 0;  // atlas rows [0, top) hold every footprint so far
     for (uint32_t c : order) {
         const Chart& ch = charts[c];
@@ -494,7 +620,15 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
         for (const Shape& s : ch.turn)
             if (s.usable) tallest = std::max(tallest, s.test.h);
         // Rows at or above top + p are empty, so every chart fits at y = top + p.
-        bm.ensure_rows(top + p + tallest + 16);
+        bm.ensure_rows(top + p + tallest + 1);
+        if (hole_cap.size() < (top + p + tallest) / kHoleRows + 1) {
+            hole_cap.resize((top + p + tallest) / kHoleRows + 1, UINT64_MAX);
+            hole_misses.resize(hole_cap.size(), 0);
+        }
+        auto skip_holes = [&](uint32_t y) {
+            while (y / kHoleRows < hole_cap.size() && ch.texels > hole_cap[y / kHoleRows]) y = (y / kHoleRows + 1) * kHoleRows;
+            return y;
+        };
         bool found = false;
         uint64_t best_e = 0;
         Spot best;
@@ -502,30 +636,61 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
             const Shape& s = ch.turn[r];
             if (!s.usable || s.test.w > wb) continue;
             const uint32_t xmax = wb - s.test.w;
-            for (uint32_t y = 0;;) {
+            // Placements at or past y can still win (monotone in y).
+            auto allowed = [&](uint32_t y) {
                 const uint64_t e = std::max<uint64_t>(top, uint64_t(y) + s.raw_h);
-                if (found && (e > best_e || (e == best_e && y > best.y))) break;
-                uint32_t next = y;
-                for (int b = 0; b < kBands; ++b) {
-                    const uint32_t need = s.need[b][s.key[b]];
-                    if (need) next = std::max(next, bm.next_row(b, y + s.key[b], need) - s.key[b]);
-                }
-                if (next != y) {
-                    y = next;
-                    continue;
-                }
-                if (bm.rows_may_fit(s, y)) {
-                    const int64_t x = bm.leftmost(s.test, s.probe, y, xmax);
-                    if (x >= 0) {
-                        if (!found || e < best_e || (e == best_e && (y < best.y || (y == best.y && x < best.x)))) {
-                            found = true;
-                            best_e = e;
-                            best = {uint32_t(x), y, r};
-                        }
-                        break;
+                return !found || e < best_e || (e == best_e && y <= best.y);
+            };
+            // The lowest row at or after y that passes every band filter and
+            // the hole memory.
+            auto band_next = [&](uint32_t y) {
+                for (;;) {
+                    uint32_t next = skip_holes(y);
+                    for (int b = 0; b < kBands; ++b) {
+                        const uint32_t need = s.need[b][s.key[b]];
+                        if (need) next = std::max(next, bm.next_row(b, next + s.key[b], need) - s.key[b]);
                     }
+                    if (next == y) return y;
+                    y = next;
                 }
-                ++y;
+            };
+            // Lowest y in [y0, y1) where s fits, with its leftmost x; erosion
+            // level `level` and finer.
+            std::function<bool(size_t, uint32_t, uint32_t, Spot&)> find = [&](size_t level, uint32_t y0, uint32_t y1,
+                                                                              Spot& at) {
+                if (level == s.eroded.size()) {
+                    for (uint32_t y = y0; y < y1 && allowed(y);) {
+                        const uint32_t next = band_next(y);
+                        if (next != y) {
+                            y = next;
+                            continue;
+                        }
+                        if (bm.rows_may_fit(s, y)) {
+                            const int64_t x = bm.leftmost(s.exact, y, xmax);
+                            if (x >= 0) {
+                                at = {uint32_t(x), y, r};
+                                return true;
+                            }
+                        }
+                        ++y;
+                    }
+                    return false;
+                }
+                const uint32_t rows = s.eroded[level].first;
+                for (uint32_t y = band_next(y0); y < y1 && allowed(y); y = band_next(y + rows)) {
+                    if (bm.leftmost(s.eroded[level].second, y, xmax) < 0) continue;
+                    if (find(level + 1, y, uint32_t(std::min<uint64_t>(y1, uint64_t(y) + rows)), at)) return true;
+                }
+                return false;
+            };
+            Spot at;
+            if (find(0, 0, UINT32_MAX, at)) {
+                const uint64_t e = std::max<uint64_t>(top, uint64_t(at.y) + s.raw_h);
+                if (!found || e < best_e || (e == best_e && (at.y < best.y || (at.y == best.y && at.x < best.x)))) {
+                    found = true;
+                    best_e = e;
+                    best = at;
+                }
             }
         }
         ISEAM_CHECK(found, ISEAM_STATUS_INTERNAL_ERROR, "packer found no place for chart %u in a strip %u wide", c,
@@ -533,9 +698,17 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
         const Shape& s = ch.turn[best.r];
         bm.blit(s.blit(), best.x + p, best.y + p);  // the footprint sits p texels inside its test shape
         out.spot[c] = best;
+        const uint32_t placed_block = best.y / kHoleRows;
+        for (uint32_t k = 0; k < placed_block; ++k)
+            if (ch.texels <= hole_cap[k] && ++hole_misses[k] >= kHoleTries) {
+                hole_cap[k] = uint64_t(double(ch.texels) * kHoleShrink);
+                hole_misses[k] = 0;
+            }
+        hole_misses[placed_block] = 0;
         top = uint32_t(best_e);
         out.used_width = std::max(out.used_width, best.x + s.raw_w);
         out.height = top;
+        ++out.placed;
         tick();
         if (hopeless(out.used_width, out.height)) return out;
     }
@@ -614,81 +787,92 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
         return lv;
     };
 
-    const double total_work = double(order.size()) * (fixed ? 1 : 4);
+    const double total_work = double(order.size()) * (fixed ? 1 : order.size() <= 200 ? 10 : order.size() <= 1000 ? 4 : 2);
     double done = 0;
     auto tick = [&] {
         done += 1;
         if (progress && (uint64_t(done) & 255) == 0) (*progress)("pack", std::min(0.99, done / total_work));
     };
 
-    Strip best;
+    // Smaller area, then the smaller longer side (squarer), then narrower.
+    auto better = [](const Size& x, const Size& y) {
+        if (x.w * x.h != y.w * y.h) return x.w * x.h < y.w * y.h;
+        if (std::max(x.w, x.h) != std::max(y.w, y.h)) return std::max(x.w, x.h) < std::max(y.w, y.h);
+        return x.w < y.w;
+    };
+    Strip best, last;
     Size best_size;
-    uint64_t best_area = UINT64_MAX;
+    bool have = false;
     std::vector<uint32_t> tried;
-    auto attempt = [&](uint32_t width, bool bounded) {
+    // Packs a strip `width` wide; keeps it if it fits the limits and beats the best so far.
+    auto attempt = [&](uint32_t width) {
         width = std::max(min_width, std::min(width, lim_w));
         if (std::find(tried.begin(), tried.end(), width) != tried.end()) return;
         tried.push_back(width);
+        // The final size is at least final_size(used width, height so far) on both sides.
         auto hopeless = [&](uint32_t uw, uint32_t h) {
-            if (!bounded) return false;
             const Size s = final_size(uw, h, o);
-            return s.w > lim_w || s.h > lim_h || s.w * s.h >= best_area;
+            if (h > lim_h || s.w > lim_w || s.h > lim_h) return true;
+            return have && s.w * s.h >= best_size.w * best_size.h && !better(s, best_size);
         };
-        Strip st = pack_strip(charts, order, width, o.padding, levels_for(width), hopeless, tick);
-        if (!st.complete) return;
-        const Size s = final_size(st.used_width, st.height, o);
-        if (bounded && (s.w > lim_w || s.h > lim_h)) return;
-        if (s.w * s.h < best_area || !bounded) {
-            best_area = s.w * s.h;
+        last = pack_strip(charts, order, width, o.padding, levels_for(width), hopeless, tick);
+        if (!last.complete) return;
+        const Size s = final_size(last.used_width, last.height, o);
+        if (!have || better(s, best_size)) {
+            have = true;
             best_size = s;
-            best = std::move(st);
+            best = std::move(last);
         }
     };
+    const uint64_t available = uint64_t(lim_w) * lim_h;
+    auto share = [&] { return 100.0 * double(texels) / double(available); };
 
     if (fixed) {
-        attempt(o.fixed_width, false);
-        if (best.height > o.fixed_height)
-            fail(ISEAM_STATUS_LIMIT_EXCEEDED,
-                 format("the charts do not fit the fixed atlas size %ux%u (%llu texels): their footprints cover "
-                        "%llu texels%s, and packed %u wide they need %u rows (%llu texels); lower the scale or "
-                        "enlarge the atlas",
-                        o.fixed_width, o.fixed_height, (unsigned long long)(uint64_t(o.fixed_width) * o.fixed_height),
-                        (unsigned long long)texels, o.padding ? " before padding" : "", o.fixed_width, best.height,
-                        (unsigned long long)(uint64_t(o.fixed_width) * best.height)));
+        ISEAM_CHECK(texels <= available, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "the charts do not fit the fixed atlas size %ux%u (%llu texels): their footprints cover %llu "
+                    "texels (%.0f%% of it); lower the scale or enlarge the atlas",
+                    lim_w, lim_h, (unsigned long long)available, (unsigned long long)texels, share());
+        attempt(o.fixed_width);
+        ISEAM_CHECK(have, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "the charts do not fit the fixed atlas size %ux%u (%llu texels): their footprints cover %llu "
+                    "texels (%.0f%% of it)%s, and the packer ran out of rows after %zu of %zu charts; lower the scale "
+                    "or enlarge the atlas",
+                    lim_w, lim_h, (unsigned long long)available, (unsigned long long)texels, share(),
+                    o.padding ? " before padding" : "", last.placed, order.size());
     } else {
-        // Trial widths around the side of a square of the expected area; the
-        // first trial measures the utilisation and refines that guess.
+        ISEAM_CHECK(texels <= available, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "the atlas would exceed the maximum size %u: the chart footprints cover %llu texels, more than the "
+                    "%ux%u (%llu texels) available; lower the scale or raise the maximum size",
+                    o.max_size, (unsigned long long)texels, lim_w, lim_h, (unsigned long long)available);
+        // Trial widths. The first is the side of a square of the expected area
+        // (utilisation 0.8); its result measures the real utilisation and
+        // refines the guess. Few charts pack fast and gain most from more
+        // widths; many charts fill any strip evenly, so they get fewer trials.
         const double guess = std::sqrt(area / 0.8);
+        const size_t n = order.size();
+        const std::vector<double> more = n <= 200    ? std::vector<double>{0.9, 1.1, 0.8, 1.2, 0.95, 1.05, 0.85, 1.15}
+                                         : n <= 1000 ? std::vector<double>{0.92, 1.08}
+                                                     : std::vector<double>{};
         if (o.power_of_two) {
             const uint32_t k = floor_log2(std::max<uint32_t>(1, uint32_t(std::min(guess, 65536.0))));
-            for (uint32_t e : {k, k + 1, k > 0 ? k - 1 : k})
-                if (e < 31) attempt(1u << e, true);
+            attempt(1u << k);
+            if (k + 1 < 31) attempt(1u << (k + 1));
+            if (n <= 1000 && k > 0) attempt(1u << (k - 1));
         } else {
-            attempt(uint32_t(std::ceil(guess)), true);
-            if (best_area != UINT64_MAX) {
+            attempt(uint32_t(std::ceil(guess)));
+            if (have) {
                 const double measured = std::sqrt(double(best.used_width) * best.height);
-                attempt(uint32_t(std::ceil(measured)), true);
-                if (!o.square) {
-                    attempt(uint32_t(std::ceil(measured * 0.9)), true);
-                    attempt(uint32_t(std::ceil(measured * 1.1)), true);
-                } else {
-                    attempt(uint32_t(std::ceil(measured * 1.03)), true);
-                    attempt(uint32_t(std::ceil(measured * 0.97)), true);
-                }
+                if (o.square || n <= 1000) attempt(uint32_t(std::ceil(measured)));
+                for (double f : more) attempt(uint32_t(std::ceil(measured * (o.square ? 1 + (f - 1) / 3 : f))));
             }
         }
-        if (best_area == UINT64_MAX) {
-            // Nothing fitted within max_size: the widest strip allowed is the last chance.
-            tried.clear();
-            attempt(lim_w, false);
-            const Size s = final_size(best.used_width, best.height, o);
-            if (s.w > lim_w || s.h > lim_h)
-                fail(ISEAM_STATUS_LIMIT_EXCEEDED,
-                     format("the atlas needs %llux%llu texels (footprints cover %llu texels, the widest chart needs "
-                            "%u columns), more than the maximum size %u; lower the scale or raise the maximum size",
-                            (unsigned long long)s.w, (unsigned long long)s.h, (unsigned long long)texels, min_width,
-                            o.max_size));
-        }
+        // Nothing fitted within max_size: the widest strip allowed is the last chance.
+        if (!have) attempt(lim_w);
+        ISEAM_CHECK(have, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "the atlas would exceed the maximum size %u: the chart footprints cover %llu texels (%.0f%% of the "
+                    "%ux%u available), and even %u wide the packer ran out of rows after %zu of %zu charts; lower the "
+                    "scale or raise the maximum size",
+                    o.max_size, (unsigned long long)texels, share(), lim_w, lim_h, lim_w, last.placed, order.size());
     }
 
     result.width = uint32_t(best_size.w), result.height = uint32_t(best_size.h);

@@ -17,6 +17,7 @@ struct Mesh {
     std::vector<uint32_t> facet_offsets; // #F + 1; corners of facet f are [offsets[f], offsets[f+1])
     std::vector<uint32_t> corners;       // vertex index per corner
     std::vector<double> uvs;             // 2 per corner, or empty (no UVs)
+    std::vector<float> colors;           // #V by 3 or empty (per-vertex colours, OBJ "v x y z r g b")
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t facet_count() const { return facet_offsets.empty() ? 0 : facet_offsets.size() - 1; }

@@ -347,6 +347,108 @@ typedef struct iseam_seam_error_result {
 ISEAM_API iseam_status iseam_seam_error(const iseam_mesh_desc* mesh, const iseam_image* image, iseam_filter filter,
                                         const iseam_seam_error_options* options, iseam_seam_error_result* out_result);
 
+/* ================================================== Baking and rendering
+ *
+ * Filling an atlas from the surface it covers, and looking at the result.
+ * Every texel a facet needs under the filter (its influence square meets the
+ * facet, DESIGN §2) gets the value of a field at the texel's 3D surface
+ * point: the closest point of the facet's UV triangle to the texel, mapped to
+ * 3D by the triangle's barycentric map (polygons as fans from corner 0), so
+ * border texels outside the facet get plausible, extrapolated values that
+ * stitching then overwrites where they are constrained. A texel needed by
+ * several facets reads the nearest one (0 = inside; ties: lower facet). Texels
+ * no facet needs are 0. Baked values are RGBA with alpha 1, stored into the
+ * output image's channels as R (1 channel), R + A (2), RGB (3), RGBA (4),
+ * integers rounded to nearest and clamped. The output image must be allocated
+ * by the caller at the atlas size; it is fully overwritten, and left untouched
+ * on failure.
+ *
+ *      iseam_image out = {data, iseam_atlas_width(a), iseam_atlas_height(a), 4, ISEAM_FORMAT_UINT8, 0};
+ *      iseam_atlas_bake_procedural(a, "noise", NULL, &out);
+ *      iseam_stitch_map_apply(iseam_atlas_stitch_map(a), 0, &out, NULL);
+ */
+
+typedef struct iseam_bake_options {
+    size_t struct_size;      /* sizeof(iseam_bake_options) */
+    double frequency;        /* procedural patterns: cells or stripe periods per world unit; default 4 */
+    double max_distance;     /* source baking: largest accepted distance from a texel's surface point
+                                to the source surface, world units; 0 = 2% of the atlas mesh's
+                                bounding-box diagonal (default 0) */
+} iseam_bake_options;
+
+ISEAM_API void iseam_bake_options_init(iseam_bake_options* options);
+
+/* Bakes the built-in 3D pattern "checker", "noise" (smooth value noise from a
+ * fixed hash: deterministic) or "stripes" into out. mesh: the atlas mesh with
+ * its final (hardware-convention) UVs, e.g. from iseam_atlas_get_mesh() or an
+ * atlas.obj; filter: the filter the atlas is built for. An unknown pattern
+ * gives ISEAM_STATUS_INVALID_ARGUMENT. */
+ISEAM_API iseam_status iseam_bake_procedural(const iseam_mesh_desc* mesh, iseam_filter filter, const char* pattern,
+                                             const iseam_bake_options* options, const iseam_image* out);
+/* Same for an atlas (its mesh, filter and size). */
+ISEAM_API iseam_status iseam_atlas_bake_procedural(const iseam_atlas* atlas, const char* pattern,
+                                                   const iseam_bake_options* options, const iseam_image* out);
+/* The exact value of a pattern at a 3D point (3 doubles): 3 floats, RGB in
+ * [0, 1], written to out_rgb; what a baked texel holds at its surface point. */
+ISEAM_API iseam_status iseam_pattern_eval(const char* pattern, const iseam_bake_options* options, const double* point,
+                                          float* out_rgb);
+
+/* A source surface, borrowed during the call: the same surface as the atlas
+ * mesh (the same mesh with other UVs, or a remeshed copy), matched by closest
+ * point. With a texture, the source mesh's UVs (hardware convention) are
+ * interpolated at the closest point and the texture is read bilinearly
+ * (clamp to edge); without one, vertex_colors (#V by 3 floats in [0, 1]) are
+ * interpolated barycentrically. */
+typedef struct iseam_bake_source {
+    size_t struct_size;                /* sizeof(iseam_bake_source) */
+    const iseam_mesh_desc* mesh;
+    const iseam_image* texture;        /* or NULL */
+    const float* vertex_colors;        /* used when texture is NULL */
+} iseam_bake_source;
+
+ISEAM_API void iseam_bake_source_init(iseam_bake_source* source);
+
+/* Bakes a source surface into out. A texel point farther than max_distance
+ * from the source gives ISEAM_STATUS_INVALID_MESH naming the atlas facet (the
+ * source is not the same surface). */
+ISEAM_API iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter filter,
+                                              const iseam_bake_source* source, const iseam_bake_options* options,
+                                              const iseam_image* out);
+
+/* Per-vertex colours of a mesh read from a file ("v x y z r g b" in OBJ), #V
+ * by 3 floats owned by the mesh; NULL when the file had none. */
+ISEAM_API const float* iseam_mesh_vertex_colors(const iseam_mesh* mesh);
+
+typedef struct iseam_render_options {
+    size_t struct_size;        /* sizeof(iseam_render_options) */
+    iseam_filter filter;       /* how the texture is sampled; default ISEAM_FILTER_BILINEAR */
+    double azimuth, elevation; /* camera direction from the centre of the bounding sphere, degrees;
+                                  default 30, 20 */
+    double fov;                /* vertical field of view, degrees; default 40 */
+    int zoom_on_seams;         /* look straight at the longest seam edge, close up; default 0 */
+    const char* diff_pattern;  /* non-NULL: colour |texture - pattern at the 3D point| x diff_gain
+                                  per channel instead of the texture (no shading); default NULL */
+    double diff_gain;          /* default 8 */
+    double frequency;          /* of diff_pattern, as in iseam_bake_options; default 4 */
+    int shading;               /* Lambert with a head light; default 1 */
+    int output_uvs;            /* write the interpolated (u, v, 1) of each covered pixel instead of a
+                                  colour, (0, 0, 0) elsewhere (a float32 picture keeps them exact
+                                  to float): for checking what the sampler was given; default 0 */
+} iseam_render_options;
+
+ISEAM_API void iseam_render_options_init(iseam_render_options* options);
+
+/* Renders mesh (hardware-convention UVs into texture) in software: z-buffer,
+ * perspective camera framing the bounding sphere, perspective-correct UVs, and
+ * the library's sampler (iseam_sample()) for the filter, so the picture is what
+ * hardware filtering shows. out: caller-allocated picture (its size is the
+ * picture size; 3 or 4 channels; alpha 1), row 0 at the top; background grey
+ * 0.2. */
+ISEAM_API iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* texture,
+                                    const iseam_render_options* options, const iseam_image* out);
+
+/* ============================================== end Baking and rendering */
+
 /* ====================================================== Runtime (OpenCL)
  *
  * Applies stitch maps with OpenCL kernels (DESIGN §6): one launch per wave,

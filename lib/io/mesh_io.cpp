@@ -189,6 +189,7 @@ public:
         Mesh mesh;
         mesh.positions = std::move(positions_);
         mesh.corners = std::move(corners_);
+        if (colors_.size() == mesh.positions.size()) mesh.colors = std::move(colors_);  // every vertex coloured
         if (faces_with_uv_ > 0) {
             mesh.uvs.resize(corner_uv_.size() * 2);
             for (size_t c = 0; c < corner_uv_.size(); ++c) {
@@ -242,7 +243,8 @@ private:
         while (tokens.next(&t)) {
             if (t[0] == '#') break;
             const double value = number(t, "vertex position");
-            if (n < 3) xyz[n] = value;  // w and per-vertex colours are read for validity, then dropped
+            if (n < 3) xyz[n] = value;  // w is read for validity, then dropped
+            else if (n < 6) rgb_[n - 3] = value;  // "x y z r g b": per-vertex colour
             ++n;
         }
         if (n != 3 && n != 4 && n != 6 && n != 7)
@@ -250,6 +252,7 @@ private:
         ISEAM_CHECK(positions_.size() / 3 < std::numeric_limits<uint32_t>::max(), ISEAM_STATUS_LIMIT_EXCEEDED,
                     "%s:%zu: more than 2^32 - 1 vertices", path_.c_str(), line_no_);
         positions_.insert(positions_.end(), xyz, xyz + 3);
+        if (n == 6) colors_.insert(colors_.end(), {float(rgb_[0]), float(rgb_[1]), float(rgb_[2])});
     }
 
     void parse_texcoord(Tokens& tokens) {
@@ -342,6 +345,8 @@ private:
     std::string path_;
     size_t line_no_ = 0;
     std::vector<double> positions_, texcoords_;
+    std::vector<float> colors_;  // 3 per vertex given as "v x y z r g b"
+    double rgb_[3] = {0, 0, 0};
     std::vector<uint32_t> corners_, corner_uv_, facet_sizes_;
     size_t normal_count_ = 0;
     size_t faces_with_uv_ = 0, first_line_with_uv_ = 0, first_line_without_uv_ = 0;

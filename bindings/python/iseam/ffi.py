@@ -135,6 +135,39 @@ class SeamErrorResult(Structure):
     ]
 
 
+class BakeOptions(Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("frequency", c_double),
+        ("max_distance", c_double),
+    ]
+
+
+class BakeSource(Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("mesh", POINTER(MeshDesc)),
+        ("texture", POINTER(Image)),
+        ("vertex_colors", POINTER(c_float)),
+    ]
+
+
+class RenderOptions(Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("filter", c_enum),
+        ("azimuth", c_double),
+        ("elevation", c_double),
+        ("fov", c_double),
+        ("zoom_on_seams", c_int),
+        ("diff_pattern", c_char_p),
+        ("diff_gain", c_double),
+        ("frequency", c_double),
+        ("shading", c_int),
+        ("output_uvs", c_int),
+    ]
+
+
 class DeviceInfo(Structure):
     _fields_ = [
         ("struct_size", c_size_t),
@@ -244,6 +277,17 @@ FUNCTIONS = {
     "iseam_seam_error_options_init": (None, [POINTER(SeamErrorOptions)]),
     "iseam_seam_error": (_STATUS, [POINTER(MeshDesc), POINTER(Image), c_enum, POINTER(SeamErrorOptions),
                                    POINTER(SeamErrorResult)]),
+    # baking and rendering
+    "iseam_bake_options_init": (None, [POINTER(BakeOptions)]),
+    "iseam_bake_procedural": (_STATUS, [POINTER(MeshDesc), c_enum, c_char_p, POINTER(BakeOptions), POINTER(Image)]),
+    "iseam_atlas_bake_procedural": (_STATUS, [AtlasRef, c_char_p, POINTER(BakeOptions), POINTER(Image)]),
+    "iseam_pattern_eval": (_STATUS, [c_char_p, POINTER(BakeOptions), POINTER(c_double), POINTER(c_float)]),
+    "iseam_bake_source_init": (None, [POINTER(BakeSource)]),
+    "iseam_bake_from_source": (_STATUS, [POINTER(MeshDesc), c_enum, POINTER(BakeSource), POINTER(BakeOptions),
+                                         POINTER(Image)]),
+    "iseam_mesh_vertex_colors": (POINTER(c_float), [MeshRef]),
+    "iseam_render_options_init": (None, [POINTER(RenderOptions)]),
+    "iseam_render": (_STATUS, [POINTER(MeshDesc), POINTER(Image), POINTER(RenderOptions), POINTER(Image)]),
     # runtime (OpenCL)
     "iseam_device_count": (_STATUS, [POINTER(c_size_t)]),
     "iseam_device_get_info": (_STATUS, [c_size_t, POINTER(DeviceInfo)]),
@@ -273,6 +317,9 @@ SIZED_STRUCTS = {
     "iseam_stitch_options_init": StitchOptions,
     "iseam_seam_error_options_init": SeamErrorOptions,
     "iseam_runtime_options_init": RuntimeOptions,
+    "iseam_bake_options_init": BakeOptions,
+    "iseam_bake_source_init": BakeSource,
+    "iseam_render_options_init": RenderOptions,
 }
 
 # Every struct of the header by its C name (checked against iseam.h by the tests).
@@ -289,6 +336,9 @@ STRUCTS = {
     "iseam_runtime_options": RuntimeOptions,
     "iseam_runtime_info": RuntimeInfo,
     "iseam_cl_image": ClImage,
+    "iseam_bake_options": BakeOptions,
+    "iseam_bake_source": BakeSource,
+    "iseam_render_options": RenderOptions,
 }
 
 
