@@ -214,10 +214,9 @@ private:
                 if (there != UINT32_MAX && there != cl_.of[t]) return false;
             }
         }
-        std::vector<std::array<P2, 3>> mine;
         for (uint32_t f : charts_[small].facets) {
-            fan(f, compose(small_to_big, xform_[f]), mine);
-            for (const auto& tri : mine) {
+            fan(f, compose(small_to_big, xform_[f]), mine_);
+            for (const auto& tri : mine_) {
                 i64 c0, c1, d0, d1;
                 cell_range(tri, c0, c1, d0, d1);
                 for (i64 d = d0; d <= d1; ++d)
@@ -259,7 +258,7 @@ private:
     std::vector<uint32_t> chart_of_;
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
-    std::vector<std::array<P2, 3>> tris_;
+    std::vector<std::array<P2, 3>> tris_, mine_;
     i64 cell_size_ = kTexelOne;
     std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed_;
 };
@@ -278,7 +277,7 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const Gpp& gpp, con
         const size_t nc = m.corner_count();
         for (uint32_t c = 0; c < nc; ++c) {
             int32_t o = k.opposite[c];
-            if (o >= 0 && uint32_t(o) > c && (firewall.empty() || !firewall[c])) heap.push({2, c});
+            if (o >= 0 && uint32_t(o) > c && (firewall.empty() || !firewall[c])) heap.push({1, c});
         }
         const size_t total = heap.size();
         size_t tried = 0;
@@ -291,7 +290,7 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const Gpp& gpp, con
                 ++tried;
                 continue;
             }
-            const uint64_t now = co.size(cp) + co.size(cq);
+            const uint64_t now = std::min(co.size(cp), co.size(cq));
             if (now != key) {
                 heap.push({now, c});
                 continue;

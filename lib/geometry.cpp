@@ -53,6 +53,12 @@ GridMap inverse(const GridMap& m) {
 }
 
 bool triangle_interiors_overlap(const P2 t_in[3], const P2 u_in[3]) {
+    // Boxes that are disjoint or only touch: no interior point in common.
+    if (std::max({t_in[0].x, t_in[1].x, t_in[2].x}) <= std::min({u_in[0].x, u_in[1].x, u_in[2].x}) ||
+        std::max({u_in[0].x, u_in[1].x, u_in[2].x}) <= std::min({t_in[0].x, t_in[1].x, t_in[2].x}) ||
+        std::max({t_in[0].y, t_in[1].y, t_in[2].y}) <= std::min({u_in[0].y, u_in[1].y, u_in[2].y}) ||
+        std::max({u_in[0].y, u_in[1].y, u_in[2].y}) <= std::min({t_in[0].y, t_in[1].y, t_in[2].y}))
+        return false;
     P2 t[3] = {t_in[0], t_in[1], t_in[2]}, u[3] = {u_in[0], u_in[1], u_in[2]};
     i128 ot = orient(t[0], t[1], t[2]), ou = orient(u[0], u[1], u[2]);
     if (ot == 0 && ou == 0) return false;
