@@ -1,9 +1,11 @@
 // Benchmark of the raster packer (lib/pack.*, DESIGN §4.7) on generated chart
-// footprints: blobs (unions of discs, some with holes), thick random-walk
-// strokes, rings and thin strips, with a long-tailed size distribution like
-// coalesced charts have. Prints, per configuration, the atlas size, the texel
-// utilisation (footprint texels / atlas texels) and the packing time, and
-// checks every result (inside the atlas, no shared texel).
+// footprints: blobs (unions of discs, some with holes), and in the mixed family
+// also thick random-walk strokes and rings, with a long-tailed size
+// distribution like coalesced charts have. Prints, per configuration, the atlas
+// size (first chart set), the texel utilisation (footprint texels / atlas
+// texels, mean over the chart sets) and the packing time (mean over the chart
+// sets of the best of the repeats), and checks every result (inside the atlas,
+// no shared texel; square and power-of-two sides where asked).
 //
 // usage: bench_pack [repeats [configuration [seeds]]]
 //   repeats: runs per chart set, the time is the best (default 3); configuration:
@@ -64,7 +66,7 @@ Footprint make_chart(Rng& rng, double area, int kind) {
             a += (rng.uniform() - 0.5) * 0.6;
             x += std::cos(a) * thick * 0.5, y += std::sin(a) * thick * 0.5;
         }
-    } else {  // ring (a chart around a handle), sometimes a thin strip
+    } else {  // ring: a chart around a handle
         const double outer = rad * (1.2 + 0.5 * rng.uniform());
         add.push_back({0, 0, outer});
         cut.push_back({0, 0, std::sqrt(std::max(0.0, outer * outer - area / M_PI))});
@@ -78,9 +80,10 @@ Footprint make_chart(Rng& rng, double area, int kind) {
     const int gw = int(std::ceil(x1)) - gx + 1, gh = int(std::ceil(y1)) - gy + 1;
     std::vector<uint8_t> grid(size_t(gw) * gh, 0);
     auto paint = [&](const Disc& d, uint8_t v, bool closed) {
-        for (int j = std::max(gy, int(std::floor(d.y - d.r))); j <= std::min(gy + gh - 1, int(std::ceil(d.y + d.r))); ++j)
-            for (int i = std::max(gx, int(std::floor(d.x - d.r))); i <= std::min(gx + gw - 1, int(std::ceil(d.x + d.r)));
-                 ++i) {
+        const int j0 = std::max(gy, int(std::floor(d.y - d.r))), j1 = std::min(gy + gh - 1, int(std::ceil(d.y + d.r)));
+        const int i0 = std::max(gx, int(std::floor(d.x - d.r))), i1 = std::min(gx + gw - 1, int(std::ceil(d.x + d.r)));
+        for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) {
                 const double q = (i - d.x) * (i - d.x) + (j - d.y) * (j - d.y);
                 if (closed ? q <= d.r * d.r : q < d.r * d.r) grid[size_t(j - gy) * gw + size_t(i - gx)] = v;
             }
@@ -96,7 +99,9 @@ Footprint make_chart(Rng& rng, double area, int kind) {
 }
 
 // count charts totalling about `total` texels, sizes long-tailed (Pareto-like).
-std::vector<Footprint> make_charts(uint64_t seed, int count, double total) {
+// Compact family (what a segmentation into disk-like regions gives): blobs,
+// a third of them with holes. Mixed family: also thick strokes and rings.
+std::vector<Footprint> make_charts(uint64_t seed, int count, double total, bool mixed) {
     Rng rng{seed};
     std::vector<double> w(count);
     double sum = 0;
@@ -105,7 +110,8 @@ std::vector<Footprint> make_charts(uint64_t seed, int count, double total) {
     for (int c = 0; c < count; ++c) {
         const double a = std::max(1.0, total * w[c] / sum);
         const uint32_t k = rng.next() % 20;
-        charts.push_back(make_chart(rng, a, k < 8 ? 0 : k < 13 ? 1 : k < 18 ? 2 : 3));
+        const int kind = mixed ? (k < 8 ? 0 : k < 13 ? 1 : k < 18 ? 2 : 3) : (k < 13 ? 0 : 1);
+        charts.push_back(make_chart(rng, a, kind));
     }
     return charts;
 }
@@ -132,6 +138,7 @@ int main(int argc, char** argv) {
     const int seeds = argc > 3 ? std::max(1, atoi(argv[3])) : 3;
     struct Config {
         const char* name;
+        bool mixed;
         int charts;
         double texels;
         PackOptions o;
@@ -142,14 +149,24 @@ int main(int argc, char** argv) {
     square.square = true;
     pad2.padding = 2;
     const Config configs[] = {
-        {"4000 charts, 2M texels", 4000, 2e6, def},   {"4000 charts, 2M, no turns", 4000, 2e6, norot},
-        {"4000 charts, 2M, pow2", 4000, 2e6, pow2},   {"4000 charts, 2M, square", 4000, 2e6, square},
-        {"4000 charts, 2M, padding 2", 4000, 2e6, pad2}, {"1000 charts, 1M texels", 1000, 1e6, def},
-        {"300 charts, 1M texels", 300, 1e6, def},     {"60 charts, 1M texels", 60, 1e6, def},
-        {"60 charts, 1M, no turns", 60, 1e6, norot},  {"20 charts, 250K texels", 20, 2.5e5, def},
+        {"compact, 4000 charts, 2M", false, 4000, 2e6, def},
+        {"compact, 1000 charts, 1M", false, 1000, 1e6, def},
+        {"compact, 300 charts, 1M", false, 300, 1e6, def},
+        {"compact, 60 charts, 1M", false, 60, 1e6, def},
+        {"compact, 20 charts, 250K", false, 20, 2.5e5, def},
+        {"mixed, 4000 charts, 2M", true, 4000, 2e6, def},
+        {"mixed, 4000, no turns", true, 4000, 2e6, norot},
+        {"mixed, 4000, power of two", true, 4000, 2e6, pow2},
+        {"mixed, 4000, square", true, 4000, 2e6, square},
+        {"mixed, 4000, padding 2", true, 4000, 2e6, pad2},
+        {"mixed, 1000 charts, 1M", true, 1000, 1e6, def},
+        {"mixed, 300 charts, 1M", true, 300, 1e6, def},
+        {"mixed, 60 charts, 1M", true, 60, 1e6, def},
+        {"mixed, 60, no turns", true, 60, 1e6, norot},
+        {"mixed, 20 charts, 250K", true, 20, 2.5e5, def},
     };
     const Progress quiet(nullptr, nullptr);
-    std::printf("%-30s %7s %9s %11s %11s %9s\n", "configuration", "charts", "texels", "atlas", "utilisation", "ms");
+    std::printf("%-28s %7s %9s %11s %11s %9s\n", "configuration", "charts", "texels", "atlas", "utilisation", "ms");
     for (const Config& cfg : configs) {
         if (only >= 0 && &cfg - configs != only) continue;
         double util_sum = 0, best_ms = 0;
@@ -157,8 +174,8 @@ int main(int argc, char** argv) {
         uint64_t texels = 0;
         bool ok = true;
         for (int seed = 1; seed <= seeds; ++seed) {
-            const std::vector<Footprint> fps = make_charts(uint64_t(seed) * 7919 + uint64_t(cfg.charts), cfg.charts,
-                                                           cfg.texels);
+            const std::vector<Footprint> fps =
+                make_charts(uint64_t(seed) * 7919 + uint64_t(cfg.charts), cfg.charts, cfg.texels, cfg.mixed);
             uint64_t n = 0;
             for (const Footprint& f : fps) n += f.size();
             double ms = 1e300;
@@ -178,7 +195,7 @@ int main(int argc, char** argv) {
         }
         char atlas[32];
         std::snprintf(atlas, sizeof atlas, "%ux%u", w, h);
-        std::printf("%-30s %7d %9llu %11s %11.3f %9.1f%s\n", cfg.name, cfg.charts, (unsigned long long)texels, atlas,
+        std::printf("%-28s %7d %9llu %11s %11.3f %9.1f%s\n", cfg.name, cfg.charts, (unsigned long long)texels, atlas,
                     util_sum / seeds, best_ms, ok ? "" : "  INVALID PACKING");
     }
     return 0;

@@ -1,19 +1,30 @@
 // Stage 7 (DESIGN §4.7): raster packing of chart footprints.
 //
-// A bitmap packer in the spirit of xatlas's (J. Young, xatlas, PackCharts with
-// a bit image per chart): charts are placed one by one, largest first, at the
-// lowest-then-leftmost position where their exact texel set is free, on a
-// bitmap of the atlas. Only quarter turns and whole-texel translations, which
-// keep the texel grid and therefore every transition exact.
+// A bitmap packer in the spirit of xatlas's (J. Young, xatlas, PackCharts: a
+// bit image per chart tried against a bit image of the atlas). Charts go in one
+// by one, largest first, each at the lowest, then leftmost, position where its
+// exact texel set is free, in each of its quarter turns; the turn that keeps the
+// atlas lowest wins. Only quarter turns and whole-texel translations, which keep
+// the texel grid and therefore every transition exact.
 //
-// The position search is word-parallel. Each atlas row keeps, besides its
-// occupancy bits, the "any occupied in [x, x + 2^k)" rows for k = 0..K-1 (a
-// sparse table of ORs over the row, updated where a chart lands). A chart row
-// is a list of runs [a, b); whether it collides at column x is then two reads,
-// D_k(x + a) | D_k(x + b - 2^k) with 2^k <= b - a < 2^(k+1), so one pass over
-// a chart's runs tests 64 columns at once. Rows whose longest free run is
-// shorter than the chart's longest run in that row are skipped before any
-// bit is read (a per-row number, with a per-64-row maximum to skip blocks).
+// Footprints are rows of runs [a, b). The position search is word-parallel and
+// filtered, cheapest test first:
+//  * Bands: per atlas row and band of 2^b rows (b < kBands), the longest free
+//    run of the OR of the band's rows; a chart needs there at least the longest
+//    run of the AND of its own rows. Blocks of 64 rows keep their largest value,
+//    so whole blocks are skipped.
+//  * Erosions: the chart eroded by B rows (its texels present in B consecutive
+//    rows) lies inside the chart put at any of B consecutive rows; where it fits
+//    nowhere, those B rows are skipped (kErosions).
+//  * Words: per row and level, a mask of the 64-column words not all occupied;
+//    one AND per chart row leaves the words where a placement may start.
+//  * Bits: each atlas row keeps its occupancy and the rows D_k(x) = "a texel of
+//    [x, x + 2^k) is occupied" (a sparse table of ORs along the row, updated
+//    where a chart lands). A run [a, b) collides at column x iff
+//    D_k(x + a) | D_k(x + b - 2^k), 2^k <= b - a < 2^(k+1): two reads test 64
+//    columns.
+// These are all exact (necessary conditions), so the placement found is the
+// lowest-leftmost one; the one heuristic step is the hole memory of pack_strip.
 #include "pack.hpp"
 
 #include "error.hpp"
@@ -105,7 +116,8 @@ RunRows half_turned(const RunRows& s) {
     o.runs.reserve(s.runs.size());
     for (uint32_t y = 0; y < s.h; ++y) {
         const uint32_t src = s.h - 1 - y;
-        for (uint32_t k = s.start[src + 1]; k-- > s.start[src];) o.runs.push_back({s.w - s.runs[k].b, s.w - s.runs[k].a});
+        for (uint32_t k = s.start[src + 1]; k-- > s.start[src];)
+            o.runs.push_back({s.w - s.runs[k].b, s.w - s.runs[k].a});
         o.start[y + 1] = uint32_t(o.runs.size());
     }
     return o;
@@ -125,7 +137,8 @@ RunRows dilated(const RunRows& s, uint32_t p) {
         const uint32_t r0 = t >= 2 * p ? t - 2 * p : 0, r1 = std::min(t + 1, s.h);
         for (uint32_t r = r0; r < r1; ++r)
             for (uint32_t k = s.start[r]; k < s.start[r + 1]; ++k) buf.push_back({s.runs[k].a, s.runs[k].b + 2 * p});
-        std::sort(buf.begin(), buf.end(), [](const Run& x, const Run& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); });
+        std::sort(buf.begin(), buf.end(),
+                  [](const Run& x, const Run& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); });
         const size_t first = o.runs.size();
         for (const Run& r : buf) {
             if (o.runs.size() > first && r.a <= o.runs.back().b) o.runs.back().b = std::max(o.runs.back().b, r.b);
@@ -209,7 +222,8 @@ Probe probe_of(const RunRows& rows, uint32_t dy) {
     p.dy = dy;
     std::vector<uint32_t> longest(rows.h, 0), count(size_t(rows.w) + 2, 0);
     for (uint32_t y = 0; y < rows.h; ++y) {
-        for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k) longest[y] = std::max(longest[y], rows.runs[k].b - rows.runs[k].a);
+        for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k)
+            longest[y] = std::max(longest[y], rows.runs[k].b - rows.runs[k].a);
         if (longest[y]) ++count[rows.w - longest[y] + 1];
     }
     // Counting sort: longest first, ties by row.
@@ -339,7 +353,8 @@ public:
         for (uint32_t k = 0; k < levels_; ++k) {
             level_[k].resize(size_t(rows) * stride_, 0);
             open_[k].resize(size_t(rows) * masks_);
-            for (size_t r = rows_; r < rows; ++r) std::copy(empty_mask_.begin(), empty_mask_.end(), open_[k].begin() + r * masks_);
+            for (size_t r = rows_; r < rows; ++r)
+                std::copy(empty_mask_.begin(), empty_mask_.end(), open_[k].begin() + r * masks_);
         }
         scratch_.resize(size_t(masks_) + 1);
         for (int b = 1; b < kBands; ++b) band_[b].resize(size_t(rows) * stride_, 0);
@@ -379,8 +394,8 @@ public:
         return true;
     }
 
-    // Leftmost column x in [0, xmax] where shape s put at (x, y) meets no
-    // occupied bit, or -1. Requires rows y .. y + s.test.h - 1.
+    // Leftmost column x in [0, xmax] where probe pr put at (x, y + pr.dy)
+    // meets no occupied bit, or -1. Requires those rows allocated.
     //
     // Two steps. Word level: x can lie in word q only if, for every row, the
     // row's longest run fits in a free window that starts within 64 columns of
@@ -443,8 +458,9 @@ public:
         return -1;
     }
 
-    // Marks t's texels at (x, y) occupied; they must be free. Rows up to
-    // y + t.h + 15 must be allocated... or are treated as empty.
+    // Marks t's texels at (x, y) occupied (rows y .. y + t.h - 1 allocated);
+    // they must be free. Updates the levels, word masks, bands and free runs
+    // where they changed.
     void blit(const RunRows& t, uint32_t x, uint32_t y) {
         uint32_t c0 = UINT32_MAX, c1 = 0;
         for (uint32_t cy = 0; cy < t.h; ++cy) {
@@ -551,6 +567,11 @@ private:
                 cur += 64;
                 continue;
             }
+            if (v == kAll) {
+                if (cur > best) best = cur, at = 64 * w - cur;
+                cur = 0;
+                continue;
+            }
             uint32_t pos = 0;
             while (pos < 64) {
                 const u64 s = v >> pos;
@@ -626,7 +647,8 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
             hole_misses.resize(hole_cap.size(), 0);
         }
         auto skip_holes = [&](uint32_t y) {
-            while (y / kHoleRows < hole_cap.size() && ch.texels > hole_cap[y / kHoleRows]) y = (y / kHoleRows + 1) * kHoleRows;
+            while (y / kHoleRows < hole_cap.size() && ch.texels > hole_cap[y / kHoleRows])
+                y = (y / kHoleRows + 1) * kHoleRows;
             return y;
         };
         bool found = false;
@@ -763,10 +785,19 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
                     o.rotate ? " in any quarter turn" : " (chart rotation is off)");
         min_width = std::max(min_width, narrowest);
     }
-    // Most texels first; ties: the longer side, then the chart index.
+    // Two orders: most texels first (ties: the longer side, then the chart
+    // index), and largest bounding box first (ties: most texels, then the
+    // chart index); the second is tried where trials are cheap.
+    std::vector<uint32_t> by_box = order;
     std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
         if (charts[a].texels != charts[b].texels) return charts[a].texels > charts[b].texels;
         if (charts[a].side != charts[b].side) return charts[a].side > charts[b].side;
+        return a < b;
+    });
+    auto box = [&](uint32_t c) { return uint64_t(charts[c].turn[0].raw_w) * charts[c].turn[0].raw_h; };
+    std::sort(by_box.begin(), by_box.end(), [&](uint32_t a, uint32_t b) {
+        if (box(a) != box(b)) return box(a) > box(b);
+        if (charts[a].texels != charts[b].texels) return charts[a].texels > charts[b].texels;
         return a < b;
     });
     if (order.empty()) {
@@ -787,7 +818,8 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
         return lv;
     };
 
-    const double total_work = double(order.size()) * (fixed ? 1 : order.size() <= 200 ? 10 : order.size() <= 1000 ? 4 : 2);
+    const double trials = fixed ? 1 : order.size() <= 200 ? 12 : order.size() <= 1000 ? 4 : 2;  // roughly, see below
+    const double total_work = double(order.size()) * trials;
     double done = 0;
     auto tick = [&] {
         done += 1;
@@ -803,19 +835,20 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     Strip best, last;
     Size best_size;
     bool have = false;
-    std::vector<uint32_t> tried;
-    // Packs a strip `width` wide; keeps it if it fits the limits and beats the best so far.
-    auto attempt = [&](uint32_t width) {
+    std::vector<std::pair<uint32_t, const std::vector<uint32_t>*>> tried;
+    // Packs a strip `width` wide in the order `ord`; keeps it if it fits the
+    // limits and beats the best so far.
+    auto attempt = [&](uint32_t width, const std::vector<uint32_t>& ord) {
         width = std::max(min_width, std::min(width, lim_w));
-        if (std::find(tried.begin(), tried.end(), width) != tried.end()) return;
-        tried.push_back(width);
+        if (std::find(tried.begin(), tried.end(), std::make_pair(width, &ord)) != tried.end()) return;
+        tried.emplace_back(width, &ord);
         // The final size is at least final_size(used width, height so far) on both sides.
         auto hopeless = [&](uint32_t uw, uint32_t h) {
             const Size s = final_size(uw, h, o);
             if (h > lim_h || s.w > lim_w || s.h > lim_h) return true;
             return have && s.w * s.h >= best_size.w * best_size.h && !better(s, best_size);
         };
-        last = pack_strip(charts, order, width, o.padding, levels_for(width), hopeless, tick);
+        last = pack_strip(charts, ord, width, o.padding, levels_for(width), hopeless, tick);
         if (!last.complete) return;
         const Size s = final_size(last.used_width, last.height, o);
         if (!have || better(s, best_size)) {
@@ -832,7 +865,8 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
                     "the charts do not fit the fixed atlas size %ux%u (%llu texels): their footprints cover %llu "
                     "texels (%.0f%% of it); lower the scale or enlarge the atlas",
                     lim_w, lim_h, (unsigned long long)available, (unsigned long long)texels, share());
-        attempt(o.fixed_width);
+        attempt(o.fixed_width, order);
+        if (!have && order.size() <= 1000) attempt(o.fixed_width, by_box);
         ISEAM_CHECK(have, ISEAM_STATUS_LIMIT_EXCEEDED,
                     "the charts do not fit the fixed atlas size %ux%u (%llu texels): their footprints cover %llu "
                     "texels (%.0f%% of it)%s, and the packer ran out of rows after %zu of %zu charts; lower the scale "
@@ -850,24 +884,35 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
         // widths; many charts fill any strip evenly, so they get fewer trials.
         const double guess = std::sqrt(area / 0.8);
         const size_t n = order.size();
-        const std::vector<double> more = n <= 200    ? std::vector<double>{0.9, 1.1, 0.8, 1.2, 0.95, 1.05, 0.85, 1.15}
-                                         : n <= 1000 ? std::vector<double>{0.92, 1.08}
-                                                     : std::vector<double>{};
+        const bool few = n <= 200, some = n <= 1000;
         if (o.power_of_two) {
-            const uint32_t k = floor_log2(std::max<uint32_t>(1, uint32_t(std::min(guess, 65536.0))));
-            attempt(1u << k);
-            if (k + 1 < 31) attempt(1u << (k + 1));
-            if (n <= 1000 && k > 0) attempt(1u << (k - 1));
+            // W * pow2(H) hardly depends on the power-of-two width W; the
+            // smallest W >= the guess keeps the atlas square-ish.
+            uint32_t k = 0;
+            while (k < 16 && double(1u << k) < guess) ++k;
+            attempt(1u << k, order);
+            if (some) {
+                if (k > 0) attempt(1u << (k - 1), order);
+                attempt(1u << (k + 1), order);
+            }
+            if (few)
+                for (uint32_t e : {k, k > 0 ? k - 1 : k, k + 1}) attempt(1u << e, by_box);
         } else {
-            attempt(uint32_t(std::ceil(guess)));
+            attempt(uint32_t(std::ceil(guess)), order);
             if (have) {
                 const double measured = std::sqrt(double(best.used_width) * best.height);
-                if (o.square || n <= 1000) attempt(uint32_t(std::ceil(measured)));
-                for (double f : more) attempt(uint32_t(std::ceil(measured * (o.square ? 1 + (f - 1) / 3 : f))));
+                auto width = [&](double f) { return uint32_t(std::ceil(measured * (o.square ? 1 + (f - 1) / 3 : f))); };
+                if (o.square || some) attempt(width(1), order);
+                if (some)
+                    for (double f : {0.92, 1.08}) attempt(width(f), order);
+                if (few) {
+                    for (double f : {0.84, 1.16, 0.96, 1.04}) attempt(width(f), order);
+                    for (double f : {1.0, 0.92, 1.08, 0.84, 1.16}) attempt(width(f), by_box);
+                }
             }
         }
         // Nothing fitted within max_size: the widest strip allowed is the last chance.
-        if (!have) attempt(lim_w);
+        if (!have) attempt(lim_w, order);
         ISEAM_CHECK(have, ISEAM_STATUS_LIMIT_EXCEEDED,
                     "the atlas would exceed the maximum size %u: the chart footprints cover %llu texels (%.0f%% of the "
                     "%ux%u available), and even %u wide the packer ran out of rows after %zu of %zu charts; lower the "
@@ -926,8 +971,11 @@ Packing pack_boxes(const std::vector<Rect>& boxes, uint32_t max_size) {
     Packing out;
     out.width = f.width, out.height = f.height;
     out.placed.resize(boxes.size());
-    for (size_t c = 0; c < boxes.size(); ++c)
-        out.placed[c] = {f.placed[c].dx + boxes[c].x, f.placed[c].dy + boxes[c].y, boxes[c].w, boxes[c].h};
+    for (size_t c = 0; c < boxes.size(); ++c) {
+        const Rect& b = boxes[c];
+        out.placed[c] =
+            b.w > 0 && b.h > 0 ? Rect{f.placed[c].dx + b.x, f.placed[c].dy + b.y, b.w, b.h} : Rect{0, 0, b.w, b.h};
+    }
     return out;
 }
 

@@ -49,24 +49,29 @@ using Footprint = std::vector<std::pair<int32_t, int32_t>>;
 
 // Raster packing of chart footprints (in the spirit of xatlas's bitmap packer).
 // footprints[c]: the required texels of chart c as integer (i, j) indices in
-// the chart's own frame (any origin, no duplicates; an empty footprint is
-// placed at the identity and occupies nothing).
+// the chart's own frame (any origin; duplicates are merged; an empty footprint
+// is placed at the identity and occupies nothing).
 //
 // Charts go in one by one, most texels first (ties: longer bounding-box side,
 // then chart index), into a strip of a trial width. For each chart and each
-// allowed quarter turn (r = 0..3, turns that give the same shape as a smaller r
-// are skipped) the lowest row, then leftmost column, where the exact texel set
-// meets no placed texel (and keeps `padding` free texels to them) is found on
-// a bitmap of the atlas; of these the chart takes the one with the smallest
-// resulting atlas height, then lowest row, leftmost column, smallest r. A few
-// trial widths around the square root of the total area are packed and the
-// smallest final atlas kept (ties: the earlier trial; see pack.cpp).
+// allowed quarter turn (r = 0..3; a turn giving the same texel set as a smaller
+// r is skipped) the lowest row, then leftmost column, where the exact texel set
+// meets no placed texel (and keeps `padding` free texels to them) is found on a
+// bitmap of the atlas; of these the chart takes the one with the smallest
+// resulting atlas height, then lowest row, leftmost column, smallest r. Trial
+// widths start at the side of a square of the expected area and are refined by
+// the measured utilisation; up to 1000 charts try more widths, up to 200 also a
+// second order (largest bounding box first). The smallest final atlas is kept
+// (ties: squarer, then narrower, then the earlier trial). One heuristic step:
+// an atlas block of 16 rows that 16 charts in a row passed over is skipped by
+// charts of more than 3/4 of the texels of the last of them (see pack.cpp).
 //
 // Every footprint texel lands in [0, width) x [0, height); no two footprints
 // share a texel. Deterministic. Calls progress("pack", fraction) now and then.
 // Throws ISEAM_STATUS_LIMIT_EXCEEDED when a side would exceed max_size or the
 // charts do not fit the fixed size (the message gives the area needed and the
-// area available), ISEAM_STATUS_INVALID_ARGUMENT for inconsistent options.
+// area available), ISEAM_STATUS_INVALID_ARGUMENT for inconsistent options,
+// ISEAM_STATUS_CANCELLED when the progress callback asks.
 FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
                                  const Progress& progress);
 

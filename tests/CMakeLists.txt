@@ -184,3 +184,17 @@ endforeach()
 add_test(NAME cli_bake_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bake_render.sh $<TARGET_FILE:iseam_cli>)
 set_tests_properties(cli_bake_render PROPERTIES LABELS "bake;cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 # --- end bake tests (bake)
+
+# --- pack tests (packer)
+# The raster packer (lib/pack.*, DESIGN §4.7) on generated footprints: C++
+# test of the stage, linked to the objects.
+if(NOT TARGET PkgConfig::CMOCKA)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
+add_executable(test_pack test_pack.cpp)
+target_link_libraries(test_pack PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
+target_include_directories(test_pack PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_compile_options(test_pack PRIVATE ${ISEAM_WARNING_FLAGS})
+add_test(NAME pack COMMAND test_pack)
+set_tests_properties(pack PROPERTIES TIMEOUT 60)
+# --- end pack tests (packer)

@@ -286,6 +286,21 @@ static void empty_footprints_and_no_charts(void** state) {
     assert_int_equal(p.placed[2].dy, 0);
 }
 
+static void duplicate_texels_are_merged(void** state) {
+    (void)state;
+    Footprint twice = ell(6, 4, -9, -9);
+    twice.push_back(twice[2]);
+    twice.push_back(twice[0]);
+    const std::vector<Footprint> fps{twice, ell(5, 5, 3, 3)};
+    const FootprintPacking p = pack_footprints(fps, PackOptions(), quiet);
+    // The distinct texels of both charts: inside and disjoint.
+    std::vector<Footprint> distinct = fps;
+    distinct[0].resize(distinct[0].size() - 2);
+    check_packing(distinct, p);
+    // The merged chart is no larger: a 6 x 5 and a 5 x 5 L fit 11 x 5 or better.
+    assert_true(uint64_t(p.width) * p.height <= 11 * 6);
+}
+
 static int cancel_packing(void* user, const char* stage, double fraction) {
     (void)fraction;
     ++*static_cast<int*>(user);
@@ -335,6 +350,7 @@ int main(void) {
         cmocka_unit_test(padding_keeps_free_texels_between_charts),
         cmocka_unit_test(packing_is_deterministic),
         cmocka_unit_test(empty_footprints_and_no_charts),
+        cmocka_unit_test(duplicate_texels_are_merged),
         cmocka_unit_test(progress_can_cancel_packing),
         cmocka_unit_test(boxes_pack_without_overlap),
     };
