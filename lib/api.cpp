@@ -73,27 +73,6 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     return b;
 }
 
-ImageView view_of(const iseam_image* image) {
-    ISEAM_REQUIRE_ARG(image != nullptr);
-    ISEAM_REQUIRE_ARG(image->data != nullptr);
-    ISEAM_CHECK(image->width >= 1 && image->height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "image size %ux%u is empty",
-                image->width, image->height);
-    ISEAM_CHECK(image->channels >= 1 && image->channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT,
-                "image has %u channels, expected 1 to 4", image->channels);
-    ISEAM_CHECK(iseam_format_size(image->format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "unknown image format %d",
-                int(image->format));
-    ImageView v;
-    v.data = static_cast<uint8_t*>(image->data);
-    v.width = image->width;
-    v.height = image->height;
-    v.channels = image->channels;
-    v.format = image->format;
-    v.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * v.pixel_size();
-    ISEAM_CHECK(v.row_pitch >= size_t(image->width) * v.pixel_size(), ISEAM_STATUS_INVALID_ARGUMENT,
-                "row pitch %zu is smaller than a row (%zu bytes)", v.row_pitch, size_t(image->width) * v.pixel_size());
-    return v;
-}
-
 void write_file_atomically(const std::string& path, const void* data, size_t size) {
     const std::string tmp = path + ".tmp-iseam";
     {
@@ -122,6 +101,27 @@ std::vector<uint8_t> read_file(const std::string& path) {
 }
 
 }  // namespace
+
+ImageView view_of(const iseam_image* image, const char* what) {
+    ISEAM_CHECK(image != nullptr && image->data != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "%s: no image (NULL)", what);
+    ISEAM_CHECK(image->width >= 1 && image->height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: image size %ux%u is empty",
+                what, image->width, image->height);
+    ISEAM_CHECK(image->channels >= 1 && image->channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT,
+                "%s: image has %u channels, expected 1 to 4", what, image->channels);
+    ISEAM_CHECK(iseam_format_size(image->format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "%s: unknown image format %d",
+                what, int(image->format));
+    ImageView v;
+    v.data = static_cast<uint8_t*>(image->data);
+    v.width = image->width;
+    v.height = image->height;
+    v.channels = image->channels;
+    v.format = image->format;
+    v.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * v.pixel_size();
+    ISEAM_CHECK(v.row_pitch >= size_t(image->width) * v.pixel_size(), ISEAM_STATUS_INVALID_ARGUMENT,
+                "%s: row pitch %zu is smaller than a row (%zu bytes)", what, v.row_pitch,
+                size_t(image->width) * v.pixel_size());
+    return v;
+}
 
 extern "C" {
 

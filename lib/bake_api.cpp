@@ -13,26 +13,6 @@ using namespace iseam;
 
 namespace {
 
-ImageView image_view(const iseam_image* image, const char* what) {
-    ISEAM_CHECK(image != nullptr && image->data != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "%s: no image", what);
-    ISEAM_CHECK(image->width >= 1 && image->height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: image size %ux%u is empty",
-                what, image->width, image->height);
-    ISEAM_CHECK(image->channels >= 1 && image->channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT,
-                "%s: image has %u channels, expected 1 to 4", what, image->channels);
-    ISEAM_CHECK(iseam_format_size(image->format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "%s: unknown image format %d",
-                what, int(image->format));
-    ImageView v;
-    v.data = static_cast<uint8_t*>(image->data);
-    v.width = image->width;
-    v.height = image->height;
-    v.channels = image->channels;
-    v.format = image->format;
-    v.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * v.pixel_size();
-    ISEAM_CHECK(v.row_pitch >= size_t(image->width) * v.pixel_size(), ISEAM_STATUS_INVALID_ARGUMENT,
-                "%s: row pitch %zu is smaller than a row", what, v.row_pitch);
-    return v;
-}
-
 const iseam_bake_options& bake_options(const iseam_bake_options* options, iseam_bake_options& defaults) {
     iseam_bake_options_init(&defaults);
     if (!options) return defaults;
@@ -58,7 +38,7 @@ void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pat
     const iseam_bake_options& o = bake_options(options, defaults);
     const Pattern p = parse_pattern(pattern, o.frequency);
     check_filter(filter);
-    const ImageView v = image_view(out, "bake");
+    const ImageView v = view_of(out, "bake");
     store_rgba(bake_procedural(mesh, filter, v.width, v.height, p), v);
 }
 
@@ -128,12 +108,12 @@ iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter fi
         BakeSource s;
         s.mesh = &src;
         if (source->texture) {
-            texture = image_view(source->texture, "bake source texture");
+            texture = view_of(source->texture, "bake source texture");
             s.texture = &texture;
         } else {
             s.vertex_colors = source->vertex_colors;
         }
-        const ImageView v = image_view(out, "bake");
+        const ImageView v = view_of(out, "bake");
         store_rgba(bake_from_source(target, filter, v.width, v.height, s, o.max_distance), v);
     });
 }
@@ -169,8 +149,8 @@ iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* textur
         check_filter(options->filter);
         ISEAM_CHECK(mesh->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "render: the mesh has no UVs");
         const Mesh m = mesh_from_desc(*mesh);
-        const ImageView tex = image_view(texture, "render texture");
-        const ImageView pic = image_view(out, "render picture");
+        const ImageView tex = view_of(texture, "render texture");
+        const ImageView pic = view_of(out, "render picture");
         ISEAM_CHECK(pic.channels >= 3, ISEAM_STATUS_INVALID_ARGUMENT, "render: the picture needs 3 or 4 channels, not %u",
                     pic.channels);
         RenderOptions r;

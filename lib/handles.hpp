@@ -18,5 +18,9 @@ struct iseam_atlas {
     iseam_stitch_map* map_handle = nullptr;
 };
 
+// An iseam_image as a checked ImageView (row_pitch 0: tightly packed); what
+// names the argument in messages.
+iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
+
 #define ISEAM_REQUIRE_ARG(cond) \
     ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)

@@ -155,17 +155,9 @@ void iseam_device_map_destroy(iseam_device_map* map) { delete map; }
 iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
                                  const iseam_image* image, const iseam_stitch_options* options) {
     return guarded([&] {
-        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr && image->data != nullptr);
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr);
         const bool srgb = srgb_of(options);
-        check_image_fields(image->width, image->height, image->channels, image->format);
-        ImageView v;
-        v.data = static_cast<uint8_t*>(image->data);
-        v.width = image->width;
-        v.height = image->height;
-        v.channels = image->channels;
-        v.format = image->format;
-        v.row_pitch = image->row_pitch ? image->row_pitch
-                                       : size_t(image->width) * image->channels * iseam_format_size(image->format);
+        const ImageView v = view_of(image);
         runtime->rt->apply_host(*map->map, level, v, srgb);
     });
 }
