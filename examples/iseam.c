@@ -314,7 +314,7 @@ static void help_build(FILE* out) {
             "  --filter F         the texture filter the atlas will be sampled with: nearest,\n"
             "                     bilinear (default), biquadratic or bicubic\n"
             "  --scale K          base scale, texels per grid unit (integer >= 1); omit it for the\n"
-            "                     automatic scale (the largest even K whose atlas stays near 1024)\n"
+            "                     automatic scale (the even K that brings the atlas near 1024)\n"
             "  --max-size N       fail if the atlas would be wider or taller than N texels\n"
             "                     (default 16384)\n"
             "  --no-coalesce      keep every facet its own chart (no merging)\n"

@@ -50,14 +50,16 @@ double gpp_area(const Mesh& m, const Gpp& gpp) {
     return total;
 }
 
-// Default scale (documented in iseam.h and README): the largest even k in
-// [2, 64] such that an atlas of twice the facets' texel area (a fill ratio of
-// one half) has a side of at most min(1024, max_size) texels. Even k keeps
-// inner texels unconstrained around singularities for bilinear (DESIGN §2).
+// Default scale (documented in iseam.h and README): the even k in [2, 64]
+// nearest to the k whose atlas side would be min(1024, max_size) texels at a
+// fill ratio of 0.65 (what firewalls and the packer typically reach). Even k
+// keeps inner texels unconstrained around singularities for bilinear (a
+// half-turn singularity sits on a half-integer grid point, DESIGN §2). If the
+// atlas then exceeds max_size, build_atlas halves k and retries.
 uint32_t automatic_scale(double area, uint32_t side) {
     if (area <= 0) return 2;
-    double k = double(side) / std::sqrt(2.0 * area);
-    uint32_t even = uint32_t(std::floor(k / 2)) * 2;
+    const double k = double(side) * std::sqrt(0.65 / area);
+    const uint32_t even = 2 * uint32_t(std::lround(k / 2));
     return std::min(64u, std::max(2u, even));
 }
 

@@ -159,8 +159,9 @@ typedef struct iseam_build_options {
     size_t struct_size;        /* sizeof(iseam_build_options) */
     iseam_filter filter;       /* default ISEAM_FILTER_BILINEAR */
     uint32_t scale;            /* base scale k, texels per grid unit; 0 = automatic (default):
-                                  the largest even k in [2, 64] whose estimated atlas side
-                                  stays within 1024 texels, see DESIGN.md */
+                                  the even k in [2, 64] nearest to the one that gives an atlas
+                                  side of min(1024, max_size) at a fill ratio of 0.65; halved
+                                  while the atlas exceeds max_size (see README) */
     uint32_t max_size;         /* largest atlas side in texels; default 16384 */
     int coalesce;              /* merge one-facet charts (DESIGN §4.6); default 1 */
     double gpp_tolerance;      /* largest accepted transition residual, grid units; default 1e-4 */
