@@ -17,8 +17,8 @@
 #include "iseam/iseam.h"
 
 #define MAX_REPEAT 15
-static const char* stages[] = {"input", "transitions", "texels", "classes", "coalesce", "pack", "stitch map", "total"};
-#define NSTAGES 8
+static const char* stages[] = {"input", "transitions", "segment", "texels", "classes", "coalesce", "pack", "stitch map", "total"};
+#define NSTAGES 9
 
 static double json_number(const char* json, const char* key) {
     char pattern[64];
