@@ -150,7 +150,7 @@ ISEAM_API iseam_status iseam_mesh_get_desc(const iseam_mesh* mesh, iseam_mesh_de
 
 /* ------------------------------------------------------------------- build */
 
-/* Progress: stage is a static name ("input", "transitions", "texels", "classes",
+/* Progress: stage is a static name ("input", "transitions", "segment", "texels", "classes",
  * "coalesce", "pack", "stitch map"), fraction in [0,1]. Return nonzero to cancel
  * (the build then returns ISEAM_STATUS_CANCELLED). Called on the building thread. */
 typedef int (*iseam_progress_fn)(void* user_data, const char* stage, double fraction);
