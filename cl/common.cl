@@ -4,6 +4,11 @@
  * prepended to the others when the program is built. */
 #pragma OPENCL FP_CONTRACT OFF
 
+/* Helpers must be inlined: the kernels pass the format as a constant, and
+ * only inlining folds the per-format branches away (PoCL keeps plain
+ * `inline` functions out of line, with the format a run-time argument). */
+#define ISEAM_INLINE inline __attribute__((always_inline))
+
 /* Formats, as iseam_format. */
 #define ISEAM_UINT8 0
 #define ISEAM_UINT16 1
@@ -18,15 +23,15 @@
 
 /* Little-endian loads and stores through bytes: pixels have no alignment
  * guarantee when the row pitch is arbitrary. */
-inline uint load_u16(__global const uchar* p) { return (uint)p[0] | ((uint)p[1] << 8); }
-inline uint load_u32(__global const uchar* p) {
+ISEAM_INLINE uint load_u16(__global const uchar* p) { return (uint)p[0] | ((uint)p[1] << 8); }
+ISEAM_INLINE uint load_u32(__global const uchar* p) {
     return (uint)p[0] | ((uint)p[1] << 8) | ((uint)p[2] << 16) | ((uint)p[3] << 24);
 }
-inline void store_u16(__global uchar* p, uint v) {
+ISEAM_INLINE void store_u16(__global uchar* p, uint v) {
     p[0] = (uchar)v;
     p[1] = (uchar)(v >> 8);
 }
-inline void store_u32(__global uchar* p, uint v) {
+ISEAM_INLINE void store_u32(__global uchar* p, uint v) {
     p[0] = (uchar)v;
     p[1] = (uchar)(v >> 8);
     p[2] = (uchar)(v >> 16);
@@ -34,7 +39,7 @@ inline void store_u32(__global uchar* p, uint v) {
 }
 
 /* half.hpp: half_to_float, exact. */
-inline float iseam_half_to_float(uint h) {
+ISEAM_INLINE float iseam_half_to_float(uint h) {
     uint sign = (h & 0x8000u) << 16;
     uint e = (h >> 10) & 0x1fu, m = h & 0x3ffu, bits;
     if (e == 0x1fu) {
@@ -55,7 +60,7 @@ inline float iseam_half_to_float(uint h) {
 }
 
 /* half.hpp: float_to_half, round to nearest even. */
-inline uint iseam_float_to_half(float f) {
+ISEAM_INLINE uint iseam_float_to_half(float f) {
     uint x = as_uint(f);
     uint sign = (x >> 16) & 0x8000u;
     uint a = x & 0x7fffffffu;
@@ -75,7 +80,7 @@ inline uint iseam_float_to_half(float f) {
 }
 
 /* tables.hpp: srgb_encode, the same binary search over the same thresholds. */
-inline uint iseam_srgb_encode(__global const float* thresholds, float x) {
+ISEAM_INLINE uint iseam_srgb_encode(__global const float* thresholds, float x) {
     uint lo = 0u, hi = 255u;
     while (lo < hi) {
         uint mid = (lo + hi + 1u) >> 1;
@@ -85,7 +90,7 @@ inline uint iseam_srgb_encode(__global const float* thresholds, float x) {
     return lo;
 }
 
-inline float iseam_clamp_scaled(float acc, float maxv) {
+ISEAM_INLINE float iseam_clamp_scaled(float acc, float maxv) {
     float s = acc * maxv;
     if (!(s > 0.0f)) s = 0.0f;
     if (s > maxv) s = maxv;
@@ -94,7 +99,7 @@ inline float iseam_clamp_scaled(float acc, float maxv) {
 
 /* Channel c of a pixel as float. srgb_c: this channel goes through the sRGB
  * decode table (uint8 colour channels with the option on). */
-inline float iseam_decode(__global const uchar* p, uint c, int format, int srgb_c, __global const float* lut) {
+ISEAM_INLINE float iseam_decode(__global const uchar* p, uint c, int format, int srgb_c, __global const float* lut) {
     if (format == ISEAM_UINT8) return lut[(srgb_c ? LUT_SRGB_DECODE : LUT_UNORM8) + p[c]];
     if (format == ISEAM_UINT16) return lut[LUT_UNORM16 + load_u16(p + 2u * c)];
     if (format == ISEAM_HALF) return iseam_half_to_float(load_u16(p + 2u * c));
@@ -102,7 +107,7 @@ inline float iseam_decode(__global const uchar* p, uint c, int format, int srgb_
 }
 
 /* A NaN result is written as the canonical quiet NaN (reference.cpp). */
-inline void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c, __global const float* lut) {
+ISEAM_INLINE void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c, __global const float* lut) {
     if (format == ISEAM_UINT8) {
         p[c] = srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
     } else if (format == ISEAM_UINT16) {
@@ -117,7 +122,7 @@ inline void iseam_encode(__global uchar* p, uint c, float acc, int format, int s
 /* Byte offset of texel `index` (memory order, row * W + column), or -1 when
  * the index or the resulting pixel falls outside the image: the kernels never
  * trust the map (DESIGN section 5). */
-inline long iseam_texel_offset(uint index, uint width, ulong texels, ulong pitch, uint pixel, ulong limit) {
+ISEAM_INLINE long iseam_texel_offset(uint index, uint width, ulong texels, ulong pitch, uint pixel, ulong limit) {
     if ((ulong)index >= texels) return -1;
     /* tightly packed rows (the common case) need no division */
     ulong off = pitch == (ulong)width * pixel ? (ulong)index * pixel

@@ -1,26 +1,58 @@
 /* Stitch kernels (DESIGN section 6): one launch per wave, work-items over rows.
  * Map layout in one uint buffer per level: for a copy wave dst[rows] and
  * src[rows]; for a weighted wave dst[rows], offsets[rows + 1] (relative to the
- * wave's src), src[terms], weights[terms] (float bits). The host passes each
- * wave's bases and counts; every value read from the map is range-checked
- * here before it is used, so a map that was never validated can at worst
- * stitch wrong texels of this image, never touch memory outside it. */
+ * wave's src), src[terms], weights[terms] (float bits). The host lays the
+ * buffer out and passes each wave's bases and counts, so every position read
+ * from the map lies inside it; every value read from the map (texel indices,
+ * offsets) is range-checked here before it is used, so a map that was never
+ * validated can at worst stitch wrong texels of this image, never touch
+ * memory outside it.
+ *
+ * Each work-item does `per_item` consecutive rows: 1 on GPUs (coalesced), more
+ * on CPUs, where a work-item is a loop iteration and a tight loop over rows is
+ * what runs fast. */
 
-/* Copy waves: dst pixel <- src pixel, moved as `units` words of UNIT_T (the
- * largest of 4, 2, 1 bytes dividing the pixel size, the pitch and the image's
- * byte offset `base` in the buffer, chosen by the host). `limit`: bytes of the
- * image from `base` on. Each work-item does `per_item` consecutive rows: 1 on
- * GPUs (coalesced), more on CPUs, where a work-item is a loop iteration and a
- * tight loop over rows is what runs fast. */
-#define ISEAM_COPY_KERNEL(NAME, UNIT_T, UNIT_BYTES)                                                              \
+/* Copy waves on tightly packed rows (pitch = width * pixel, the common case):
+ * the image is an array of UNIT_T (the largest of 4, 2, 1 bytes dividing the
+ * pixel size and the image's offset in the buffer, chosen by the host), texel
+ * i is units words at i * units, and an index below `texels` is inside the
+ * image (the host checks the buffer holds texels * pixel bytes). No byte
+ * arithmetic and no division: this loop is a bare gather, as fast as one. */
+#define ISEAM_COPY_TIGHT_KERNEL(NAME, UNIT_T)                                                                      \
+    __kernel void NAME(__global UNIT_T* image, ulong base_units, ulong texels, uint units, __global const uint* map, \
+                       uint dst_base, uint src_base, uint rows, uint per_item) {                                  \
+        image += base_units;                                                                                       \
+        uint first = (uint)get_global_id(0) * per_item;                                                            \
+        uint end = min(first + per_item, rows);                                                                    \
+        for (uint r = first; r < end; ++r) {                                                                       \
+            uint d = map[dst_base + r], s = map[src_base + r];                                                     \
+            if ((ulong)d >= texels || (ulong)s >= texels) continue;                                                \
+            __global UNIT_T* out = image + (ulong)d * units;                                                       \
+            __global const UNIT_T* in = image + (ulong)s * units;                                                  \
+            if (units == 1u) {                                                                                     \
+                out[0] = in[0];                                                                                    \
+            } else {                                                                                               \
+                for (uint u = 0; u < units; ++u) out[u] = in[u];                                                   \
+            }                                                                                                      \
+        }                                                                                                          \
+    }
+
+ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_1, uchar)
+ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_2, ushort)
+ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_4, uint)
+
+/* Copy waves with any row pitch: dst pixel <- src pixel, moved as `units`
+ * words of UNIT_T (the largest of 4, 2, 1 bytes dividing the pixel size, the
+ * pitch and the image's byte offset `base` in the buffer). `limit`: bytes of
+ * the image from `base` on. */
+#define ISEAM_COPY_KERNEL(NAME, UNIT_T)                                                                          \
     __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
-                       uint pixel, uint units, __global const uint* map, uint map_words, uint dst_base,          \
+                       uint pixel, uint units, __global const uint* map, uint dst_base,                          \
                        uint src_base, uint rows, uint per_item) {                                                \
         image += base;                                                                                            \
-        ulong first = (ulong)get_global_id(0) * per_item;                                                         \
-        ulong end = min(first + per_item, (ulong)rows);                                                           \
-        for (ulong r = first; r < end; ++r) {                                                                     \
-            if (dst_base + r >= map_words || src_base + r >= map_words) return;                                   \
+        uint first = (uint)get_global_id(0) * per_item;                                                           \
+        uint end = min(first + per_item, rows);                                                                   \
+        for (uint r = first; r < end; ++r) {                                                                      \
             long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \
             long s = iseam_texel_offset(map[src_base + r], width, texels, pitch, pixel, limit);                   \
             if (d < 0 || s < 0) continue;                                                                          \
@@ -30,9 +62,9 @@
         }                                                                                                          \
     }
 
-ISEAM_COPY_KERNEL(stitch_copy_1, uchar, 1)
-ISEAM_COPY_KERNEL(stitch_copy_2, ushort, 2)
-ISEAM_COPY_KERNEL(stitch_copy_4, uint, 4)
+ISEAM_COPY_KERNEL(stitch_copy_1, uchar)
+ISEAM_COPY_KERNEL(stitch_copy_2, ushort)
+ISEAM_COPY_KERNEL(stitch_copy_4, uint)
 
 /* Weighted rows, the arithmetic of lib/runtime/reference.cpp. A row of one
  * term with weight 1.0f is a bit copy there, so here too. The channels are
@@ -40,7 +72,7 @@ ISEAM_COPY_KERNEL(stitch_copy_4, uint, 4)
  * rounded float operation as the reference's scalar one. With sRGB, channels
  * 0-2 are colour; channel 3 exists only in RGBA and is alpha (linear). One
  * pass: a bad source index abandons the row before anything is written. */
-inline float4 iseam_decode4(__global const uchar* p, uint channels, int format, int srgb,
+ISEAM_INLINE float4 iseam_decode4(__global const uchar* p, uint channels, int format, int srgb,
                             __global const float* lut) {
     float4 v = (float4)(0.0f);
     v.x = iseam_decode(p, 0u, format, srgb, lut);
@@ -50,13 +82,12 @@ inline float4 iseam_decode4(__global const uchar* p, uint channels, int format, 
     return v;
 }
 
-inline void iseam_weighted_row(__global uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
-                               uint pixel, uint channels, int srgb, __global const uint* map, uint map_words,
+ISEAM_INLINE void iseam_weighted_row(__global uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
+                               uint pixel, uint channels, int srgb, __global const uint* map,
                                uint dst_base, uint off_base, uint src_base, uint weight_base, uint r, uint terms,
                                __global const float* lut, const int format) {
-    if ((ulong)off_base + r + 1u >= map_words || (ulong)dst_base + r >= map_words) return;
     uint k0 = map[off_base + r], k1 = map[off_base + r + 1u];
-    if (k0 >= k1 || k1 > terms || (ulong)src_base + k1 > map_words || (ulong)weight_base + k1 > map_words) return;
+    if (k0 >= k1 || k1 > terms) return;
     long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);
     if (d < 0) return;
     __global uchar* out = image + d;
@@ -82,17 +113,47 @@ inline void iseam_weighted_row(__global uchar* image, ulong limit, uint width, u
     if (channels > 3u) iseam_encode(out, 3u, acc.w, format, 0, lut);
 }
 
+/* A weighted row is long enough that a CPU core has only a few rows' loads
+ * in flight, and the sources are scattered: without a hint each row waits
+ * for its cache misses. So a work-item doing many rows asks for the sources
+ * of the row ISEAM_AHEAD places ahead (a hint: it reads nothing). */
+#define ISEAM_AHEAD 8u
+/* OpenCL's prefetch() is a no-op in PoCL; on CPU targets its clang front end
+ * has the compiler builtin, which becomes a prefetch instruction. (GPUs launch
+ * one row per work-item and never get here; other targets keep prefetch().) */
+#if defined(__has_builtin) && (defined(__x86_64__) || defined(__aarch64__))
+#if __has_builtin(__builtin_prefetch)
+#define ISEAM_PREFETCH(p, bytes) __builtin_prefetch(p)
+#endif
+#endif
+#ifndef ISEAM_PREFETCH
+#define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
+#endif
+ISEAM_INLINE void iseam_prefetch_row(__global const uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
+                               uint pixel, __global const uint* map, uint off_base, uint src_base, uint r,
+                               uint terms) {
+    uint k0 = map[off_base + r], k1 = min(map[off_base + r + 1u], terms);
+    for (uint k = k0; k < k1; ++k) {
+        long s = iseam_texel_offset(map[src_base + k], width, texels, pitch, pixel, limit);
+        if (s >= 0) ISEAM_PREFETCH(image + s, (size_t)pixel);
+    }
+}
+
 #define ISEAM_WEIGHTED_KERNEL(NAME, FORMAT)                                                                       \
     __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
-                       uint pixel, uint channels, int srgb, __global const uint* map, uint map_words,            \
+                       uint pixel, uint channels, int srgb, __global const uint* map,                            \
                        uint dst_base, uint off_base, uint src_base, uint weight_base, uint rows, uint terms,     \
                        __global const float* lut, uint per_item) {                                               \
         image += base;                                                                                            \
-        ulong first = (ulong)get_global_id(0) * per_item;                                                         \
-        ulong end = min(first + per_item, (ulong)rows);                                                           \
-        for (ulong r = first; r < end; ++r)                                                                       \
-            iseam_weighted_row(image, limit, width, texels, pitch, pixel, channels, srgb, map, map_words,        \
-                               dst_base, off_base, src_base, weight_base, (uint)r, terms, lut, FORMAT);          \
+        uint first = (uint)get_global_id(0) * per_item;                                                           \
+        uint end = min(first + per_item, rows);                                                                   \
+        for (uint r = first; r < end; ++r) {                                                                      \
+            if (r + ISEAM_AHEAD < end)                                                                            \
+                iseam_prefetch_row(image, limit, width, texels, pitch, pixel, map, off_base, src_base,           \
+                                   r + ISEAM_AHEAD, terms);                                                       \
+            iseam_weighted_row(image, limit, width, texels, pitch, pixel, channels, srgb, map, dst_base,         \
+                               off_base, src_base, weight_base, r, terms, lut, FORMAT);                           \
+        }                                                                                                         \
     }
 
 ISEAM_WEIGHTED_KERNEL(stitch_weighted_u8, ISEAM_UINT8)

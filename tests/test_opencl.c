@@ -599,7 +599,8 @@ static void out_of_order_queue_refused(void** state) {
 
 /* Out-of-range indices handed straight to the kernels: valid rows are
  * applied, every other row is skipped, and no byte outside the image changes
- * (guard bytes around it, in host memory and in a cl_mem buffer). */
+ * (guard bytes around it, in host memory and in a cl_mem buffer), with padded
+ * rows and with tightly packed ones (their own copy kernels). */
 static void unvalidated_map_stays_inside_the_image(void** state) {
     (void)state;
     const uint32_t w = 8, h = 6, n = w * h;
@@ -617,9 +618,11 @@ static void unvalidated_map_stays_inside_the_image(void** state) {
     iseam_device_map* dmap = NULL;
     expect_ok(iseam_testing_upload_unvalidated(g_runtime, w, h, 2, waves, &dmap), "iseam_testing_upload_unvalidated");
     enum { GUARD = 4096 };
-    for (int f = 0; f < 4; ++f) {
+    for (int run = 0; run < 8; ++run) {
+        const int f = run % 4, padded = run < 4;
         const uint32_t c = 3;
-        const size_t pixel = c * iseam_format_size(kFormats[f]), pitch = w * pixel + 3, span = (h - 1) * pitch + w * pixel;
+        const size_t pixel = c * iseam_format_size(kFormats[f]), pitch = w * pixel + (padded ? 3 : 0);
+        const size_t span = (h - 1) * pitch + w * pixel;
         const size_t total = GUARD + span + GUARD;
         uint8_t* mem = malloc(total);
         fill_random(mem, total, kFormats[f], 0, 1, 1);

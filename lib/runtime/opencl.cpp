@@ -381,6 +381,8 @@ void Runtime::init_program() {
     lut_ = entry.lut;
     try {
         static const char* const copy_names[3] = {"stitch_copy_1", "stitch_copy_2", "stitch_copy_4"};
+        static const char* const copy_tight_names[3] = {"stitch_copy_tight_1", "stitch_copy_tight_2",
+                                                        "stitch_copy_tight_4"};
         static const char* const weighted_names[4] = {"stitch_weighted_u8", "stitch_weighted_u16",
                                                       "stitch_weighted_f16", "stitch_weighted_f32"};
         cl_int e = CL_SUCCESS;
@@ -402,6 +404,7 @@ void Runtime::init_program() {
             return k;
         };
         for (int i = 0; i < 3; ++i) copy_[i] = make(copy_names[i]);
+        for (int i = 0; i < 3; ++i) copy_tight_[i] = make(copy_tight_names[i]);
         for (int i = 0; i < 4; ++i) weighted_[i] = make(weighted_names[i]);
         // a power of two no larger than every kernel's limit
         local_size_ = 1;
@@ -410,6 +413,8 @@ void Runtime::init_program() {
         local_size_max_ = limit;
     } catch (...) {
         for (cl_kernel& k : copy_)
+            if (k) clReleaseKernel(k);
+        for (cl_kernel& k : copy_tight_)
             if (k) clReleaseKernel(k);
         for (cl_kernel& k : weighted_)
             if (k) clReleaseKernel(k);
@@ -421,6 +426,8 @@ void Runtime::init_program() {
 Runtime::~Runtime() {
     if (queue_) clFinish(queue_);
     for (cl_kernel k : copy_)
+        if (k) clReleaseKernel(k);
+    for (cl_kernel k : copy_tight_)
         if (k) clReleaseKernel(k);
     for (cl_kernel k : weighted_)
         if (k) clReleaseKernel(k);
@@ -512,31 +519,54 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
     while (unit > 0 && (pixel % (1u << unit) || pitch % (1u << unit) || base % (1u << unit) ||
                         alignment_hint % (1u << unit)))
         --unit;
+    // Tightly packed rows: texel i is at i * pixel, so the copy kernels index
+    // words directly (limit then covers exactly texels * pixel bytes).
+    const bool tight = pitch == cl_ulong(width) * pixel && limit == texels * pixel;
     const cl_uint per_item = rows_per_item_;
     for (const DeviceWave& w : l.waves) {
         if (w.rows == 0) continue;
-        cl_kernel k = w.copies ? copy_[unit] : weighted_[g.format];
+        // The kernels trust the bases and counts (they check the map's values):
+        // upload() laid the buffer out, so this holds by construction.
+        const uint64_t end = w.copies ? uint64_t(w.src_base) + w.rows
+                                      : uint64_t(w.weight_base) + w.terms;
+        ISEAM_CHECK(uint64_t(w.dst_base) + w.rows <= words && end <= words &&
+                        (w.copies || uint64_t(w.off_base) + w.rows + 1 <= words),
+                    ISEAM_STATUS_INTERNAL_ERROR, "device map wave layout exceeds its buffer (%u words)", words);
+        cl_kernel k = w.copies ? (tight ? copy_tight_[unit] : copy_[unit]) : weighted_[g.format];
         cl_uint i = 0;
         set_arg(k, i++, image);
-        set_arg(k, i++, base);
-        set_arg(k, i++, limit);
-        set_arg(k, i++, width);
-        set_arg(k, i++, texels);
-        set_arg(k, i++, pitch);
-        set_arg(k, i++, pixel);
-        if (w.copies) {
+        if (w.copies && tight) {
+            set_arg(k, i++, cl_ulong(base >> unit));
+            set_arg(k, i++, texels);
             set_arg(k, i++, cl_uint(pixel >> unit));
             set_arg(k, i++, l.buffer);
-            set_arg(k, i++, words);
+            set_arg(k, i++, cl_uint(w.dst_base));
+            set_arg(k, i++, cl_uint(w.src_base));
+            set_arg(k, i++, cl_uint(w.rows));
+            set_arg(k, i++, per_item);
+        } else if (w.copies) {
+            set_arg(k, i++, base);
+            set_arg(k, i++, limit);
+            set_arg(k, i++, width);
+            set_arg(k, i++, texels);
+            set_arg(k, i++, pitch);
+            set_arg(k, i++, pixel);
+            set_arg(k, i++, cl_uint(pixel >> unit));
+            set_arg(k, i++, l.buffer);
             set_arg(k, i++, cl_uint(w.dst_base));
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
             set_arg(k, i++, per_item);
         } else {
+            set_arg(k, i++, base);
+            set_arg(k, i++, limit);
+            set_arg(k, i++, width);
+            set_arg(k, i++, texels);
+            set_arg(k, i++, pitch);
+            set_arg(k, i++, pixel);
             set_arg(k, i++, channels);
             set_arg(k, i++, srgb_flag);
             set_arg(k, i++, l.buffer);
-            set_arg(k, i++, words);
             set_arg(k, i++, cl_uint(w.dst_base));
             set_arg(k, i++, cl_uint(w.off_base));
             set_arg(k, i++, cl_uint(w.src_base));

@@ -128,7 +128,8 @@ private:
     bool program_reused_ = false;
     cl_program program_ = nullptr;  // owned by the cache
     cl_mem lut_ = nullptr;          // owned by the cache
-    cl_kernel copy_[3] = {nullptr, nullptr, nullptr};      // units of 1, 2, 4 bytes
+    cl_kernel copy_[3] = {nullptr, nullptr, nullptr};        // any pitch; units of 1, 2, 4 bytes
+    cl_kernel copy_tight_[3] = {nullptr, nullptr, nullptr};  // pitch = width * pixel
     cl_kernel weighted_[4] = {nullptr, nullptr, nullptr, nullptr};  // by iseam_format
     size_t local_size_ = 64;
     cl_uint rows_per_item_ = 1;  // consecutive rows per work-item (cl/stitch.cl)

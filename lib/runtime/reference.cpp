@@ -185,7 +185,14 @@ void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& ima
             copy_rows(wave, pixel, at);
             continue;
         }
+        // A weighted row is long, so few rows' loads are in flight at once and
+        // each waits for its scattered sources: ask for those of a row kAhead
+        // places on (a hint, as in cl/stitch.cl).
+        constexpr size_t kAhead = 8;
         for (size_t r = 0; r < wave.dst.size(); ++r) {
+            if (r + kAhead < wave.dst.size())
+                for (uint32_t k = wave.offsets[r + kAhead]; k < wave.offsets[r + kAhead + 1]; ++k)
+                    __builtin_prefetch(at(wave.src[k]));
             const uint32_t k0 = wave.offsets[r], k1 = wave.offsets[r + 1];
             uint8_t* out = at(wave.dst[r]);
             if (k1 - k0 == 1 && wave.weights[k0] == 1.0f) {
