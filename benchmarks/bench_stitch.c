@@ -339,7 +339,10 @@ static void run_reference(void* p) {
 
 /* gather: the identity gather (idx[i] = i). map_gather: the map's own copy
  * rows, image[dst[i]] = image[src[i]], with no checks: the cost of the
- * access pattern alone. */
+ * access pattern alone. line_sweep: reads and writes back every 64-byte line
+ * the map touches (its rows' destinations and sources), once each, in address
+ * order: the least memory traffic any stitch of this map can cause on a
+ * row-major image, at the most favourable order. */
 static const char* kGatherSource =
     "__kernel void gather(__global uint* dst, __global const uint* src, __global const uint* idx, uint n) {\n"
     "    uint i = get_global_id(0);\n"
@@ -348,6 +351,10 @@ static const char* kGatherSource =
     "__kernel void map_gather(__global uint* image, __global const uint* dst, __global const uint* src, uint n) {\n"
     "    uint i = get_global_id(0);\n"
     "    if (i < n) image[dst[i]] = image[src[i]];\n"
+    "}\n"
+    "__kernel void line_sweep(__global uint16* image, __global const uint* lines, uint n) {\n"
+    "    uint i = get_global_id(0);\n"
+    "    if (i < n) { uint16 v = image[lines[i]]; v.s0 += 1u; image[lines[i]] = v; }\n"
     "}\n";
 
 static cl_kernel make_kernel(cl_context ctx, cl_device_id dev, const char* name) {
@@ -405,13 +412,39 @@ static int first_call(void) {
     return 0;
 }
 
+/* The distinct 64-byte lines (16 RGBA8 texels) the map's rows write or
+ * read, in address order. */
+static int cmp_u32(const void* a, const void* b) {
+    const uint32_t x = *(const uint32_t*)a, y = *(const uint32_t*)b;
+    return x < y ? -1 : x > y;
+}
+static uint32_t* touched_lines(const iseam_stitch_map* map, uint32_t* count) {
+    iseam_stitch_map_info mi;
+    mi.struct_size = sizeof mi;
+    CHECK(iseam_stitch_map_get_info(map, &mi));
+    uint32_t* lines = malloc((mi.rows + mi.terms + 1) * sizeof *lines);
+    size_t n = 0;
+    for (uint32_t k = 0; k < iseam_stitch_map_level_waves(map, 0); ++k) {
+        iseam_wave_view v;
+        CHECK(iseam_stitch_map_get_wave(map, 0, k, &v));
+        for (uint32_t r = 0; r < v.rows; ++r) lines[n++] = v.dst[r] / 16;
+        for (uint32_t t = 0; t < v.terms; ++t) lines[n++] = v.src[t] / 16;
+    }
+    qsort(lines, n, sizeof *lines, cmp_u32);
+    size_t d = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (d == 0 || lines[i] != lines[d - 1]) lines[d++] = lines[i];
+    *count = (uint32_t)d;
+    return lines;
+}
+
 /* One table row: the baselines and the three stitch paths on an RGBA8 image
  * of the map's size. */
 typedef struct bench_env {
     iseam_runtime* rt;
     cl_context ctx;
     cl_command_queue queue;
-    cl_kernel gather, map_gather;
+    cl_kernel gather, map_gather, line_sweep;
 } bench_env;
 
 static void bench_map(const bench_env* env, const char* label, const iseam_stitch_map* map) {
@@ -484,6 +517,22 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
         clReleaseMemObject(m_src);
     }
 
+    /* the touched lines, each once, in address order */
+    uint32_t nlines = 0;
+    uint32_t* lines = touched_lines(map, &nlines);
+    cl_mem m_lines = clCreateBuffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, nlines * 4, lines, &e);
+    CL_CHECK(e);
+    CL_CHECK(clSetKernelArg(env->line_sweep, 0, sizeof image, &image));
+    CL_CHECK(clSetKernelArg(env->line_sweep, 1, sizeof m_lines, &m_lines));
+    CL_CHECK(clSetKernelArg(env->line_sweep, 2, sizeof nlines, &nlines));
+    bench_ctx sc = c;
+    sc.gather = env->line_sweep;
+    sc.gather_global = (nlines + 255) / 256 * 256;
+    run_cl_gather(&sc);
+    const double t_sweep = best_time(run_cl_gather, &sc, 0.3, 20);
+    clReleaseMemObject(m_lines);
+    free(lines);
+
     /* OpenCL stitch on a device buffer (the per-frame path) */
     CHECK(iseam_runtime_upload(env->rt, map, &c.dmap));
     iseam_cl_image ci = {image, 0, w, h, 4, ISEAM_FORMAT_UINT8, 0};
@@ -499,17 +548,18 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     const double t_ref = best_time(run_reference, &c, budget, 30);
 
     const double r_cl = rows / t_cl, r_ref = rows / t_ref;
-    const double r_cg = rows / t_cgather, r_hg = rows / t_hgather;
+    const double r_cg = rows / t_cgather, r_hg = rows / t_hgather, r_sw = rows / t_sweep;
     char mg[16] = "-", mr[16] = "-", size[24];
     if (t_mgather > 0) {
         snprintf(mg, sizeof mg, "%.1f", rows / t_mgather / 1e6);
         snprintf(mr, sizeof mr, "%.2f", t_mgather / t_cl);
     }
     snprintf(size, sizeof size, "%ux%u", w, h);
-    printf("%-9s %-8s %8llu %4.1f %2u | %6.2f %8.1f %8.1f %8s | %7.3f %8.1f %5.2f %5s %8.3f | %7.3f %8.1f %5.2f\n",
-           size, label, (unsigned long long)rows, 100.0 * rows / texels, mi.waves, 2.0 * bytes / t_memcpy / 1e9,
-           r_cg / 1e6, r_hg / 1e6, mg, 1e3 * t_cl, r_cl / 1e6, r_cl / r_cg, mr, 1e3 * t_clhost, 1e3 * t_ref,
-           r_ref / 1e6, r_ref / r_hg);
+    printf("%-9s %-8s %8llu %4.1f %2u %4.2f | %6.2f %8.1f %8.1f %8s %8.1f %5.2f | %7.3f %8.1f %5.2f %5s %5.2f %8.3f | "
+           "%7.3f %8.1f %5.2f\n",
+           size, label, (unsigned long long)rows, 100.0 * rows / texels, mi.waves, (double)nlines / rows,
+           2.0 * bytes / t_memcpy / 1e9, r_cg / 1e6, r_hg / 1e6, mg, r_sw / 1e6, r_sw / r_cg, 1e3 * t_cl, r_cl / 1e6,
+           r_cl / r_cg, mr, r_cl / r_sw, 1e3 * t_clhost, 1e3 * t_ref, r_ref / 1e6, r_ref / r_hg);
     fflush(stdout);
     clReleaseMemObject(image);
     clReleaseMemObject(g_src);
@@ -557,7 +607,8 @@ int main(int argc, char** argv) {
     CL_CHECK(clGetCommandQueueInfo(queue, CL_QUEUE_DEVICE, sizeof dev, &dev, NULL));
     cl_kernel gather = make_kernel(ctx, dev, "gather");
     cl_kernel map_gather = make_kernel(ctx, dev, "map_gather");
-    const bench_env env = {rt, ctx, queue, gather, map_gather};
+    cl_kernel line_sweep = make_kernel(ctx, dev, "line_sweep");
+    const bench_env env = {rt, ctx, queue, gather, map_gather, line_sweep};
     printf("device: %s (%s), %u compute units\n", info.device.name, info.device.platform, info.device.compute_units);
     printf("maps: copies/weighted: crafted, %ux%u charts, border texels constrained, rows in dst order; 'weighted'\n"
            "  = 20%% of rows as 4-term rows in a 2nd wave; cubeN:K = iseam_atlas_build of a 6xNxN quad cube at\n"
@@ -566,14 +617,17 @@ int main(int argc, char** argv) {
     printf("rates in million constrained texels per second (Mtex/s), best of several calls; memcpy counts bytes read\n"
            "+ written; gatherCL / gatherC: identity gather (dst[i] = src[idx[i]], idx[i] = i) over as many texels\n"
            "as rows, OpenCL on the device / C on one host thread; mapgthr: the map's copy rows as a bare OpenCL\n"
-           "gather (no checks); CL: iseam_runtime_apply_cl_buffer + finish; ratio: CL / gatherCL and\n"
-           "ref / gatherC; /map: CL / mapgthr; CLhost: iseam_runtime_apply on host memory;\n"
-           "ref: iseam_stitch_map_apply (one thread)\n\n");
-    printf("%-9s %-8s %8s %4s %2s | %6s %8s %8s %8s | %7s %8s %5s %5s %8s | %7s %8s %5s\n", "atlas", "map", "rows",
-           "rows", "wv", "memcpy", "gatherCL", "gatherC", "mapgthr", "CL ms", "CL", "ratio", "/map", "CLhost",
-           "ref ms", "ref", "ratio");
-    printf("%-9s %-8s %8s %4s %2s | %6s %8s %8s %8s | %7s %8s %5s %5s %8s | %7s %8s %5s\n", "", "", "", "%", "",
-           "GB/s", "Mtex/s", "Mtex/s", "Mtex/s", "", "Mtex/s", "", "", "ms", "", "Mtex/s", "");
+           "gather (no checks); lines/row: distinct 64-byte lines the rows write or read, per row; sweep: every\n"
+           "such line read and written once in address order (the least traffic any stitch of the map causes on\n"
+           "a row-major image), ceil = sweep / gatherCL, the best ratio a kernel could reach; CL:\n"
+           "iseam_runtime_apply_cl_buffer + finish; ratio: CL / gatherCL and ref / gatherC; /map: CL / mapgthr;\n"
+           "/swp: CL / sweep; CLhost: iseam_runtime_apply on host memory; ref: iseam_stitch_map_apply (one thread)\n\n");
+    printf("%-9s %-8s %8s %4s %2s %4s | %6s %8s %8s %8s %8s %5s | %7s %8s %5s %5s %5s %8s | %7s %8s %5s\n", "atlas",
+           "map", "rows", "rows", "wv", "line", "memcpy", "gatherCL", "gatherC", "mapgthr", "sweep", "ceil", "CL ms",
+           "CL", "ratio", "/map", "/swp", "CLhost", "ref ms", "ref", "ratio");
+    printf("%-9s %-8s %8s %4s %2s %4s | %6s %8s %8s %8s %8s %5s | %7s %8s %5s %5s %5s %8s | %7s %8s %5s\n", "", "",
+           "", "%", "", "/row", "GB/s", "Mtex/s", "Mtex/s", "Mtex/s", "Mtex/s", "", "", "Mtex/s", "", "", "", "ms", "",
+           "Mtex/s", "");
 
     for (int si = 0; si < nsizes; ++si)
         for (int weighted = 0; weighted <= 1; ++weighted) {
@@ -637,6 +691,7 @@ int main(int argc, char** argv) {
     }
     clReleaseKernel(gather);
     clReleaseKernel(map_gather);
+    clReleaseKernel(line_sweep);
     iseam_runtime_destroy(rt);
     return 0;
 }

@@ -609,12 +609,14 @@ static void unvalidated_map_stays_inside_the_image(void** state) {
     const uint32_t c_off[7] = {0, 1, 2, 3, 4, 5, 6};
     const uint32_t c_src[6] = {1, 2, 3, n, 0x80000000u, 0};
     const float c_w[6] = {1, 1, 1, 1, 1, 1};
-    /* wave 1: weighted rows with bad indices and broken offsets */
-    const uint32_t g_dst[6] = {10, n, 11, 12, 13, 14};
-    const uint32_t g_off[7] = {0, 2, 4, 6, 5, 1000, 0xffffffffu};
+    /* wave 1: weighted rows with bad indices and broken offsets; rows 6-15
+     * are broken too, so that a CPU work-item's prefetch of the row 8 ahead
+     * (cl/stitch.cl) meets bad offsets and indices as well */
+    const uint32_t g_dst[16] = {10, n, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24};
+    const uint32_t g_off[17] = {0, 2, 4, 6, 5, 1000, 0xffffffffu, 0, 0xfffffff0u, 3, 3, 7, 1, 5, 5, 0xffffffffu, 2};
     const uint32_t g_src[6] = {1, 2, 1, 2, n + 3, 2};
     const float g_w[6] = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
-    const iseam_wave_view waves[2] = {{6, 6, c_dst, c_off, c_src, c_w}, {6, 6, g_dst, g_off, g_src, g_w}};
+    const iseam_wave_view waves[2] = {{6, 6, c_dst, c_off, c_src, c_w}, {16, 6, g_dst, g_off, g_src, g_w}};
     iseam_device_map* dmap = NULL;
     expect_ok(iseam_testing_upload_unvalidated(g_runtime, w, h, 2, waves, &dmap), "iseam_testing_upload_unvalidated");
     enum { GUARD = 4096 };
@@ -643,6 +645,7 @@ static void unvalidated_map_stays_inside_the_image(void** state) {
         assert_memory_equal(AT(px, 12), AT(before + GUARD, 12), pixel);
         assert_memory_equal(AT(px, 13), AT(before + GUARD, 13), pixel);
         assert_memory_equal(AT(px, 14), AT(before + GUARD, 14), pixel);
+        for (uint32_t i = 15; i <= 24; ++i) assert_memory_equal(AT(px, i), AT(before + GUARD, i), pixel);
 
         /* the same through a cl_mem buffer with guards */
         iseam_runtime_info gi;
