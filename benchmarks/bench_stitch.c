@@ -15,12 +15,16 @@
  *     [--cube N:K]...  also pipeline maps: a stitch map file (`iseam build`), or a cube of
  *     6 N x N quads built here at scale K without coalescing (--sizes '' for no crafted maps)
  *   bench_stitch --first-call                          runtime create + upload + first apply
+ *   --huge-pages: host images (CLhost, ref) on 2 MiB pages where the kernel allows it
+ *     (madvise(MADV_HUGEPAGE)); the device-buffer columns are unchanged
  */
-#define _POSIX_C_SOURCE 199309L
+#define _DEFAULT_SOURCE /* madvise */
+#define _POSIX_C_SOURCE 200112L
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #ifndef CL_TARGET_OPENCL_VERSION
@@ -82,6 +86,20 @@ static double best_time(timed_fn f, void* ctx, double budget, int max) {
             t[j - 1] = x;
         }
     return t[0];
+}
+
+/* Host images: 2 MiB aligned, on huge pages with --huge-pages (fewer TLB
+ * misses for scattered texels; only a hint to the kernel). */
+static int g_huge_pages;
+static void* image_alloc(size_t bytes) {
+    const size_t huge = (size_t)1 << 21, rounded = (bytes + huge - 1) / huge * huge;
+    void* p = NULL;
+    if (posix_memalign(&p, huge, rounded) != 0) {
+        fprintf(stderr, "bench_stitch: out of memory (%zu bytes)\n", rounded);
+        exit(1);
+    }
+    if (g_huge_pages) madvise(p, rounded, MADV_HUGEPAGE);
+    return p;
 }
 
 /* ----------------------------------------------------------- crafted maps */
@@ -462,8 +480,8 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     c.queue = env->queue;
     c.gather = env->gather;
     c.map = map;
-    c.a = malloc(bytes);
-    c.b = malloc(bytes);
+    c.a = image_alloc(bytes);
+    c.b = image_alloc(bytes);
     for (size_t i = 0; i < bytes; ++i) c.a[i] = (uint8_t)rng();
     memcpy(c.b, c.a, bytes);
     c.bytes = bytes;
@@ -586,6 +604,7 @@ int main(int argc, char** argv) {
             ++ncubes;
         if (!strcmp(argv[i], "--map") && i + 1 < argc && nmaps < 8) maps[nmaps++] = argv[++i];
         if (!strcmp(argv[i], "--first-call")) return first_call();
+        if (!strcmp(argv[i], "--huge-pages")) g_huge_pages = 1;
         if (!strcmp(argv[i], "--chart") && i + 1 < argc) chart = (uint32_t)atoi(argv[++i]);
         if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
             nsizes = 0;
@@ -609,7 +628,8 @@ int main(int argc, char** argv) {
     cl_kernel map_gather = make_kernel(ctx, dev, "map_gather");
     cl_kernel line_sweep = make_kernel(ctx, dev, "line_sweep");
     const bench_env env = {rt, ctx, queue, gather, map_gather, line_sweep};
-    printf("device: %s (%s), %u compute units\n", info.device.name, info.device.platform, info.device.compute_units);
+    printf("device: %s (%s), %u compute units; host images on %s pages\n", info.device.name, info.device.platform,
+           info.device.compute_units, g_huge_pages ? "huge (madvise)" : "normal");
     printf("maps: copies/weighted: crafted, %ux%u charts, border texels constrained, rows in dst order; 'weighted'\n"
            "  = 20%% of rows as 4-term rows in a 2nd wave; cubeN:K = iseam_atlas_build of a 6xNxN quad cube at\n"
            "  scale K, one chart per facet (the pipeline's own map); wv = waves\n",

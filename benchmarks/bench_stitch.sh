@@ -6,7 +6,8 @@
 # build) cold and cached. About a minute.
 #
 #   benchmarks/bench_stitch.sh [BUILD_DIR] [-- bench_stitch arguments]
-# (default arguments: the crafted sizes and --cube 32:16 --cube 64:16 --cube 128:16)
+# (default arguments: the crafted sizes and --cube 32:16 --cube 64:16 --cube 128:16;
+# e.g. -- --huge-pages --sizes 4096,8192 --cube 128:16 to see huge pages' effect)
 # BUILD_DIR defaults to build/ (configured and built if missing).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
