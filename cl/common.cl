@@ -107,7 +107,8 @@ ISEAM_INLINE float iseam_decode(__global const uchar* p, uint c, int format, int
 }
 
 /* A NaN result is written as the canonical quiet NaN (reference.cpp). */
-ISEAM_INLINE void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c, __global const float* lut) {
+ISEAM_INLINE void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c,
+                               __global const float* lut) {
     if (format == ISEAM_UINT8) {
         p[c] = srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
     } else if (format == ISEAM_UINT16) {

@@ -73,7 +73,7 @@ ISEAM_COPY_KERNEL(stitch_copy_4, uint)
  * 0-2 are colour; channel 3 exists only in RGBA and is alpha (linear). One
  * pass: a bad source index abandons the row before anything is written. */
 ISEAM_INLINE float4 iseam_decode4(__global const uchar* p, uint channels, int format, int srgb,
-                            __global const float* lut) {
+                                  __global const float* lut) {
     float4 v = (float4)(0.0f);
     v.x = iseam_decode(p, 0u, format, srgb, lut);
     if (channels > 1u) v.y = iseam_decode(p, 1u, format, srgb, lut);
@@ -83,9 +83,9 @@ ISEAM_INLINE float4 iseam_decode4(__global const uchar* p, uint channels, int fo
 }
 
 ISEAM_INLINE void iseam_weighted_row(__global uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
-                               uint pixel, uint channels, int srgb, __global const uint* map,
-                               uint dst_base, uint off_base, uint src_base, uint weight_base, uint r, uint terms,
-                               __global const float* lut, const int format) {
+                                     uint pixel, uint channels, int srgb, __global const uint* map,
+                                     uint dst_base, uint off_base, uint src_base, uint weight_base, uint r, uint terms,
+                                     __global const float* lut, const int format) {
     uint k0 = map[off_base + r], k1 = map[off_base + r + 1u];
     if (k0 >= k1 || k1 > terms) return;
     long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);
@@ -116,7 +116,8 @@ ISEAM_INLINE void iseam_weighted_row(__global uchar* image, ulong limit, uint wi
 /* A weighted row is long enough that a CPU core has only a few rows' loads
  * in flight, and the sources are scattered: without a hint each row waits
  * for its cache misses. So a work-item doing many rows asks for the sources
- * of the row ISEAM_AHEAD places ahead (a hint: it reads nothing). */
+ * of the row ISEAM_AHEAD places ahead (its first 8 terms; a hint: it reads
+ * nothing). */
 #define ISEAM_AHEAD 8u
 /* OpenCL's prefetch() is a no-op in PoCL; on CPU targets its clang front end
  * has the compiler builtin, which becomes a prefetch instruction. (GPUs launch
@@ -130,9 +131,9 @@ ISEAM_INLINE void iseam_weighted_row(__global uchar* image, ulong limit, uint wi
 #define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
 #endif
 ISEAM_INLINE void iseam_prefetch_row(__global const uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
-                               uint pixel, __global const uint* map, uint off_base, uint src_base, uint r,
-                               uint terms) {
-    uint k0 = map[off_base + r], k1 = min(map[off_base + r + 1u], terms);
+                                     uint pixel, __global const uint* map, uint off_base, uint src_base, uint r,
+                                     uint terms) {
+    uint k0 = map[off_base + r], k1 = min(min(map[off_base + r + 1u], terms), k0 + 8u);
     for (uint k = k0; k < k1; ++k) {
         long s = iseam_texel_offset(map[src_base + k], width, texels, pitch, pixel, limit);
         if (s >= 0) ISEAM_PREFETCH(image + s, (size_t)pixel);
