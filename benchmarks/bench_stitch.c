@@ -514,7 +514,8 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
 
     /* the copy rows' own pattern without checks (one wave of copies only) */
     double t_mgather = 0;
-    cl_mem image = clCreateBuffer(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, bytes, c.a, &e);
+    /* whole 64-byte lines, for line_sweep (c.a is 2 MiB-rounded) */
+    cl_mem image = clCreateBuffer(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, (bytes + 63) / 64 * 64, c.a, &e);
     CL_CHECK(e);
     if (copies_only) {
         iseam_wave_view wv;

@@ -527,8 +527,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
         if (w.rows == 0) continue;
         // The kernels trust the bases and counts (they check the map's values):
         // upload() laid the buffer out, so this holds by construction.
-        const uint64_t end = w.copies ? uint64_t(w.src_base) + w.rows
-                                      : uint64_t(w.weight_base) + w.terms;
+        const uint64_t end = w.copies ? uint64_t(w.src_base) + w.rows : uint64_t(w.weight_base) + w.terms;
         ISEAM_CHECK(uint64_t(w.dst_base) + w.rows <= words && end <= words &&
                         (w.copies || uint64_t(w.off_base) + w.rows + 1 <= words),
                     ISEAM_STATUS_INTERNAL_ERROR, "device map wave layout exceeds its buffer (%u words)", words);
@@ -544,37 +543,34 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
             set_arg(k, i++, per_item);
-        } else if (w.copies) {
-            set_arg(k, i++, base);
-            set_arg(k, i++, limit);
-            set_arg(k, i++, width);
-            set_arg(k, i++, texels);
-            set_arg(k, i++, pitch);
-            set_arg(k, i++, pixel);
-            set_arg(k, i++, cl_uint(pixel >> unit));
-            set_arg(k, i++, l.buffer);
-            set_arg(k, i++, cl_uint(w.dst_base));
-            set_arg(k, i++, cl_uint(w.src_base));
-            set_arg(k, i++, cl_uint(w.rows));
-            set_arg(k, i++, per_item);
         } else {
+            // the image's geometry, as cl/common.cl iseam_texel_offset takes it
             set_arg(k, i++, base);
             set_arg(k, i++, limit);
             set_arg(k, i++, width);
             set_arg(k, i++, texels);
             set_arg(k, i++, pitch);
             set_arg(k, i++, pixel);
-            set_arg(k, i++, channels);
-            set_arg(k, i++, srgb_flag);
-            set_arg(k, i++, l.buffer);
-            set_arg(k, i++, cl_uint(w.dst_base));
-            set_arg(k, i++, cl_uint(w.off_base));
-            set_arg(k, i++, cl_uint(w.src_base));
-            set_arg(k, i++, cl_uint(w.weight_base));
-            set_arg(k, i++, cl_uint(w.rows));
-            set_arg(k, i++, cl_uint(w.terms));
-            set_arg(k, i++, lut_);
-            set_arg(k, i++, per_item);
+            if (w.copies) {
+                set_arg(k, i++, cl_uint(pixel >> unit));
+                set_arg(k, i++, l.buffer);
+                set_arg(k, i++, cl_uint(w.dst_base));
+                set_arg(k, i++, cl_uint(w.src_base));
+                set_arg(k, i++, cl_uint(w.rows));
+                set_arg(k, i++, per_item);
+            } else {
+                set_arg(k, i++, channels);
+                set_arg(k, i++, srgb_flag);
+                set_arg(k, i++, l.buffer);
+                set_arg(k, i++, cl_uint(w.dst_base));
+                set_arg(k, i++, cl_uint(w.off_base));
+                set_arg(k, i++, cl_uint(w.src_base));
+                set_arg(k, i++, cl_uint(w.weight_base));
+                set_arg(k, i++, cl_uint(w.rows));
+                set_arg(k, i++, cl_uint(w.terms));
+                set_arg(k, i++, lut_);
+                set_arg(k, i++, per_item);
+            }
         }
         const size_t local = local_size_;
         const size_t items = (size_t(w.rows) + per_item - 1) / per_item;
