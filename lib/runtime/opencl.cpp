@@ -533,10 +533,23 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
                     ISEAM_STATUS_INTERNAL_ERROR, "device map wave layout exceeds its buffer (%u words)", words);
         cl_kernel k = w.copies ? (tight ? copy_tight_[unit] : copy_[unit]) : weighted_[g.format];
         cl_uint i = 0;
-        set_arg(k, i++, image);
-        if (w.copies && tight) {
-            set_arg(k, i++, cl_ulong(base >> unit));
+        // the image's geometry, as cl/common.cl iseam_texel_offset takes it
+        auto set_geometry = [&] {
+            set_arg(k, i++, base);
+            set_arg(k, i++, limit);
+            set_arg(k, i++, width);
             set_arg(k, i++, texels);
+            set_arg(k, i++, pitch);
+            set_arg(k, i++, pixel);
+        };
+        set_arg(k, i++, image);
+        if (w.copies) {
+            if (tight) {
+                set_arg(k, i++, cl_ulong(base >> unit));
+                set_arg(k, i++, texels);
+            } else {
+                set_geometry();
+            }
             set_arg(k, i++, cl_uint(pixel >> unit));
             set_arg(k, i++, l.buffer);
             set_arg(k, i++, cl_uint(w.dst_base));
@@ -544,33 +557,18 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.rows));
             set_arg(k, i++, per_item);
         } else {
-            // the image's geometry, as cl/common.cl iseam_texel_offset takes it
-            set_arg(k, i++, base);
-            set_arg(k, i++, limit);
-            set_arg(k, i++, width);
-            set_arg(k, i++, texels);
-            set_arg(k, i++, pitch);
-            set_arg(k, i++, pixel);
-            if (w.copies) {
-                set_arg(k, i++, cl_uint(pixel >> unit));
-                set_arg(k, i++, l.buffer);
-                set_arg(k, i++, cl_uint(w.dst_base));
-                set_arg(k, i++, cl_uint(w.src_base));
-                set_arg(k, i++, cl_uint(w.rows));
-                set_arg(k, i++, per_item);
-            } else {
-                set_arg(k, i++, channels);
-                set_arg(k, i++, srgb_flag);
-                set_arg(k, i++, l.buffer);
-                set_arg(k, i++, cl_uint(w.dst_base));
-                set_arg(k, i++, cl_uint(w.off_base));
-                set_arg(k, i++, cl_uint(w.src_base));
-                set_arg(k, i++, cl_uint(w.weight_base));
-                set_arg(k, i++, cl_uint(w.rows));
-                set_arg(k, i++, cl_uint(w.terms));
-                set_arg(k, i++, lut_);
-                set_arg(k, i++, per_item);
-            }
+            set_geometry();
+            set_arg(k, i++, channels);
+            set_arg(k, i++, srgb_flag);
+            set_arg(k, i++, l.buffer);
+            set_arg(k, i++, cl_uint(w.dst_base));
+            set_arg(k, i++, cl_uint(w.off_base));
+            set_arg(k, i++, cl_uint(w.src_base));
+            set_arg(k, i++, cl_uint(w.weight_base));
+            set_arg(k, i++, cl_uint(w.rows));
+            set_arg(k, i++, cl_uint(w.terms));
+            set_arg(k, i++, lut_);
+            set_arg(k, i++, per_item);
         }
         const size_t local = local_size_;
         const size_t items = (size_t(w.rows) + per_item - 1) / per_item;
