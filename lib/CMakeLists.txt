@@ -6,11 +6,16 @@ add_library(iseam_objects OBJECT
   geometry.cpp
   input.cpp
   transitions.cpp
+  parallel.cpp
+  texel_space.cpp
+  spans.cpp
   texels.cpp
   classes.cpp
   segment.cpp
   coalesce.cpp
+  footprints.cpp
   pack.cpp
+  place.cpp
   stitch_map.cpp
   build_stitch_map.cpp
   atlas.cpp
@@ -31,7 +36,8 @@ set_target_properties(iseam_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB)
+find_package(Threads REQUIRED)
+target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB Threads::Threads)
 
 # runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
 # DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
@@ -55,7 +61,7 @@ set_target_properties(iseam PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
 # The objects carry no link dependencies into the shared library: name them.
-target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB OpenCL::OpenCL)
+target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB OpenCL::OpenCL Threads::Threads)
 
 include(GNUInstallDirs)
 install(TARGETS iseam EXPORT iseamTargets

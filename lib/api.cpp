@@ -55,8 +55,11 @@ BuildOptions build_options_of(const iseam_build_options* o) {
                 o->fixed_height);
     ISEAM_CHECK(o->fixed_width <= o->max_size && o->fixed_height <= o->max_size, ISEAM_STATUS_INVALID_ARGUMENT,
                 "fixed size %ux%u exceeds max_size %u", o->fixed_width, o->fixed_height, o->max_size);
+    ISEAM_CHECK(o->threads <= 1024, ISEAM_STATUS_INVALID_ARGUMENT, "threads %u is too many (at most 1024)",
+                o->threads);
     BuildOptions b;
     b.filter = o->filter;
+    b.threads = o->threads;
     b.firewalls = o->firewalls != 0;
     b.region_facets = o->region_facets;
     b.rotate_charts = o->rotate_charts != 0;
@@ -229,6 +232,7 @@ void iseam_build_options_init(iseam_build_options* o) {
     o->square = 0;
     o->fixed_width = 0;
     o->fixed_height = 0;
+    o->threads = 0;
 }
 
 iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_options* options,

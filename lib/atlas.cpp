@@ -2,12 +2,12 @@
 #include "atlas.hpp"
 
 #include "build_stitch_map.hpp"
-#include "coalesce.hpp"
 #include "error.hpp"
-#include "pack.hpp"
+#include "parallel.hpp"
+#include "place.hpp"
 #include "segment.hpp"
-#include <algorithm>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -63,6 +63,49 @@ uint32_t automatic_scale(double area, uint32_t side) {
     return std::min(64u, std::max(2u, even));
 }
 
+
+// One try of the scale-dependent stages (texels to packing) at base scale k.
+struct ScaledStages {
+    TexelFrame frame;
+    BorderTexels texels;
+    Classes classes;
+    Charts charts;
+    ChartFootprints footprints;
+    FootprintPacking packing;
+};
+
+ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp,
+                               const Segmentation& regions, const FilterGeometry& g, uint32_t k,
+                               const BuildOptions& o, unsigned threads, const Progress& progress, StageClock& clock) {
+    ScaledStages s;
+    progress("texels", 0);
+    s.frame = texel_frame(mesh, gpp, k);
+    s.texels = border_texels(mesh, s.frame.corners, g, threads, progress);
+    clock.lap("texels");
+
+    progress("classes", 0);
+    s.classes = compute_classes(mesh, conn, s.frame, s.texels, g, threads, progress);
+    clock.lap("classes");
+
+    progress("coalesce", 0);
+    s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions.firewall, o.coalesce, progress);
+    clock.lap("coalesce");
+
+    progress("pack", 0);
+    s.footprints = chart_footprints(g, mesh, s.frame.corners, s.charts.facet_chart, s.charts.facet_xform,
+                                    s.charts.count, threads, progress);
+    PackOptions po;
+    po.max_size = o.max_size;
+    po.power_of_two = o.power_of_two;
+    po.square = o.square;
+    po.fixed_width = o.fixed_width;
+    po.fixed_height = o.fixed_height;
+    po.rotate = o.rotate_charts;
+    s.packing = pack_footprints(s.footprints.chart, po, progress);
+    clock.lap("pack");
+    return s;
+}
+
 }  // namespace
 
 Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
@@ -70,6 +113,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     Report& r = a.report;
     StageClock clock(r);
     Progress progress(o.progress, o.progress_user_data);
+    const unsigned threads = thread_count(o.threads);
 
     progress("input", 0);
     validate_mesh(mesh);
@@ -95,6 +139,7 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     so.facets_per_region = o.region_facets;
     const Segmentation regions = segment_surface(mesh, conn, so, progress);
     r.regions = regions.regions;
+    r.non_disk_regions = regions.non_disk_regions;
     r.firewall_edges = 0;
     for (uint32_t c = 0; c < regions.firewall.size(); ++c)
         if (regions.firewall[c] && uint32_t(conn.opposite[c]) > c) ++r.firewall_edges;
@@ -104,49 +149,10 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     // atlas exceed max_size is halved and the stages rerun.
     const FilterGeometry g = filter_geometry(o.filter);
     const size_t laps_before = r.seconds.size();
-    std::vector<P2> corners;
-    TexelGrid texels;
-    Classes classes;
-    Charts charts;
-    FootprintPacking packing;
-    std::vector<Footprint> footprints;
+    ScaledStages s;
     for (;;) {
         try {
-            progress("texels", 0);
-            corners = texel_space_corners(mesh, gpp, k);
-            texels = required_texels(mesh, corners, g, progress);
-            clock.lap("texels");
-
-            progress("classes", 0);
-            classes = compute_classes(mesh, conn, gpp, corners, texels, g, k, progress);
-            clock.lap("classes");
-
-            progress("coalesce", 0);
-            charts = coalesce_charts(mesh, conn, gpp, corners, texels, classes, g, k, regions.firewall, o.coalesce,
-                                     progress);
-            clock.lap("coalesce");
-
-            progress("pack", 0);
-            // Footprint of every chart: the distinct chart-frame indices of its texels.
-            footprints.assign(charts.count, {});
-            for (uint32_t t = 0; t < texels.size(); ++t) {
-                const uint32_t f = texels.facet[t];
-                const P2 ij = apply_index(g, charts.facet_xform[f], texels.index[t]);
-                footprints[charts.facet_chart[f]].push_back({int32_t(ij.x), int32_t(ij.y)});
-            }
-            for (Footprint& fp : footprints) {
-                std::sort(fp.begin(), fp.end());
-                fp.erase(std::unique(fp.begin(), fp.end()), fp.end());
-            }
-            PackOptions po;
-            po.max_size = o.max_size;
-            po.power_of_two = o.power_of_two;
-            po.square = o.square;
-            po.fixed_width = o.fixed_width;
-            po.fixed_height = o.fixed_height;
-            po.rotate = o.rotate_charts;
-            packing = pack_footprints(footprints, po, progress);
-            clock.lap("pack");
+            s = run_scaled_stages(mesh, conn, gpp, regions, g, k, o, threads, progress, clock);
             break;
         } catch (const Error& e) {
             if (o.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == 1) throw;
@@ -154,84 +160,44 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
             r.seconds.resize(laps_before);
         }
     }
-    r.required_texels = texels.size();
-    r.classes = classes.count;
-    r.constrained_inner_classes = classes.constrained_inner_classes;
-    r.constrained_inner_texels = classes.constrained_inner_texels;
-    r.charts = charts.count;
-    {
-        std::vector<size_t> chart_facets(charts.count, 0);
-        for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[charts.facet_chart[f]];
-        for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
-        for (const Footprint& fp : footprints) r.largest_chart_texels = std::max(r.largest_chart_texels, fp.size());
-    }
-    a.width = packing.width;
-    a.height = packing.height;
-    // Facet frame -> atlas texel space: the chart's placement after the
-    // facet's chart transform. The packer speaks texel indices
-    // (R^r ij + d); for centred texels the index shift of a turn is c_r.
-    std::vector<Xform> facet_atlas(mesh.facet_count());
-    for (uint32_t f = 0; f < mesh.facet_count(); ++f) {
-        const ChartPlacement& p = packing.placed[charts.facet_chart[f]];
-        Xform place{p.r & 3, p.dx, p.dy};
-        const P2 c_r = apply_index(g, Xform{p.r & 3, 0, 0}, P2{0, 0});  // index image of (0, 0)
-        place.tx -= c_r.x;
-        place.ty -= c_r.y;
-        facet_atlas[f] = compose(place, charts.facet_xform[f]);
-    }
 
     progress("stitch map", 0);
-    std::vector<uint32_t> memory(texels.size());
-    for (uint32_t t = 0; t < texels.size(); ++t) {
-        const P2 ij = apply_index(g, facet_atlas[texels.facet[t]], texels.index[t]);
-        ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < a.width && ij.y < a.height, ISEAM_STATUS_INTERNAL_ERROR,
-                    "texel of facet %u placed outside the atlas at (%lld, %lld)", texels.facet[t], (long long)ij.x,
-                    (long long)ij.y);
-        memory[t] = uint32_t((int64_t(a.height) - 1 - ij.y) * a.width + ij.x);  // row 0 = top row
-    }
-    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, classes, memory);
-    r.constrained_texels = a.stitch_map.levels[0].waves.empty() ? 0 : a.stitch_map.levels[0].waves[0].dst.size();
+    Placement place = place_charts(mesh, conn, s.frame, s.texels, s.charts, s.packing, g, threads);
+    a.width = s.packing.width;
+    a.height = s.packing.height;
+    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, s.classes, place.memory);
     clock.lap("stitch map");
 
-    // Final UVs: hardware convention (DESIGN §2).
-    const size_t nc = mesh.corner_count();
-    a.texel_coords.resize(2 * nc);
-    mesh.uvs.resize(2 * nc);
-    const double half = g.centred ? 0.0 : 0.5;
-    for (uint32_t f = 0; f < mesh.facet_count(); ++f) {
-        const Xform& x = facet_atlas[f];
-        for (uint32_t c = mesh.facet_offsets[f]; c < mesh.facet_offsets[f + 1]; ++c) {
-            const P2 p = apply(x, corners[c]);
-            const double px = double(p.x) / double(kTexelOne), py = double(p.y) / double(kTexelOne);
-            a.texel_coords[2 * c] = px;
-            a.texel_coords[2 * c + 1] = py;
-            mesh.uvs[2 * c] = (px + half) / double(a.width);
-            mesh.uvs[2 * c + 1] = (py + half) / double(a.height);
-        }
+    r.border_texels = s.texels.size();
+    for (uint64_t n : s.footprints.facet_required) r.required_texels += n;
+    r.classes = s.classes.count;
+    r.constrained_inner_classes = s.classes.constrained_inner_classes;
+    r.constrained_inner_texels = s.classes.constrained_inner_texels;
+    for (const StitchLevel& level : a.stitch_map.levels)
+        for (const StitchWave& wave : level.waves) r.constrained_texels += wave.dst.size();
+    r.charts = s.charts.count;
+    std::vector<size_t> chart_facets(s.charts.count, 0);
+    for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[s.charts.facet_chart[f]];
+    for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
+    // Footprints never share an atlas texel: their sum counts the distinct
+    // atlas texels some facet requires.
+    uint64_t used = 0;
+    for (const SpanFootprint& fp : s.footprints.chart) {
+        const uint64_t n = span_texels(fp);
+        used += n;
+        r.largest_chart_texels = std::max<size_t>(r.largest_chart_texels, n);
     }
-    for (uint32_t c = 0; c < nc; ++c) {
-        const int32_t o2 = conn.opposite[c];
-        if (o2 < 0 || uint32_t(o2) < c) continue;
-        const uint32_t oc = uint32_t(o2);
-        // Same atlas position for both endpoints on both sides: no seam.
-        const bool same = a.texel_coords[2 * c] == a.texel_coords[2 * conn.next[oc]] &&
-                          a.texel_coords[2 * c + 1] == a.texel_coords[2 * conn.next[oc] + 1] &&
-                          a.texel_coords[2 * conn.next[c]] == a.texel_coords[2 * oc] &&
-                          a.texel_coords[2 * conn.next[c] + 1] == a.texel_coords[2 * oc + 1];
-        if (!same) ++r.seam_edges;
-    }
-    a.facet_chart = charts.facet_chart;
+    r.seam_edges = place.seam_edges;
+    const double atlas_area = double(a.width) * double(a.height);
+    r.fill_ratio = area * double(k) * double(k) / atlas_area;
+    r.texel_utilisation = double(used) / atlas_area;
+
+    a.texel_coords = std::move(place.texel_coords);
+    mesh.uvs = std::move(place.uvs);
+    a.facet_chart = s.charts.facet_chart;
     a.filter = o.filter;
     a.scale = k;
     a.stitch_map.filter = o.filter;
-    const double atlas_area = double(a.width) * double(a.height);
-    r.fill_ratio = area * double(k) * double(k) / atlas_area;
-    // Distinct atlas texels that some facet requires.
-    {
-        std::vector<uint32_t> used(memory);
-        std::sort(used.begin(), used.end());
-        r.texel_utilisation = double(std::unique(used.begin(), used.end()) - used.begin()) / atlas_area;
-    }
     a.mesh = std::move(mesh);
     progress("stitch map", 1.0);
     clock.total();
@@ -264,11 +230,13 @@ std::string report_json(const Atlas& a) {
     count("degenerate_facets", r.gpp_stats.degenerate_facets);
     num("gpp_max_residual", r.gpp_stats.max_residual);
     count("required_texels", r.required_texels);
+    count("border_texels", r.border_texels);
     count("classes", r.classes);
     count("constrained_texels", r.constrained_texels);
     count("constrained_inner_classes", r.constrained_inner_classes);
     count("constrained_inner_texels", r.constrained_inner_texels);
     count("regions", r.regions);
+    count("non_disk_regions", r.non_disk_regions);
     count("firewall_edges", r.firewall_edges);
     count("charts", r.charts);
     count("largest_chart_facets", r.largest_chart_facets);

@@ -21,6 +21,7 @@ struct BuildOptions {
     bool power_of_two = false, square = false;
     uint32_t fixed_width = 0, fixed_height = 0;
     double gpp_tolerance = 1e-4;
+    unsigned threads = 0;  // 0 = all hardware threads; the result is the same for any count
     iseam_progress_fn progress = nullptr;
     void* progress_user_data = nullptr;
 };
@@ -29,9 +30,9 @@ struct Report {
     size_t facets = 0, vertices = 0, corners = 0;
     size_t interior_edges = 0, boundary_edges = 0, seam_edges = 0;
     GppStats gpp_stats;
-    size_t required_texels = 0, classes = 0, constrained_texels = 0;
+    size_t required_texels = 0, border_texels = 0, classes = 0, constrained_texels = 0;
     size_t constrained_inner_classes = 0, constrained_inner_texels = 0;
-    size_t regions = 0, firewall_edges = 0;
+    size_t regions = 0, non_disk_regions = 0, firewall_edges = 0;
     size_t charts = 0, largest_chart_facets = 0, largest_chart_texels = 0;
     double fill_ratio = 0, texel_utilisation = 0;
     std::vector<std::pair<std::string, double>> seconds;  // per stage, in order

@@ -2,6 +2,7 @@
 #include "classes.hpp"
 
 #include "error.hpp"
+#include "parallel.hpp"
 
 #include <cmath>
 #include <numeric>
@@ -38,35 +39,51 @@ double segment_distance(double px, double py, P2 a, P2 b) {
 
 }  // namespace
 
-Classes compute_classes(const Mesh& m, const Connectivity& k, const Gpp& gpp, const std::vector<P2>& corners,
-                        const TexelGrid& tx, const FilterGeometry& g, uint32_t scale, const Progress& progress) {
+Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
+                        const FilterGeometry& g, unsigned threads, const Progress& progress) {
     const size_t n = tx.size();
+    const std::vector<P2>& corners = frame.corners;
     DisjointSets classes(n), same_point(n);
+    // The pairs each interior edge unites, found per chunk of half-edges in
+    // parallel, then united in half-edge order.
+    struct Pair {
+        uint32_t t, u;
+        bool same_point;
+    };
     const size_t nc = m.corner_count();
-    for (uint32_t c = 0; c < nc; ++c) {
-        if ((c & 0xffff) == 0) progress("classes", 0.8 * double(c) / double(nc));
-        const int32_t o = k.opposite[c];
-        if (o < 0 || uint32_t(o) < c) continue;
-        const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
-        const P2 a = corners[c], b = corners[k.next[c]];
-        const Xform tau = texel_xform(gpp.transition[c], scale);
-        const i64* box = &tx.box[4 * size_t(p)];
-        for (i64 j = box[1]; j < box[1] + box[3]; ++j)
-            for (i64 i = box[0]; i < box[0] + box[2]; ++i) {
-                const int32_t t = tx.find(p, i, j);
-                if (t < 0) continue;
-                const P2 centre = texel_centre(g, i, j);
-                if (!square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
-                const P2 image = apply_index(g, tau, {i, j});
-                const int32_t u = tx.find(q, image.x, image.y);
-                ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
-                            "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, %lld) is "
-                            "not a required texel there",
-                            (long long)i, (long long)j, p, q, (long long)image.x, (long long)image.y);
-                classes.unite(uint32_t(t), uint32_t(u));
-                if (point_on_segment(centre, a, b)) same_point.unite(uint32_t(t), uint32_t(u));
+    const size_t chunks = chunk_count(nc, 16384, threads);
+    std::vector<std::vector<Pair>> pairs(chunks);
+    parallel_chunks(
+        nc, chunks, threads,
+        [&](size_t chunk, size_t begin, size_t end) {
+            std::vector<Pair>& out = pairs[chunk];
+            for (uint32_t c = uint32_t(begin); c < end; ++c) {
+                const int32_t o = k.opposite[c];
+                if (o < 0 || uint32_t(o) < c) continue;
+                const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
+                const P2 a = corners[c], b = corners[k.next[c]];
+                const Xform& tau = frame.transition[c];
+                for (uint32_t t = tx.first[p]; t < tx.first[p + 1]; ++t) {
+                    const P2 ij = tx.index[t];
+                    const P2 centre = texel_centre(g, ij.x, ij.y);
+                    if (!square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
+                    const P2 image = apply_index(g, tau, ij);
+                    const int32_t u = tx.find(q, image.x, image.y);
+                    ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
+                                "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, %lld) "
+                                "is not a border texel there",
+                                (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
+                    out.push_back({t, uint32_t(u), point_on_segment(centre, a, b)});
+                }
             }
-    }
+        },
+        [&](size_t done, size_t all) { progress("classes", 0.6 * double(done) / double(all)); });
+    for (const std::vector<Pair>& chunk : pairs)
+        for (const Pair& pr : chunk) {
+            classes.unite(pr.t, pr.u);
+            if (pr.same_point) same_point.unite(pr.t, pr.u);
+        }
+    std::vector<std::vector<Pair>>().swap(pairs);
     progress("classes", 0.8);
 
     Classes out;
@@ -80,20 +97,26 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const Gpp& gpp, co
 
     // Value positions: smallest signed distance, then (facet, j, i) — texel id
     // order is exactly that order, so the first best member wins.
+    std::vector<double> distance(n);
+    const double unit = double(kTexelOne);
+    parallel_chunks(n, chunk_count(n, 65536, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t t = begin; t < end; ++t) {
+            const uint32_t f = tx.facet[t];
+            const P2 centre = texel_centre(g, tx.index[t].x, tx.index[t].y);
+            const double px = double(centre.x), py = double(centre.y);
+            const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+            double d = INFINITY;
+            for (uint32_t c = b; c < e; ++c)
+                d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
+            d /= unit;
+            distance[t] = tx.inner[t] ? -d : d;
+        }
+    });
     std::vector<double> best(out.count, INFINITY);
     out.value_texel.assign(out.count, UINT32_MAX);
-    const double unit = double(kTexelOne);
     for (uint32_t t = 0; t < n; ++t) {
-        const uint32_t f = tx.facet[t];
-        const P2 centre = texel_centre(g, tx.index[t].x, tx.index[t].y);
-        const double px = double(centre.x), py = double(centre.y);
-        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-        double d = INFINITY;
-        for (uint32_t c = b; c < e; ++c) d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
-        d /= unit;
-        if (tx.inner[t]) d = -d;
         const uint32_t cl = out.of[t];
-        if (d < best[cl]) best[cl] = d, out.value_texel[cl] = t;
+        if (distance[t] < best[cl]) best[cl] = distance[t], out.value_texel[cl] = t;
     }
 
     // Constrained inner classes: inner members at two or more distinct surface points.

@@ -6,8 +6,9 @@
 
 namespace iseam {
 
+// Classes of the border texels; every other required texel is a class of its own.
 struct Classes {
-    std::vector<uint32_t> of;           // per texel: class id, dense, in order of first texel
+    std::vector<uint32_t> of;           // per border texel: class id, dense, in order of first texel
     std::vector<uint32_t> value_texel;  // per class: the member whose value every member takes
     size_t count = 0;
     // Classes whose inner texels are two or more distinct surface points
@@ -19,8 +20,10 @@ struct Classes {
 // meets the closed segment e is united with tau_e(t) of the neighbour (DESIGN §4.3).
 // The value position of a class is its member with the smallest signed distance
 // to its own facet (negative inside), ties by (facet, j, i) (DESIGN §4.4).
-Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp, const std::vector<P2>& corners,
-                        const TexelGrid& texels, const FilterGeometry& g, uint32_t scale, const Progress& progress);
+// Unions happen in half-edge order whatever the thread count.
+Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
+                        const BorderTexels& texels, const FilterGeometry& g, unsigned threads,
+                        const Progress& progress);
 
 // Disjoint sets with path halving and union by rank; the smaller root index
 // wins ties so the result does not depend on the order of unions' arguments.

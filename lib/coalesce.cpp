@@ -14,8 +14,6 @@ namespace {
 
 inline uint64_t key_of(i64 i, i64 j) { return (uint64_t(uint32_t(int32_t(i))) << 32) | uint32_t(int32_t(j)); }
 
-i64 floor_div(i64 a, i64 b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-
 // Open-addressing hash map from packed (i, j) keys to uint32 values (UINT32_MAX
 // marks an empty slot): the coalescer's hot path, several times faster than
 // std::unordered_map. Only looked up, never iterated, so its layout cannot
@@ -88,9 +86,8 @@ struct Chart {
 
 class Coalescer {
 public:
-    Coalescer(const Mesh& m, const Gpp& gpp, const std::vector<P2>& corners, const TexelGrid& tx, const Classes& cl,
-              const FilterGeometry& g, uint32_t k)
-        : m_(m), gpp_(gpp), corners_(corners), tx_(tx), cl_(cl), g_(g), k_(k) {
+    Coalescer(const Mesh& m, const TexelFrame& frame, const BorderTexels& tx, const Classes& cl, const FilterGeometry& g)
+        : m_(m), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g) {
         const size_t nf = m.facet_count();
         chart_of_.resize(nf);
         xform_.assign(nf, Xform{});
@@ -103,10 +100,10 @@ public:
         // of an average facet, so a query meets a handful of candidates.
         double extent = 0;
         for (uint32_t f = 0; f < nf; ++f) {
-            P2 lo = corners[m.facet_offsets[f]], hi = lo;
+            P2 lo = corners_[m.facet_offsets[f]], hi = lo;
             for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
-                lo.x = std::min(lo.x, corners[c].x), lo.y = std::min(lo.y, corners[c].y);
-                hi.x = std::max(hi.x, corners[c].x), hi.y = std::max(hi.y, corners[c].y);
+                lo.x = std::min(lo.x, corners_[c].x), lo.y = std::min(lo.y, corners_[c].y);
+                hi.x = std::max(hi.x, corners_[c].x), hi.y = std::max(hi.y, corners_[c].y);
             }
             extent += double(std::max(hi.x - lo.x, hi.y - lo.y));
         }
@@ -123,7 +120,7 @@ public:
         ensure_indexed(cp);
         ensure_indexed(cq);
         // chart(q) frame -> chart(p) frame: g_p . tau^-1 . g_q^-1.
-        const Xform tau = texel_xform(gpp_.transition[c], k_);
+        const Xform& tau = frame_.transition[c];
         Xform q_to_p = compose(xform_[p], compose(inverse(tau), inverse(xform_[q])));
         // A failed pair stays failed as both charts grow (their conflicts
         // remain), and chart ids and frames persist: every other edge between
@@ -215,7 +212,8 @@ private:
             }
         }
         for (uint32_t f : charts_[small].facets) {
-            fan(f, compose(small_to_big, xform_[f]), mine_);
+            const Xform x = compose(small_to_big, xform_[f]);
+            fan(f, x, mine_);
             for (const auto& tri : mine_) {
                 i64 c0, c1, d0, d1;
                 cell_range(tri, c0, c1, d0, d1);
@@ -226,11 +224,28 @@ private:
                             fan(other_facet, xform_[other_facet], tris_);
                             for (const auto& other : tris_)
                                 if (triangle_interiors_overlap(tri.data(), other.data())) return false;
+                            if ((!tx_.simple[f] && lands_inside(f, x, other_facet, xform_[other_facet])) ||
+                                (!tx_.simple[other_facet] && lands_inside(other_facet, xform_[other_facet], f, x)))
+                                return false;
                         }
                     }
             }
         }
         return true;
+    }
+
+    // A facet that is not simple stores all its required texels, and its
+    // fan need not bound them, so the overlap test does not cover a texel of
+    // it landing on an inner (unstored) texel of another facet: does any?
+    // (Such facets and what they meet share a cell, so the callers' cell
+    // walk finds every pair.) xa, xb: the facets' frames -> one chart frame.
+    bool lands_inside(uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
+        const Xform a_to_b = compose(inverse(xb), xa);
+        for (uint32_t t = tx_.first[a]; t < tx_.first[a + 1]; ++t) {
+            const P2 q = apply_index(g_, a_to_b, tx_.index[t]);
+            if (texel_meets_facet(g_, m_, corners_, b, q) && tx_.find(b, q.x, q.y) < 0) return true;
+        }
+        return false;
     }
 
     void absorb(uint32_t big, uint32_t small, const Xform& small_to_big) {
@@ -249,12 +264,11 @@ private:
     }
 
     const Mesh& m_;
-    const Gpp& gpp_;
+    const TexelFrame& frame_;
     const std::vector<P2>& corners_;
-    const TexelGrid& tx_;
+    const BorderTexels& tx_;
     const Classes& cl_;
     const FilterGeometry& g_;
-    const uint32_t k_;
     std::vector<uint32_t> chart_of_;
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
@@ -265,10 +279,10 @@ private:
 
 }  // namespace
 
-Charts coalesce_charts(const Mesh& m, const Connectivity& k, const Gpp& gpp, const std::vector<P2>& corners,
-                       const TexelGrid& tx, const Classes& cl, const FilterGeometry& g, uint32_t scale,
-                       const std::vector<uint8_t>& firewall, bool enabled, const Progress& progress) {
-    Coalescer co(m, gpp, corners, tx, cl, g, scale);
+Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
+                       const Classes& cl, const FilterGeometry& g, const std::vector<uint8_t>& firewall, bool enabled,
+                       const Progress& progress) {
+    Coalescer co(m, frame, tx, cl, g);
     if (enabled) {
         // Min-heap of (merged size, half-edge); stale entries are re-queued with
         // their current size, so each edge is tried once, when it is current.

@@ -16,11 +16,16 @@ struct Charts {
 // index), so charts grow evenly and stay compact; the smaller chart is mapped
 // into the larger one's frame through the edge's transition. A merge happens
 // only if every pair of required texels landing on one chart position has the
-// same class and no two facets' interiors overlap (exact tests). Half-edges
-// with firewall[c] set are never crossed (empty: no firewall). With
-// enabled = false every facet stays its own chart.
-Charts coalesce_charts(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp, const std::vector<P2>& corners,
-                       const TexelGrid& texels, const Classes& classes, const FilterGeometry& g, uint32_t scale,
+// same class and no two facets' interiors overlap (exact tests). Only border
+// texels are compared: a required texel that is not one lies inside its
+// (simple) facet, so any texel landing on it means overlapping interiors,
+// which the overlap test finds; for the few facets that are not simple
+// (facet_is_simple), their texels are tested against the inner texels of the
+// facets they meet. The result is the same as comparing every required
+// texel. Half-edges with firewall[c] set are never crossed (empty: no
+// firewall). With enabled = false every facet stays its own chart.
+Charts coalesce_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
+                       const BorderTexels& texels, const Classes& classes, const FilterGeometry& g,
                        const std::vector<uint8_t>& firewall, bool enabled, const Progress& progress);
 
 }  // namespace iseam

@@ -43,6 +43,9 @@ inline i128 orient(P2 a, P2 b, P2 c) {
 
 inline i64 abs64(i64 v) { return v < 0 ? -v : v; }
 
+// Rounds a / b towards minus infinity (b > 0).
+inline i64 floor_div(i64 a, i64 b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
 // Does the square of half-width h around c (open, or closed when `closed`)
 // meet the closed segment [a, b]? Separating axes: x, y and the segment's normal.
 inline bool square_meets_segment(P2 c, i64 h, bool closed, P2 a, P2 b) {

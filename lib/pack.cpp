@@ -77,37 +77,6 @@ struct RunRows {
     }
 };
 
-// Runs of n texels given by row_of(t) in [0, h) and col_of(t) in [0, w):
-// counting sort by column, then stably by row, O(n + w + h). Duplicates merge.
-template <class RowOf, class ColOf>
-RunRows runs_of(size_t n, uint32_t w, uint32_t h, RowOf row_of, ColOf col_of) {
-    std::vector<uint32_t> count(size_t(std::max(w, h)) + 1, 0), by_col(n), by_row(n);
-    for (size_t t = 0; t < n; ++t) ++count[col_of(t) + 1];
-    for (uint32_t c = 0; c < w; ++c) count[c + 1] += count[c];
-    for (size_t t = 0; t < n; ++t) by_col[count[col_of(t)]++] = uint32_t(t);
-    std::fill(count.begin(), count.end(), 0);
-    for (size_t t = 0; t < n; ++t) ++count[row_of(t) + 1];
-    for (uint32_t r = 0; r < h; ++r) count[r + 1] += count[r];
-    for (uint32_t t : by_col) by_row[count[row_of(t)]++] = t;
-
-    RunRows s;
-    s.w = w, s.h = h;
-    s.start.assign(size_t(h) + 1, 0);
-    s.runs.reserve(h + n / 8);
-    uint32_t row = 0;
-    for (uint32_t t : by_row) {
-        const uint32_t y = row_of(t), x = col_of(t);
-        while (row < y) s.start[++row] = uint32_t(s.runs.size());
-        if (s.runs.size() > s.start[y] && x <= s.runs.back().b) {
-            if (x == s.runs.back().b) ++s.runs.back().b;  // x < b: a duplicate texel
-        } else {
-            s.runs.push_back({x, x + 1});
-        }
-    }
-    while (row < h) s.start[++row] = uint32_t(s.runs.size());
-    return s;
-}
-
 // The same set turned by a half turn: (x, y) -> (w - 1 - x, h - 1 - y).
 RunRows half_turned(const RunRows& s) {
     RunRows o;
@@ -272,37 +241,87 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     s.exact = probe_of(s.test, 0);
 }
 
+// The set s turned by a quarter turn: texel (x, y) goes to (s.h - 1 - y, x).
+// Sweeps the rows of s from the top down (the new columns left to right) and
+// opens or closes a run of new row x where x enters or leaves the coverage, so
+// the cost follows the runs of both sets, not their texels.
+RunRows quarter_turned(const RunRows& s) {
+    RunRows o;
+    o.w = s.h, o.h = s.w;
+    std::vector<uint32_t> open(s.w, UINT32_MAX);
+    struct Piece {
+        uint32_t row;
+        Run run;
+    };
+    std::vector<Piece> pieces;
+    // x in the runs [pa, pe) but not in [qa, qe): calls fn(x).
+    auto minus = [&](const Run* pa, const Run* pe, const Run* qa, const Run* qe, auto fn) {
+        for (; pa < pe; ++pa) {
+            uint32_t x = pa->a;
+            while (qa < qe && qa->b <= x) ++qa;
+            for (const Run* q = qa; x < pa->b; ++q) {
+                const uint32_t stop = q < qe ? std::min(pa->b, q->a) : pa->b;
+                for (; x < stop; ++x) fn(x);
+                if (q >= qe) break;
+                x = std::max(x, q->b);
+            }
+        }
+    };
+    const Run* none = nullptr;
+    const Run *prev_a = none, *prev_e = none;
+    for (uint32_t k = 0; k <= s.h; ++k) {
+        const uint32_t column = k;  // new column k is old row s.h - 1 - k
+        const Run *cur_a = none, *cur_e = none;
+        if (k < s.h) {
+            const uint32_t y = s.h - 1 - k;
+            cur_a = s.runs.data() + s.start[y], cur_e = s.runs.data() + s.start[y + 1];
+        }
+        minus(prev_a, prev_e, cur_a, cur_e, [&](uint32_t x) {
+            pieces.push_back({x, {open[x], column}});
+            open[x] = UINT32_MAX;
+        });
+        minus(cur_a, cur_e, prev_a, prev_e, [&](uint32_t x) { open[x] = column; });
+        prev_a = cur_a, prev_e = cur_e;
+    }
+    // Pieces of one row came in column order: a stable counting sort by row.
+    o.start.assign(size_t(o.h) + 1, 0);
+    for (const Piece& p : pieces) ++o.start[p.row + 1];
+    for (uint32_t y = 0; y < o.h; ++y) o.start[y + 1] += o.start[y];
+    o.runs.resize(pieces.size());
+    std::vector<uint32_t> fill(o.start.begin(), o.start.end() - 1);
+    for (const Piece& p : pieces) o.runs[fill[p.row]++] = p.run;
+    return o;
+}
+
 // The four turns of a footprint (DESIGN §2: R (i, j) = (-j, i)). With the
 // bounding box [i0, i1] x [j0, j1]: R^0 puts (i, j) at column i - i0, row j - j0;
 // R^1 at column j1 - j, row i - i0; R^2 and R^3 are R^0 and R^1 half turned.
-Chart chart_of(const Footprint& fp, size_t index, const PackOptions& o) {
+Chart chart_of(const SpanFootprint& fp, size_t index, const PackOptions& o) {
     Chart c;
     if (fp.empty()) return c;
     c.empty = false;
-    int64_t i0 = INT64_MAX, i1 = INT64_MIN, j0 = INT64_MAX, j1 = INT64_MIN;
-    for (const auto& t : fp) {
-        i0 = std::min<int64_t>(i0, t.first), i1 = std::max<int64_t>(i1, t.first);
-        j0 = std::min<int64_t>(j0, t.second), j1 = std::max<int64_t>(j1, t.second);
-    }
+    int64_t i0 = INT64_MAX, i1 = INT64_MIN;
+    const int64_t j0 = fp.front().j, j1 = fp.back().j;
+    for (const Span& s : fp) i0 = std::min<int64_t>(i0, s.a), i1 = std::max<int64_t>(i1, s.b);
     const uint64_t w = uint64_t(i1 - i0 + 1), h = uint64_t(j1 - j0 + 1);
     // Larger than any atlas: refuse before sizing anything by it.
     const uint64_t limit = std::max<uint64_t>(o.max_size, std::max(o.fixed_width, o.fixed_height));
     ISEAM_CHECK(std::max(w, h) <= limit, ISEAM_STATUS_LIMIT_EXCEEDED,
                 "chart %zu spans %llux%llu texels, more than the maximum size %llu", index, (unsigned long long)w,
                 (unsigned long long)h, (unsigned long long)limit);
-    const size_t n = fp.size();
-    RunRows r0 = runs_of(
-        n, uint32_t(w), uint32_t(h), [&](size_t t) { return uint32_t(fp[t].second - j0); },
-        [&](size_t t) { return uint32_t(fp[t].first - i0); });
+    RunRows r0;
+    r0.w = uint32_t(w), r0.h = uint32_t(h);
+    r0.start.assign(size_t(h) + 1, 0);
+    r0.runs.reserve(fp.size());
+    for (const Span& s : fp) {
+        ++r0.start[size_t(s.j - j0) + 1];
+        r0.runs.push_back({uint32_t(s.a - i0), uint32_t(s.b - i0 + 1)});
+    }
+    for (uint32_t y = 0; y < r0.h; ++y) r0.start[y + 1] += r0.start[y];
     c.texels = r0.texels();
     c.side = uint32_t(std::max(w, h));
-    finish_shape(c.turn[0], r0, o.padding);
-    c.turn[0].min_i = i0, c.turn[0].min_j = j0;
-    c.turn[0].usable = true;
     if (o.rotate) {
-        RunRows r1 = runs_of(
-            n, uint32_t(h), uint32_t(w), [&](size_t t) { return uint32_t(fp[t].first - i0); },
-            [&](size_t t) { return uint32_t(j1 - fp[t].second); });
+        RunRows r1 = quarter_turned(r0);
         RunRows r2 = half_turned(r0), r3 = half_turned(r1);
         finish_shape(c.turn[1], std::move(r1), o.padding);
         finish_shape(c.turn[2], std::move(r2), o.padding);
@@ -310,12 +329,16 @@ Chart chart_of(const Footprint& fp, size_t index, const PackOptions& o) {
         c.turn[1].min_i = -j1, c.turn[1].min_j = i0;
         c.turn[2].min_i = -i1, c.turn[2].min_j = -j1;
         c.turn[3].min_i = j0, c.turn[3].min_j = -i1;
+    }
+    finish_shape(c.turn[0], std::move(r0), o.padding);
+    c.turn[0].min_i = i0, c.turn[0].min_j = j0;
+    c.turn[0].usable = true;
+    if (o.rotate)
         for (int r = 1; r < 4; ++r) {
             bool seen = false;
             for (int q = 0; q < r && !seen; ++q) seen = c.turn[q].usable && c.turn[q].blit() == c.turn[r].blit();
             c.turn[r].usable = !seen;
         }
-    }
     c.test_texels = c.turn[0].test.texels();
     return c;
 }
@@ -932,7 +955,23 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
 
 }  // namespace
 
+SpanFootprint spans_of(const Footprint& texels) {
+    SpanFootprint s;
+    s.reserve(texels.size());
+    for (const auto& t : texels) s.push_back({t.second, t.first, t.first});
+    merge_spans(s);
+    return s;
+}
+
 FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
+                                 const Progress& progress) {
+    std::vector<SpanFootprint> spans;
+    spans.reserve(footprints.size());
+    for (const Footprint& fp : footprints) spans.push_back(spans_of(fp));
+    return pack_footprints(spans, options, progress);
+}
+
+FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, const PackOptions& options,
                                  const Progress& progress) {
     std::vector<Chart> charts;
     charts.reserve(footprints.size());

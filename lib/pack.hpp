@@ -4,6 +4,7 @@
 #pragma once
 
 #include "progress.hpp"
+#include "spans.hpp"
 
 #include <cstdint>
 #include <utility>
@@ -45,12 +46,28 @@ inline std::pair<int64_t, int64_t> place_texel(const ChartPlacement& p, int64_t 
     }
 }
 
+// A chart's footprint: its required texels as merged spans (merge_spans) in
+// the chart's own frame, any origin.
+using SpanFootprint = std::vector<Span>;
+// The same as a list of (i, j) texel indices (duplicates allowed).
 using Footprint = std::vector<std::pair<int32_t, int32_t>>;
+SpanFootprint spans_of(const Footprint& texels);
+
+// The footprints of charts made of facets (DESIGN §4.7): the union of the
+// required texels of each chart's facets, every facet rasterised from its
+// exact polygon as it sits in the chart (facet_xform), on `threads` threads.
+// facet_required[f] counts facet f's own required texels.
+struct ChartFootprints {
+    std::vector<SpanFootprint> chart;     // per chart
+    std::vector<uint64_t> facet_required; // #F
+};
+ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners,
+                                 const std::vector<uint32_t>& facet_chart, const std::vector<Xform>& facet_xform,
+                                 size_t chart_count, unsigned threads, const Progress& progress);
 
 // Raster packing of chart footprints (in the spirit of xatlas's bitmap packer).
-// footprints[c]: the required texels of chart c as integer (i, j) indices in
-// the chart's own frame (any origin; duplicates are merged; an empty footprint
-// is placed at the identity and occupies nothing).
+// footprints[c]: the required texels of chart c (an empty footprint is placed
+// at the identity and occupies nothing).
 //
 // Charts go in one by one, most texels first (ties: longer bounding-box side,
 // then chart index), into a strip of a trial width. For each chart and each
@@ -72,6 +89,8 @@ using Footprint = std::vector<std::pair<int32_t, int32_t>>;
 // charts do not fit the fixed size (the message gives the area needed and the
 // area available), ISEAM_STATUS_INVALID_ARGUMENT for inconsistent options,
 // ISEAM_STATUS_CANCELLED when the progress callback asks.
+FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, const PackOptions& options,
+                                 const Progress& progress);
 FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
                                  const Progress& progress);
 

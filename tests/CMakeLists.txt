@@ -141,7 +141,8 @@ add_test(NAME sampler COMMAND test_sampler)
 
 add_executable(test_seam_oracle test_seam_oracle.c)
 target_include_directories(test_seam_oracle PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
-target_compile_definitions(test_seam_oracle PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp")
+target_compile_definitions(test_seam_oracle PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp"
+  ISEAM_GOLDEN_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/golden_outputs.txt")
 target_compile_options(test_seam_oracle PRIVATE ${ISEAM_WARNING_FLAGS})
 target_link_libraries(test_seam_oracle PRIVATE iseam::iseam iseam_models iseam_oracle_support PkgConfig::CMOCKA m)
 add_test(NAME seam_oracle COMMAND test_seam_oracle)

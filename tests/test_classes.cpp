@@ -1,7 +1,9 @@
-// Stages 3-4 (lib/texels.*, lib/classes.*): required texels, classes, value
-// positions. DESIGN §2, §4.3-4.4.
+// Stages 3-4 (lib/texels.*, lib/spans.*, lib/classes.*): border and required
+// texels, classes, value positions. DESIGN §2, §4.3-4.4.
 #include "classes.hpp"
 #include "stage_test.hpp"
+
+#include <random>
 
 using namespace iseam;
 
@@ -10,8 +12,8 @@ struct Stages {
     Connectivity conn;
     Gpp gpp;
     FilterGeometry g;
-    std::vector<P2> corners;
-    TexelGrid texels;
+    TexelFrame frame;
+    BorderTexels texels;
     Classes classes;
 };
 
@@ -22,10 +24,10 @@ static Stages run(Mesh mesh, iseam_filter filter, uint32_t k) {
     s.conn = build_connectivity(s.mesh);
     s.gpp = compute_gpp(s.mesh, s.conn, 1e-4);
     s.g = filter_geometry(filter);
-    s.corners = texel_space_corners(s.mesh, s.gpp, k);
+    s.frame = texel_frame(s.mesh, s.gpp, k);
     Progress none(nullptr, nullptr);
-    s.texels = required_texels(s.mesh, s.corners, s.g, none);
-    s.classes = compute_classes(s.mesh, s.conn, s.gpp, s.corners, s.texels, s.g, k, none);
+    s.texels = border_texels(s.mesh, s.frame.corners, s.g, 2, none);
+    s.classes = compute_classes(s.mesh, s.conn, s.frame, s.texels, s.g, 2, none);
     return s;
 }
 
@@ -44,11 +46,16 @@ static void required_texels_of_a_grid_cell_follow_the_influence_width(void** sta
     // (i-1, i+2) meets [0, 2]: i = -1..2. Bicubic: (i-2, i+2): i = -1..3.
     const iseam_filter filters[4] = {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BILINEAR, ISEAM_FILTER_BIQUADRATIC,
                                      ISEAM_FILTER_BICUBIC};
-    const size_t expected[4] = {16, 9, 16, 25};
-    const size_t inner[4] = {4, 9, 4, 9};
+    // Border texels: all of them but bilinear's (1, 1), whose open square
+    // (0, 2)^2 misses the cell's boundary.
+    const size_t required[4] = {16, 9, 16, 25}, border[4] = {16, 8, 16, 25};
+    const size_t inner[4] = {4, 8, 4, 9};
     for (int f = 0; f < 4; ++f) {
         Stages s = run(unit_cell(), filters[f], 2);
-        assert_int_equal(s.texels.size(), expected[f]);
+        std::vector<Span> spans;
+        facet_required_spans(s.g, s.mesh, s.frame.corners, 0, Xform{}, spans);
+        assert_int_equal(span_texels(spans), required[f]);
+        assert_int_equal(s.texels.size(), border[f]);
         size_t n = 0;
         for (uint8_t x : s.texels.inner) n += x;
         assert_int_equal(n, inner[f]);
@@ -81,11 +88,11 @@ static void texels_meeting_an_edge_share_a_class_with_their_image(void** state) 
         int32_t o = s.conn.opposite[c];
         if (o < 0) continue;
         const uint32_t p = s.conn.corner_facet[c], q = s.conn.corner_facet[uint32_t(o)];
-        const Xform tau = texel_xform(s.gpp.transition[c], 3);
+        const Xform tau = s.frame.transition[c];
         for (uint32_t t = s.texels.first[p]; t < s.texels.first[p + 1]; ++t) {
             P2 ij = s.texels.index[t];
-            if (!square_meets_segment(texel_centre(s.g, ij.x, ij.y), s.g.half_width, false, s.corners[c],
-                                      s.corners[s.conn.next[c]]))
+            if (!square_meets_segment(texel_centre(s.g, ij.x, ij.y), s.g.half_width, false, s.frame.corners[c],
+                                      s.frame.corners[s.conn.next[c]]))
                 continue;
             P2 image = apply_index(s.g, tau, ij);
             int32_t u = s.texels.find(q, image.x, image.y);
@@ -98,27 +105,172 @@ static void texels_meeting_an_edge_share_a_class_with_their_image(void** state) 
     model_free(&m), model_free(&r);
 }
 
-static void texels_away_from_edges_are_alone_in_their_class(void** state) {
+static void only_texels_meeting_an_edge_are_stored(void** state) {
     (void)state;
     model_mesh m;
     assert_int_equal(model_torus(4, 4, &m), 0);
     Stages s = run(mesh_of(m), ISEAM_FILTER_BILINEAR, 8);
     std::vector<size_t> size(s.classes.count, 0);
     for (uint32_t cl : s.classes.of) ++size[cl];
-    size_t alone = 0;
+    // Cells are [8a, 8a+8]: a texel strictly inside a cell meets no edge and
+    // is not stored; every stored one lies on a cell line and, on a closed
+    // surface, shares its class with its images.
     for (uint32_t t = 0; t < s.texels.size(); ++t) {
         P2 ij = s.texels.index[t];
-        // Cells are [8a, 8a+8]: texels strictly inside a cell meet no edge.
-        bool inside = ij.x % 8 != 0 && ij.y % 8 != 0;
-        if (inside) {
-            assert_int_equal(size[s.classes.of[t]], 1);
-            ++alone;
+        assert_true(ij.x % 8 == 0 || ij.y % 8 == 0);
+        assert_true(size[s.classes.of[t]] >= 2);
+    }
+    // Per 8x8 cell: the 9x9 required texels less the 7x7 inside.
+    assert_int_equal(s.texels.size(), s.mesh.facet_count() * (81 - 49));
+    model_free(&m);
+}
+
+// Texel space polygons that stress the rasteriser: corners on the texel grid,
+// on half texels and anywhere; convex and dart-shaped quads, flipped ones,
+// slivers, collinear ones, pentagons and a self-overlapping fan.
+static Mesh random_polygons(uint64_t seed, std::vector<P2>& corners) {
+    std::mt19937_64 rng(seed);
+    Mesh m;
+    std::vector<uint32_t> sizes;
+    auto coord = [&](i64 centre) {
+        const i64 step = (rng() % 3 == 0) ? kTexelOne : (rng() % 2 ? kTexelOne / 2 : 1);
+        return centre + i64(rng() % uint64_t(8 * kTexelOne / step)) * step - 4 * kTexelOne;
+    };
+    for (int f = 0; f < 400; ++f) {
+        const i64 cx = i64(rng() % 64) * kTexelOne - 32 * kTexelOne, cy = i64(rng() % 64) * kTexelOne;
+        const int kind = int(rng() % 6);
+        std::vector<P2> p;
+        if (kind == 0) {  // dart: reflex corner first or second
+            p = {{cx, cy}, {cx + 4 * kTexelOne, cy - 3 * kTexelOne}, {cx + kTexelOne, cy}, {cx + 4 * kTexelOne, cy + 3 * kTexelOne}};
+            if (rng() % 2) std::rotate(p.begin(), p.begin() + 1, p.end());
+        } else if (kind == 1) {  // collinear
+            p = {{cx, cy}, {cx + 2 * kTexelOne, cy + kTexelOne}, {cx + 6 * kTexelOne, cy + 3 * kTexelOne}};
+        } else if (kind == 2) {  // a fan turning more than a full turn
+            p = {{cx, cy}};
+            for (int k = 0; k < 7; ++k) {
+                const double a = 0.3 + k * 1.2;
+                p.push_back({cx + i64(std::cos(a) * 5 * double(kTexelOne)), cy + i64(std::sin(a) * 5 * double(kTexelOne))});
+            }
         } else {
-            assert_true(size[s.classes.of[t]] >= 2);
+            const int n = kind == 3 ? 3 : kind == 4 ? 4 : 5;
+            for (int k = 0; k < n; ++k) p.push_back({coord(cx), coord(cy)});
+        }
+        if (rng() % 4 == 0) std::reverse(p.begin(), p.end());
+        for (P2 q : p) corners.push_back(q), m.corners.push_back(uint32_t(m.corners.size()));
+        sizes.push_back(uint32_t(p.size()));
+    }
+    m.set_facet_sizes(sizes);
+    m.positions.assign(3 * m.corners.size(), 0.0);
+    return m;
+}
+
+static void spans_match_a_texel_by_texel_scan(void** state) {
+    (void)state;
+    const iseam_filter filters[4] = {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BILINEAR, ISEAM_FILTER_BIQUADRATIC,
+                                     ISEAM_FILTER_BICUBIC};
+    Progress none(nullptr, nullptr);
+    size_t simple = 0, not_simple = 0;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+        std::vector<P2> corners;
+        const Mesh m = random_polygons(seed, corners);
+        for (iseam_filter filter : filters) {
+            const FilterGeometry g = filter_geometry(filter);
+            const BorderTexels bt = border_texels(m, corners, g, 3, none);
+            std::vector<Span> spans;
+            for (uint32_t f = 0; f < m.facet_count(); ++f) {
+                const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+                const bool is_simple = facet_is_simple(m, corners, f);
+                assert_int_equal(bt.simple[f], is_simple);
+                (is_simple ? simple : not_simple) += 1;
+                // Brute force over a box a texel wider than the facet's reach.
+                std::vector<P2> required, border;
+                P2 lo = corners[b], hi = corners[b];
+                for (uint32_t c = b; c < e; ++c)
+                    lo.x = std::min(lo.x, corners[c].x), lo.y = std::min(lo.y, corners[c].y),
+                    hi.x = std::max(hi.x, corners[c].x), hi.y = std::max(hi.y, corners[c].y);
+                for (i64 j = floor_div(lo.y, kTexelOne) - 4; j <= floor_div(hi.y, kTexelOne) + 4; ++j)
+                    for (i64 i = floor_div(lo.x, kTexelOne) - 4; i <= floor_div(hi.x, kTexelOne) + 4; ++i) {
+                        if (!texel_meets_facet(g, m, corners, f, {i, j})) continue;
+                        required.push_back({i, j});
+                        bool on_edge = false;
+                        for (uint32_t c = b; c < e; ++c)
+                            on_edge |= square_meets_segment(texel_centre(g, i, j), g.half_width, g.closed, corners[c],
+                                                            corners[c + 1 < e ? c + 1 : b]);
+                        if (on_edge || !is_simple) border.push_back({i, j});
+                    }
+                facet_required_spans(g, m, corners, f, Xform{}, spans);
+                std::vector<P2> from_spans;
+                for (const Span& s : spans)
+                    for (i64 i = s.a; i <= s.b; ++i) from_spans.push_back({i, s.j});
+                assert_int_equal(from_spans.size(), required.size());
+                for (size_t k = 0; k < required.size(); ++k) assert_true(from_spans[k] == required[k]);
+                assert_int_equal(bt.first[f + 1] - bt.first[f], border.size());
+                for (size_t k = 0; k < border.size(); ++k) {
+                    assert_true(bt.index[bt.first[f] + k] == border[k]);
+                    assert_int_equal(bt.find(f, border[k].x, border[k].y), int32_t(bt.first[f] + k));
+                }
+                // A facet turned by a quarter turn and shifted rasterises to
+                // the turned texels.
+                const Xform x{int(f % 4), i64(f % 7) - 3, 5};
+                facet_required_spans(g, m, corners, f, x, spans);
+                std::vector<P2> turned;
+                for (P2 p : required) turned.push_back(apply_index(g, x, p));
+                std::sort(turned.begin(), turned.end(), [](P2 a, P2 c) { return a.y < c.y || (a.y == c.y && a.x < c.x); });
+                from_spans.clear();
+                for (const Span& s : spans)
+                    for (i64 i = s.a; i <= s.b; ++i) from_spans.push_back({i, s.j});
+                assert_int_equal(from_spans.size(), turned.size());
+                for (size_t k = 0; k < turned.size(); ++k) assert_true(from_spans[k] == turned[k]);
+            }
         }
     }
-    assert_true(alone > 0);
-    model_free(&m);
+    assert_true(simple > 100 && not_simple > 100);
+}
+
+static void simple_facets_are_fans_bounded_by_their_edges(void** state) {
+    (void)state;
+    const i64 u = kTexelOne;
+    auto check = [](std::vector<P2> p, bool expected) {
+        Mesh m;
+        for (size_t k = 0; k < p.size(); ++k) m.corners.push_back(uint32_t(k));
+        m.set_facet_sizes({uint32_t(p.size())});
+        assert_int_equal(facet_is_simple(m, p, 0), expected);
+    };
+    check({{0, 0}, {u, 0}, {0, u}}, true);
+    check({{0, 0}, {0, u}, {u, 0}}, true);                      // flipped
+    check({{0, 0}, {u, 0}, {2 * u, 0}}, false);                 // collinear
+    check({{0, 0}, {4 * u, -3 * u}, {u, 0}, {4 * u, 3 * u}}, true);   // dart, fan from the reflex corner
+    check({{4 * u, -3 * u}, {u, 0}, {4 * u, 3 * u}, {0, 0}}, false);  // the same dart from a convex corner
+    check({{0, 0}, {2 * u, 0}, {2 * u, 2 * u}, {u, 3 * u}, {0, 2 * u}}, true);  // pentagon
+    // A fan of seven corners a little more than a full turn around the first.
+    std::vector<P2> wrap{{0, 0}};
+    for (int k = 0; k < 7; ++k)
+        wrap.push_back({i64(std::cos(0.3 + k * 1.2) * 5 * double(u)), i64(std::sin(0.3 + k * 1.2) * 5 * double(u))});
+    check(wrap, false);
+}
+
+static void border_texels_and_classes_do_not_depend_on_threads(void** state) {
+    (void)state;
+    model_mesh m, r;
+    assert_int_equal(model_cube_sphere(6, &m), 0);
+    assert_int_equal(model_rerandomize(&m, 3, 50, &r), 0);
+    Mesh mesh = mesh_of(r);
+    Connectivity conn = build_connectivity(mesh);
+    Gpp gpp = compute_gpp(mesh, conn, 1e-4);
+    TexelFrame frame = texel_frame(mesh, gpp, 5);
+    const FilterGeometry g = filter_geometry(ISEAM_FILTER_BICUBIC);
+    Progress none(nullptr, nullptr);
+    const BorderTexels one = border_texels(mesh, frame.corners, g, 1, none);
+    const Classes c1 = compute_classes(mesh, conn, frame, one, g, 1, none);
+    for (unsigned threads : {2u, 8u}) {
+        const BorderTexels t = border_texels(mesh, frame.corners, g, threads, none);
+        assert_true(t.facet == one.facet && t.inner == one.inner && t.first == one.first && t.simple == one.simple);
+        for (size_t k = 0; k < t.size(); ++k) assert_true(t.index[k] == one.index[k]);
+        const Classes c = compute_classes(mesh, conn, frame, t, g, threads, none);
+        assert_true(c.of == c1.of && c.value_texel == c1.value_texel);
+        assert_int_equal(c.constrained_inner_texels, c1.constrained_inner_texels);
+    }
+    model_free(&m), model_free(&r);
 }
 
 static void value_texel_is_an_inner_member_when_the_class_has_one(void** state) {
@@ -142,7 +294,10 @@ int main(void) {
         cmocka_unit_test(required_texels_of_a_grid_cell_follow_the_influence_width),
         cmocka_unit_test(bilinear_even_scale_leaves_inner_texels_unconstrained),
         cmocka_unit_test(texels_meeting_an_edge_share_a_class_with_their_image),
-        cmocka_unit_test(texels_away_from_edges_are_alone_in_their_class),
+        cmocka_unit_test(only_texels_meeting_an_edge_are_stored),
+        cmocka_unit_test(spans_match_a_texel_by_texel_scan),
+        cmocka_unit_test(simple_facets_are_fans_bounded_by_their_edges),
+        cmocka_unit_test(border_texels_and_classes_do_not_depend_on_threads),
         cmocka_unit_test(value_texel_is_an_inner_member_when_the_class_has_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

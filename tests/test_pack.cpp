@@ -275,7 +275,7 @@ static void packing_is_deterministic(void** state) {
 
 static void empty_footprints_and_no_charts(void** state) {
     (void)state;
-    FootprintPacking p = pack_footprints({}, PackOptions(), quiet);
+    FootprintPacking p = pack_footprints(std::vector<Footprint>{}, PackOptions(), quiet);
     assert_true(p.width >= 1 && p.height >= 1);
     assert_int_equal(p.placed.size(), 0);
     const std::vector<Footprint> fps{Footprint{}, ell(4, 2, 5, 5), Footprint{}};

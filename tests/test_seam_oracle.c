@@ -16,7 +16,12 @@
  *   - the UV map is one-to-one (exact integer overlap test) and every texel a
  *     facet may read lies inside the atlas;
  *   - bilinear with an even scale leaves no constrained inner texel;
- *   - the build is deterministic (UVs and stitch map bytes).
+ *   - the build is deterministic (UVs and stitch map bytes);
+ *   - the outputs are the ones recorded in tests/data/golden_outputs.txt: the
+ *     FNV-1a digests of atlas.ism and atlas.obj per configuration, written by
+ *     an earlier build of the pipeline (ISEAM_GOLDEN_WRITE=FILE appends this
+ *     run's lines to FILE instead of checking). A restructured pipeline must
+ *     give the same bytes; a deliberate change regenerates the file.
  * One line per model x filter x scale is printed.
  *
  * ISEAM_TEST_QUICK=1 trims the model list (sanitizer runs). Run with --large
@@ -35,6 +40,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -550,6 +556,93 @@ static long long json_number(const char* json, const char* key) {
     return p ? strtoll(p + 1, NULL, 10) : -1;
 }
 
+/* ------------------------------------------------------ golden outputs */
+
+#ifndef ISEAM_GOLDEN_FILE
+#define ISEAM_GOLDEN_FILE "tests/data/golden_outputs.txt"
+#endif
+
+static uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
+    const uint8_t* p = (const uint8_t*)data;
+    size_t k;
+    for (k = 0; k < n; ++k) h = (h ^ p[k]) * 0x100000001b3ull;
+    return h;
+}
+
+/* Digests of the stitch map file and the OBJ file the CLI would write. */
+static void output_digests(const iseam_atlas* atlas, uint64_t* ism, uint64_t* obj) {
+    void* blob = NULL;
+    size_t size = 0;
+    char path[] = "/tmp/iseam_golden_XXXXXX";
+    char buf[65536];
+    size_t got;
+    FILE* f;
+    int fd;
+    assert_int_equal(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(atlas), &blob, &size), ISEAM_STATUS_OK);
+    *ism = fnv1a(0xcbf29ce484222325ull, blob, size);
+    iseam_free(blob);
+    fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    assert_int_equal(iseam_atlas_write_obj(atlas, path), ISEAM_STATUS_OK);
+    f = fopen(path, "rb");
+    assert_non_null(f);
+    *obj = 0xcbf29ce484222325ull;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) *obj = fnv1a(*obj, buf, got);
+    fclose(f);
+    remove(path);
+}
+
+/* The recorded line for key, or NULL. Lines: "key|W|H|ism|obj". */
+static const char* golden_line(const char* key) {
+    static char* text = NULL;
+    static int loaded = 0;
+    const size_t kl = strlen(key);
+    const char* p;
+    if (!loaded) {
+        FILE* f = fopen(ISEAM_GOLDEN_FILE, "rb");
+        loaded = 1;
+        if (f) {
+            long n;
+            fseek(f, 0, SEEK_END);
+            n = ftell(f);
+            fseek(f, 0, SEEK_SET);
+            text = (char*)calloc((size_t)n + 1, 1);
+            if (text && fread(text, 1, (size_t)n, f) != (size_t)n) text[0] = 0;
+            fclose(f);
+        }
+    }
+    for (p = text; p && *p; p = strchr(p, '\n') ? strchr(p, '\n') + 1 : NULL)
+        if (strncmp(p, key, kl) == 0 && p[kl] == '|') return p + kl + 1;
+    return NULL;
+}
+
+static void check_golden(const iseam_atlas* atlas, iseam_filter filter, uint32_t scale, int coalesce) {
+    char key[160], mine[128];
+    const char* out = getenv("ISEAM_GOLDEN_WRITE");
+    const char* rec;
+    uint64_t ism, obj;
+    size_t ml;
+    snprintf(key, sizeof key, "%s|%s|%u|%d", g_ctx.model, iseam_filter_name(filter), scale, coalesce);
+    output_digests(atlas, &ism, &obj);
+    snprintf(mine, sizeof mine, "%u|%u|%016llx|%016llx", iseam_atlas_width(atlas), iseam_atlas_height(atlas),
+             (unsigned long long)ism, (unsigned long long)obj);
+    if (out && *out) {
+        FILE* f = fopen(out, "ab");
+        assert_non_null(f);
+        fprintf(f, "%s|%s\n", key, mine);
+        fclose(f);
+        return;
+    }
+    rec = golden_line(key);
+    ml = strlen(mine);
+    ORACLE_CHECK(rec != NULL, "no golden digest for '%s' in %s (regenerate it with ISEAM_GOLDEN_WRITE)", key,
+                 ISEAM_GOLDEN_FILE);
+    if (rec)
+        ORACLE_CHECK(strncmp(rec, mine, ml) == 0 && (rec[ml] == '\n' || rec[ml] == 0),
+                     "outputs differ from the recorded ones: %s, recorded %.*s", mine, (int)strcspn(rec, "\n"), rec);
+}
+
 /* --------------------------------------------------------- one build */
 
 static iseam_status build(const oracle_input* in, iseam_filter filter, uint32_t scale, int coalesce,
@@ -648,6 +741,7 @@ static void run_config(const oracle_input* in, iseam_filter filter, uint32_t sca
     }
 
     check_uv_map(&topo, tc, W, H, filter, &pairs);
+    check_golden(atlas, filter, scale, coalesce);
 
     /* Report: bilinear with an even scale has no constrained inner texel
      * (DESIGN §4.4), unless the GPP folds: a flipped facet's texels stand for

@@ -177,6 +177,10 @@ typedef struct iseam_build_options {
     uint32_t fixed_width;      /* fixed_width and fixed_height both nonzero: exactly this atlas size,
                                   ISEAM_STATUS_LIMIT_EXCEEDED if the charts do not fit; default 0 */
     uint32_t fixed_height;
+    uint32_t threads;          /* threads for the stages that run per facet or per chart, at most
+                                  1024; 0 = all hardware threads (default). The outputs are
+                                  byte-identical for any count. The progress callback is
+                                  still called on the building thread only. */
 } iseam_build_options;
 
 ISEAM_API void iseam_build_options_init(iseam_build_options* options);

@@ -1,0 +1,69 @@
+// Stage 8a (DESIGN §2, §4.7): placement, memory indices, final UVs.
+#include "place.hpp"
+
+#include "error.hpp"
+#include "parallel.hpp"
+
+namespace iseam {
+
+Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
+                       const BorderTexels& texels, const Charts& charts, const FootprintPacking& packing,
+                       const FilterGeometry& g, unsigned threads) {
+    Placement out;
+    const uint32_t W = packing.width, H = packing.height;
+    const size_t nf = mesh.facet_count();
+    // Facet frame -> atlas texel space: the chart's placement after the
+    // facet's chart transform. The packer speaks texel indices
+    // (R^r ij + d); for centred texels the index shift of a turn is c_r.
+    out.facet_atlas.resize(nf);
+    for (uint32_t f = 0; f < nf; ++f) {
+        const ChartPlacement& p = packing.placed[charts.facet_chart[f]];
+        Xform place{p.r & 3, p.dx, p.dy};
+        const P2 c_r = apply_index(g, Xform{p.r & 3, 0, 0}, P2{0, 0});  // index image of (0, 0)
+        place.tx -= c_r.x;
+        place.ty -= c_r.y;
+        out.facet_atlas[f] = compose(place, charts.facet_xform[f]);
+    }
+
+    const size_t n = texels.size();
+    out.memory.resize(n);
+    parallel_chunks(n, chunk_count(n, 65536, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t t = begin; t < end; ++t) {
+            const P2 ij = apply_index(g, out.facet_atlas[texels.facet[t]], texels.index[t]);
+            ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < W && ij.y < H, ISEAM_STATUS_INTERNAL_ERROR,
+                        "texel of facet %u placed outside the atlas at (%lld, %lld)", texels.facet[t],
+                        (long long)ij.x, (long long)ij.y);
+            out.memory[t] = uint32_t((int64_t(H) - 1 - ij.y) * W + ij.x);
+        }
+    });
+
+    // Final UVs: hardware convention (DESIGN §2).
+    const size_t nc = mesh.corner_count();
+    out.texel_coords.resize(2 * nc);
+    out.uvs.resize(2 * nc);
+    const double half = g.centred ? 0.0 : 0.5;
+    for (uint32_t f = 0; f < nf; ++f) {
+        const Xform& x = out.facet_atlas[f];
+        for (uint32_t c = mesh.facet_offsets[f]; c < mesh.facet_offsets[f + 1]; ++c) {
+            const P2 p = apply(x, frame.corners[c]);
+            const double px = double(p.x) / double(kTexelOne), py = double(p.y) / double(kTexelOne);
+            out.texel_coords[2 * c] = px;
+            out.texel_coords[2 * c + 1] = py;
+            out.uvs[2 * c] = (px + half) / double(W);
+            out.uvs[2 * c + 1] = (py + half) / double(H);
+        }
+    }
+    const std::vector<double>& tc = out.texel_coords;
+    for (uint32_t c = 0; c < nc; ++c) {
+        const int32_t o = conn.opposite[c];
+        if (o < 0 || uint32_t(o) < c) continue;
+        const uint32_t oc = uint32_t(o);
+        // Same atlas position for both endpoints on both sides: no seam.
+        const bool same = tc[2 * c] == tc[2 * conn.next[oc]] && tc[2 * c + 1] == tc[2 * conn.next[oc] + 1] &&
+                          tc[2 * conn.next[c]] == tc[2 * oc] && tc[2 * conn.next[c] + 1] == tc[2 * oc + 1];
+        if (!same) ++out.seam_edges;
+    }
+    return out;
+}
+
+}  // namespace iseam
