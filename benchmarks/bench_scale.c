@@ -33,6 +33,10 @@
 #include "common/models.h"
 #include "iseam/iseam.h"
 
+#ifndef ISEAM_SHARED_GPP_DIR
+#define ISEAM_SHARED_GPP_DIR "../shared/gpp"
+#endif
+
 static const char* kStages[] = {"input", "transitions", "segment", "texels", "classes", "coalesce", "pack", "stitch map"};
 #define NSTAGES 8
 
@@ -179,7 +183,7 @@ static int exists(const char* path) {
 }
 
 int main(int argc, char** argv) {
-    const char* gpp = "../shared/gpp";
+    const char* gpp = ISEAM_SHARED_GPP_DIR;
     uint32_t all = 0;
     int quick = 0, a, i;
     char nef[1024], ccq[1024];

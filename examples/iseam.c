@@ -325,6 +325,8 @@ static void help_build(FILE* out) {
             "  --power-of-two     round both atlas sides up to powers of two\n"
             "  --square           make the atlas square\n"
             "  --size WxH         exactly this atlas size; fails if the charts do not fit\n"
+            "  --threads N        build threads, 1 to 1024 (default: all cores); the outputs are\n"
+            "                     the same bytes for any N\n"
             "  --quiet            no progress on stderr\n"
             "  -h, --help         this help\n");
 }
@@ -385,6 +387,14 @@ static int cmd_build(int argc, char** argv) {
                     return EXIT_USAGE;
             } else if (strcmp(a, "--no-rotate") == 0) {
                 options.rotate_charts = 0;
+            } else if (is_option(a, "--threads", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--threads", v)) ||
+                    !parse_u32_option("--threads", v, &options.threads))
+                    return EXIT_USAGE;
+                if (options.threads == 0 || options.threads > 1024) {
+                    usage_error("--threads must be in [1, 1024]; omit it for all cores");
+                    return EXIT_USAGE;
+                }
             } else if (strcmp(a, "--power-of-two") == 0) {
                 options.power_of_two = 1;
             } else if (strcmp(a, "--square") == 0) {

@@ -44,47 +44,54 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     const size_t n = tx.size();
     const std::vector<P2>& corners = frame.corners;
     DisjointSets classes(n), same_point(n);
-    // The pairs each interior edge unites, found per chunk of half-edges in
-    // parallel, then united in half-edge order.
+    // The pairs each interior edge unites, found in parallel per chunk of
+    // half-edges, a batch of chunks at a time (bounded memory), then united;
+    // the components do not depend on the order of unions.
     struct Pair {
         uint32_t t, u;
         bool same_point;
     };
     const size_t nc = m.corner_count();
-    const size_t chunks = chunk_count(nc, 16384, threads);
-    std::vector<std::vector<Pair>> pairs(chunks);
-    parallel_chunks(
-        nc, chunks, threads,
-        [&](size_t chunk, size_t begin, size_t end) {
+    const size_t batch = size_t(1) << 18;
+    std::vector<std::vector<Pair>> pairs;
+    for (size_t first_corner = 0; first_corner < nc; first_corner += batch) {
+        const size_t count = std::min(batch, nc - first_corner);
+        const size_t chunks = chunk_count(count, 8192, threads);
+        pairs.resize(chunks);
+        parallel_chunks(count, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
             std::vector<Pair>& out = pairs[chunk];
-            for (uint32_t c = uint32_t(begin); c < end; ++c) {
+            out.clear();
+            for (uint32_t c = uint32_t(first_corner + begin); c < first_corner + end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
                 const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
                 const P2 a = corners[c], b = corners[k.next[c]];
                 const Xform& tau = frame.transition[c];
+                const uint8_t bit = edge_bit(c - m.facet_offsets[p]);
+                const bool all = !tx.simple[p];
                 for (uint32_t t = tx.first[p]; t < tx.first[p + 1]; ++t) {
-                    const P2 ij = tx.index[t];
+                    if (!all && !(tx.edges[t] & bit)) continue;
+                    const P2 ij = tx.at(t);
                     const P2 centre = texel_centre(g, ij.x, ij.y);
-                    if (!square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
+                    if ((all || bit == 0x80) && !square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
                     const P2 image = apply_index(g, tau, ij);
                     const int32_t u = tx.find(q, image.x, image.y);
                     ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
-                                "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, %lld) "
-                                "is not a border texel there",
+                                "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, "
+                                "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
                     out.push_back({t, uint32_t(u), point_on_segment(centre, a, b)});
                 }
             }
-        },
-        [&](size_t done, size_t all) { progress("classes", 0.6 * double(done) / double(all)); });
-    for (const std::vector<Pair>& chunk : pairs)
-        for (const Pair& pr : chunk) {
-            classes.unite(pr.t, pr.u);
-            if (pr.same_point) same_point.unite(pr.t, pr.u);
-        }
+        });
+        for (const std::vector<Pair>& chunk : pairs)
+            for (const Pair& pr : chunk) {
+                classes.unite(pr.t, pr.u);
+                if (pr.same_point) same_point.unite(pr.t, pr.u);
+            }
+        progress("classes", 0.6 * double(first_corner + count) / double(nc));
+    }
     std::vector<std::vector<Pair>>().swap(pairs);
-    progress("classes", 0.8);
 
     Classes out;
     out.of.assign(n, UINT32_MAX);
@@ -99,17 +106,19 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     // order is exactly that order, so the first best member wins.
     std::vector<double> distance(n);
     const double unit = double(kTexelOne);
-    parallel_chunks(n, chunk_count(n, 65536, threads), threads, [&](size_t, size_t begin, size_t end) {
-        for (size_t t = begin; t < end; ++t) {
-            const uint32_t f = tx.facet[t];
-            const P2 centre = texel_centre(g, tx.index[t].x, tx.index[t].y);
-            const double px = double(centre.x), py = double(centre.y);
+    const size_t nf = m.facet_count();
+    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (uint32_t f = uint32_t(begin); f < end; ++f) {
             const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-            double d = INFINITY;
-            for (uint32_t c = b; c < e; ++c)
-                d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
-            d /= unit;
-            distance[t] = tx.inner[t] ? -d : d;
+            for (uint32_t t = tx.first[f]; t < tx.first[f + 1]; ++t) {
+                const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
+                const double px = double(centre.x), py = double(centre.y);
+                double d = INFINITY;
+                for (uint32_t c = b; c < e; ++c)
+                    d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
+                d /= unit;
+                distance[t] = tx.inner[t] ? -d : d;
+            }
         }
     });
     std::vector<double> best(out.count, INFINITY);

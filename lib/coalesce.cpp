@@ -3,6 +3,7 @@
 
 #include "error.hpp"
 
+#include <algorithm>
 #include <array>
 #include <queue>
 #include <set>
@@ -74,9 +75,86 @@ private:
     size_t size_ = 0, mask_ = 0;
 };
 
+// Chart texel position -> class of the live texels there, with their count:
+// open addressing like FlatMap, with backward-shift deletion so that texels
+// leave when they stop being live. Only looked up, never iterated.
+class PositionClasses {
+public:
+    uint32_t find(uint64_t key) const {
+        if (slots_.empty()) return UINT32_MAX;
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+            if (slots_[i].count == 0) return UINT32_MAX;
+            if (slots_[i].key == key) return slots_[i].cls;
+        }
+    }
+    // One more live texel of class cls at key (every texel at one position
+    // has one class: coalescing keeps it so).
+    void add(uint64_t key, uint32_t cls) {
+        if (2 * (size_ + 1) > slots_.size()) grow();
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+            if (slots_[i].count == 0) {
+                slots_[i] = {key, cls, 1};
+                ++size_;
+                return;
+            }
+            if (slots_[i].key == key) {
+                ++slots_[i].count;
+                return;
+            }
+        }
+    }
+    // One live texel fewer at key (present).
+    void remove(uint64_t key) {
+        size_t i = hash(key) & mask_;
+        while (slots_[i].key != key || slots_[i].count == 0) i = (i + 1) & mask_;
+        if (--slots_[i].count > 0) return;
+        --size_;
+        // Close the gap: move back every later slot of the run that may sit at i.
+        for (size_t j = (i + 1) & mask_; slots_[j].count != 0; j = (j + 1) & mask_) {
+            const size_t home = hash(slots_[j].key) & mask_;
+            const bool stays = i <= j ? (i < home && home <= j) : (i < home || home <= j);
+            if (stays) continue;
+            slots_[i] = slots_[j];
+            slots_[j].count = 0;
+            i = j;
+        }
+    }
+    void clear() { std::vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
+
+private:
+    struct Slot {
+        uint64_t key;
+        uint32_t cls, count;  // count 0: empty slot
+    };
+    static size_t hash(uint64_t k) {
+        k ^= k >> 33;
+        k *= 0xff51afd7ed558ccdull;
+        k ^= k >> 33;
+        return size_t(k);
+    }
+    void grow() {
+        std::vector<Slot> old;
+        old.swap(slots_);
+        slots_.assign(std::max<size_t>(16, 2 * old.size()), Slot{0, 0, 0});
+        mask_ = slots_.size() - 1;
+        for (const Slot& s : old)
+            if (s.count != 0)
+                for (size_t i = hash(s.key) & mask_;; i = (i + 1) & mask_)
+                    if (slots_[i].count == 0) {
+                        slots_[i] = s;
+                        break;
+                    }
+    }
+    std::vector<Slot> slots_;
+    size_t size_ = 0, mask_ = 0;
+};
+
 struct Chart {
     std::vector<uint32_t> facets;
-    FlatMap occupied;  // chart texel index -> class
+    bool indexed = false;
+    // The chart's live texels: border texels that meet an open edge (below)
+    // or belong to a facet that is not simple.
+    PositionClasses live;
     FlatMap cells;     // coarse cell -> first node of its facet list
     struct Node {
         uint32_t facet, next;
@@ -86,8 +164,9 @@ struct Chart {
 
 class Coalescer {
 public:
-    Coalescer(const Mesh& m, const TexelFrame& frame, const BorderTexels& tx, const Classes& cl, const FilterGeometry& g)
-        : m_(m), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g) {
+    Coalescer(const Mesh& m, const Connectivity& conn, const TexelFrame& frame, const BorderTexels& tx,
+              const Classes& cl, const FilterGeometry& g)
+        : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g) {
         const size_t nf = m.facet_count();
         chart_of_.resize(nf);
         xform_.assign(nf, Xform{});
@@ -172,18 +251,47 @@ private:
         d1 = floor_div(std::max({t[0].y, t[1].y, t[2].y}), size);
     }
 
+    // An edge of a chart is open unless both its facets are in the chart,
+    // simple, and placed as the edge's transition says. Every point of the
+    // boundary of the chart's union of facets lies on an open edge or on a
+    // facet that is not simple, so a texel whose influence area meets the
+    // chart but none of those lies inside the union: any texel of another
+    // chart landing on it means overlapping interiors (found exactly by the
+    // overlap test). Only live texels need their classes compared.
+    bool edge_open(uint32_t c) const {
+        const int32_t o = conn_.opposite[c];
+        if (o < 0) return true;
+        const uint32_t p = conn_.corner_facet[c], q = conn_.corner_facet[uint32_t(o)];
+        if (chart_of_[p] != chart_of_[q] || !tx_.simple[p] || !tx_.simple[q]) return true;
+        const Xform via = compose(xform_[q], frame_.transition[c]);
+        return via.r != xform_[p].r || via.tx != xform_[p].tx || via.ty != xform_[p].ty;
+    }
+    // The open edges of facet f as BorderTexels::edges bits (edges from
+    // corner 7 on always count as open).
+    uint8_t open_edges(uint32_t f) const {
+        const uint32_t b = m_.facet_offsets[f], e = std::min(m_.facet_offsets[f + 1], b + 7);
+        uint8_t open = 0x80;
+        for (uint32_t c = b; c < e; ++c)
+            if (edge_open(c)) open |= edge_bit(c - b);
+        return open;
+    }
+    bool live(uint32_t f, uint32_t t, uint8_t open) const { return !tx_.simple[f] || (tx_.edges[t] & open) != 0; }
+
     // Charts are indexed lazily: a one-facet chart that never takes part in a
     // merge costs nothing.
     void ensure_indexed(uint32_t chart) {
         Chart& ch = charts_[chart];
-        if (!ch.occupied.empty()) return;
+        if (ch.indexed) return;
+        ch.indexed = true;
         for (uint32_t f : ch.facets) insert_facet(ch, f);
     }
 
     void insert_facet(Chart& ch, uint32_t f) {
+        const uint8_t open = open_edges(f);
         for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
-            P2 ij = apply_index(g_, xform_[f], tx_.index[t]);
-            ch.occupied.insert(key_of(ij.x, ij.y), cl_.of[t]);
+            if (!live(f, t, open)) continue;
+            const P2 ij = apply_index(g_, xform_[f], tx_.at(t));
+            ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
         }
         fan(f, xform_[f], tris_);
         for (const auto& tri : tris_) {
@@ -205,9 +313,11 @@ private:
         const Chart& B = charts_[big];
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
+            const uint8_t open = open_edges(f);
             for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
-                P2 ij = apply_index(g_, x, tx_.index[t]);
-                const uint32_t there = B.occupied.find(key_of(ij.x, ij.y));
+                if (!live(f, t, open)) continue;
+                const P2 ij = apply_index(g_, x, tx_.at(t));
+                const uint32_t there = B.live.find(key_of(ij.x, ij.y));
                 if (there != UINT32_MAX && there != cl_.of[t]) return false;
             }
         }
@@ -224,8 +334,8 @@ private:
                             fan(other_facet, xform_[other_facet], tris_);
                             for (const auto& other : tris_)
                                 if (triangle_interiors_overlap(tri.data(), other.data())) return false;
-                            if ((!tx_.simple[f] && lands_inside(f, x, other_facet, xform_[other_facet])) ||
-                                (!tx_.simple[other_facet] && lands_inside(other_facet, xform_[other_facet], f, x)))
+                            if ((!tx_.simple[f] && !texels_agree(f, x, other_facet, xform_[other_facet])) ||
+                                (!tx_.simple[other_facet] && !texels_agree(other_facet, xform_[other_facet], f, x)))
                                 return false;
                         }
                     }
@@ -235,35 +345,70 @@ private:
     }
 
     // A facet that is not simple stores all its required texels, and its
-    // fan need not bound them, so the overlap test does not cover a texel of
-    // it landing on an inner (unstored) texel of another facet: does any?
-    // (Such facets and what they meet share a cell, so the callers' cell
-    // walk finds every pair.) xa, xb: the facets' frames -> one chart frame.
-    bool lands_inside(uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
+    // fan need not bound them, so the overlap test does not stand in for the
+    // class test of its texels: each of them that lands on a required texel
+    // of facet b must find b's texel stored there with its class. (Such a
+    // facet and the facets whose texels it would meet unseen share a cell,
+    // so the callers' cell walk reaches every pair.) xa, xb: the facets'
+    // frames -> one chart frame.
+    bool texels_agree(uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
         const Xform a_to_b = compose(inverse(xb), xa);
         for (uint32_t t = tx_.first[a]; t < tx_.first[a + 1]; ++t) {
-            const P2 q = apply_index(g_, a_to_b, tx_.index[t]);
-            if (texel_meets_facet(g_, m_, corners_, b, q) && tx_.find(b, q.x, q.y) < 0) return true;
+            const P2 q = apply_index(g_, a_to_b, tx_.at(t));
+            if (!texel_meets_facet(g_, m_, corners_, b, q)) continue;
+            const int32_t u = tx_.find(b, q.x, q.y);
+            if (u < 0 || cl_.of[uint32_t(u)] != cl_.of[t]) return false;
         }
-        return false;
+        return true;
     }
 
     void absorb(uint32_t big, uint32_t small, const Xform& small_to_big) {
         Chart& B = charts_[big];
         Chart& S = charts_[small];
+        // Edges between the two charts that the merge closes, as (big facet,
+        // its edge bit); the big facets' texels that were live only through
+        // them leave the live set.
+        closing_.clear();
+        for (uint32_t f : S.facets) {
+            if (!tx_.simple[f]) continue;
+            const Xform x = compose(small_to_big, xform_[f]);
+            for (uint32_t c = m_.facet_offsets[f]; c < m_.facet_offsets[f + 1]; ++c) {
+                const int32_t o = conn_.opposite[c];
+                if (o < 0) continue;
+                const uint32_t q = conn_.corner_facet[uint32_t(o)], k = uint32_t(o) - m_.facet_offsets[q];
+                if (chart_of_[q] != big || !tx_.simple[q] || k >= 7) continue;
+                const Xform via = compose(xform_[q], frame_.transition[c]);
+                if (via.r == x.r && via.tx == x.tx && via.ty == x.ty) closing_.push_back({q, edge_bit(k)});
+            }
+        }
+        std::sort(closing_.begin(), closing_.end());
+        for (size_t i = 0; i < closing_.size();) {
+            const uint32_t q = closing_[i].first;
+            uint8_t closed = 0;
+            for (; i < closing_.size() && closing_[i].first == q; ++i) closed |= closing_[i].second;
+            const uint8_t before = open_edges(q), after = uint8_t(before & ~closed);
+            for (uint32_t t = tx_.first[q]; t < tx_.first[q + 1]; ++t)
+                if ((tx_.edges[t] & before) && !(tx_.edges[t] & after)) {
+                    const P2 ij = apply_index(g_, xform_[q], tx_.at(t));
+                    B.live.remove(key_of(ij.x, ij.y));
+                }
+        }
         for (uint32_t f : S.facets) {
             xform_[f] = compose(small_to_big, xform_[f]);
             chart_of_[f] = big;
+        }
+        for (uint32_t f : S.facets) {
             insert_facet(B, f);
             B.facets.push_back(f);
         }
         Chart().facets.swap(S.facets);
-        S.occupied.clear();
+        S.live.clear();
         S.cells.clear();
         std::vector<Chart::Node>().swap(S.nodes);
     }
 
     const Mesh& m_;
+    const Connectivity& conn_;
     const TexelFrame& frame_;
     const std::vector<P2>& corners_;
     const BorderTexels& tx_;
@@ -273,6 +418,7 @@ private:
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
     std::vector<std::array<P2, 3>> tris_, mine_;
+    std::vector<std::pair<uint32_t, uint8_t>> closing_;
     i64 cell_size_ = kTexelOne;
     std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed_;
 };
@@ -282,7 +428,7 @@ private:
 Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
                        const Classes& cl, const FilterGeometry& g, const std::vector<uint8_t>& firewall, bool enabled,
                        const Progress& progress) {
-    Coalescer co(m, frame, tx, cl, g);
+    Coalescer co(m, k, frame, tx, cl, g);
     if (enabled) {
         // Min-heap of (merged size, half-edge); stale entries are re-queued with
         // their current size, so each edge is tried once, when it is current.

@@ -25,16 +25,16 @@ Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFr
         out.facet_atlas[f] = compose(place, charts.facet_xform[f]);
     }
 
-    const size_t n = texels.size();
-    out.memory.resize(n);
-    parallel_chunks(n, chunk_count(n, 65536, threads), threads, [&](size_t, size_t begin, size_t end) {
-        for (size_t t = begin; t < end; ++t) {
-            const P2 ij = apply_index(g, out.facet_atlas[texels.facet[t]], texels.index[t]);
-            ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < W && ij.y < H, ISEAM_STATUS_INTERNAL_ERROR,
-                        "texel of facet %u placed outside the atlas at (%lld, %lld)", texels.facet[t],
-                        (long long)ij.x, (long long)ij.y);
-            out.memory[t] = uint32_t((int64_t(H) - 1 - ij.y) * W + ij.x);
-        }
+    out.memory.resize(texels.size());
+    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (uint32_t f = uint32_t(begin); f < end; ++f)
+            for (uint32_t t = texels.first[f]; t < texels.first[f + 1]; ++t) {
+                const P2 ij = apply_index(g, out.facet_atlas[f], texels.at(t));
+                ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < W && ij.y < H, ISEAM_STATUS_INTERNAL_ERROR,
+                            "texel of facet %u placed outside the atlas at (%lld, %lld)", f, (long long)ij.x,
+                            (long long)ij.y);
+                out.memory[t] = uint32_t((int64_t(H) - 1 - ij.y) * W + ij.x);
+            }
     });
 
     // Final UVs: hardware convention (DESIGN §2).

@@ -35,11 +35,12 @@ TexelFrame texel_frame(const Mesh& m, const Gpp& gpp, uint32_t scale) {
     t.corners.resize(m.corner_count());
     t.transition.resize(m.corner_count());
     const i64 factor = 2 * i64(scale);  // 2^-20 grid units -> 2^-21 texels
-    const i64 limit = kCoordinateLimit / factor;
+    // Texel indices stay 32-bit (TexelIndex): corners within 2^30 texels.
+    const i64 limit = std::min(kCoordinateLimit, kTexelLimit * kTexelOne) / factor;
     for (size_t c = 0; c < t.corners.size(); ++c) {
         const P2 x = gpp.fixed_uv[c];
         ISEAM_CHECK(abs64(x.x) < limit && abs64(x.y) < limit, ISEAM_STATUS_LIMIT_EXCEEDED,
-                    "corner %zu (vertex %u): UV (%g, %g) times scale %u exceeds the exact coordinate range", c,
+                    "corner %zu (vertex %u): UV (%g, %g) times scale %u is beyond 2^30 texels from the origin", c,
                     m.corners[c], m.uvs[2 * c], m.uvs[2 * c + 1], scale);
         t.corners[c] = {x.x * factor, x.y * factor};
         const Transition& tr = gpp.transition[c];

@@ -43,7 +43,10 @@ struct TexelFrame {
     std::vector<Xform> transition; // per corner (half-edge): the GPP transition as a texel-space map
 };
 
-// Throws ISEAM_STATUS_LIMIT_EXCEEDED when the corners would overflow the exact range.
+// Facet corners stay within this many texels of the origin of their frame.
+constexpr i64 kTexelLimit = i64(1) << 30;
+
+// Throws ISEAM_STATUS_LIMIT_EXCEEDED when a corner lies beyond kTexelLimit.
 TexelFrame texel_frame(const Mesh& mesh, const Gpp& gpp, uint32_t scale);
 
 }  // namespace iseam

@@ -7,10 +7,16 @@
 namespace iseam {
 
 int32_t BorderTexels::find(uint32_t f, i64 i, i64 j) const {
-    const P2* b = index.data() + first[f];
-    const P2* e = index.data() + first[f + 1];
-    const P2* p = std::lower_bound(b, e, P2{i, j}, [](P2 x, P2 y) { return x.y < y.y || (x.y == y.y && x.x < y.x); });
-    return p != e && p->x == i && p->y == j ? int32_t(p - index.data()) : -1;
+    const TexelIndex* b = index.data() + first[f];
+    const TexelIndex* e = index.data() + first[f + 1];
+    const TexelIndex* p = std::lower_bound(b, e, P2{i, j}, [](TexelIndex x, P2 y) {
+        return x.j < y.y || (x.j == y.y && x.i < y.x);
+    });
+    return p != e && p->i == i && p->j == j ? int32_t(p - index.data()) : -1;
+}
+
+uint32_t BorderTexels::facet_of(size_t t) const {
+    return uint32_t(std::upper_bound(first.begin(), first.end(), uint32_t(t)) - first.begin() - 1);
 }
 
 bool texel_meets_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
@@ -77,63 +83,112 @@ void facet_required_spans(const FilterGeometry& g, const Mesh& m, const std::vec
     merge_spans(out);
 }
 
+namespace {
+
+// Facet f's border texels as spans, each tagged with the edges it meets:
+// one list of spans per edge (DESIGN §4.3), or for a facet that is not simple
+// its required spans with no edge bit. Returns the texel count.
+struct EdgeSpan {
+    Span s;
+    uint8_t edges;
+};
+
+size_t facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f,
+                          bool simple, std::vector<Span>& scratch, std::vector<EdgeSpan>& out) {
+    out.clear();
+    const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+    if (!simple) {
+        facet_required_spans(g, m, corners, f, Xform{}, scratch);
+        for (const Span& s : scratch) out.push_back({s, 0});
+        return span_texels(scratch);
+    }
+    for (uint32_t c = b; c < e; ++c) {
+        scratch.clear();
+        segment_spans(g, corners[c], corners[c + 1 < e ? c + 1 : b], scratch);
+        for (const Span& s : scratch) out.push_back({s, edge_bit(c - b)});
+    }
+    std::sort(out.begin(), out.end(), [](const EdgeSpan& x, const EdgeSpan& y) {
+        return x.s.j < y.s.j || (x.s.j == y.s.j && x.s.a < y.s.a);
+    });
+    // Texels in the union of each row's spans.
+    size_t n = 0;
+    for (size_t k = 0; k < out.size();) {
+        const i64 j = out[k].s.j;
+        i64 end = INT64_MIN;  // last column counted in this row
+        for (; k < out.size() && out[k].s.j == j; ++k) {
+            const Span& s = out[k].s;
+            const i64 from = std::max(s.a, end + 1);
+            if (s.b >= from) n += size_t(s.b - from + 1), end = s.b;
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
 BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const FilterGeometry& g, unsigned threads,
                            const Progress& progress) {
     const size_t nf = m.facet_count();
     BorderTexels t;
     t.first.assign(nf + 1, 0);
     t.simple.assign(nf, 0);
-    // Per chunk of facets: their texels in id order; concatenated in chunk order.
-    struct Part {
-        std::vector<uint32_t> facet;
-        std::vector<P2> index;
-        std::vector<uint8_t> inner;
-    };
+    // Two passes over the facets: count, then fill in place (no second copy).
     const size_t chunks = chunk_count(nf, 4096, threads);
-    std::vector<Part> parts(chunks);
     parallel_chunks(
         nf, chunks, threads,
-        [&](size_t chunk, size_t begin, size_t end) {
-            Part& part = parts[chunk];
-            std::vector<Span> spans;
+        [&](size_t, size_t begin, size_t end) {
+            std::vector<Span> scratch;
+            std::vector<EdgeSpan> spans;
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
                 check_facet_extent(g, m, corners, f);
-                const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-                const bool simple = facet_is_simple(m, corners, f);
-                t.simple[f] = simple;
-                spans.clear();
-                if (simple) {
-                    for (uint32_t c = b; c < e; ++c) segment_spans(g, corners[c], corners[c + 1 < e ? c + 1 : b], spans);
-                    merge_spans(spans);
-                } else {
-                    facet_required_spans(g, m, corners, f, Xform{}, spans);
-                }
-                ISEAM_CHECK(!spans.empty(), ISEAM_STATUS_INTERNAL_ERROR, "facet %u has no required texel", f);
-                for (const Span& s : spans)
-                    for (i64 i = s.a; i <= s.b; ++i) {
-                        part.facet.push_back(f);
-                        part.index.push_back({i, s.j});
-                        part.inner.push_back(centre_in_facet(g, m, corners, f, {i, s.j}) ? 1 : 0);
-                    }
-                t.first[f + 1] = uint32_t(part.facet.size());  // chunk-local for now
+                t.simple[f] = facet_is_simple(m, corners, f);
+                const size_t n = facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
+                ISEAM_CHECK(n > 0, ISEAM_STATUS_INTERNAL_ERROR, "facet %u has no required texel", f);
+                t.first[f + 1] = uint32_t(std::min<size_t>(n, UINT32_MAX));
             }
         },
-        [&](size_t done, size_t all) { progress("texels", 0.9 * double(done) / double(all)); });
-    size_t total = 0;
-    for (const Part& p : parts) total += p.facet.size();
-    ISEAM_CHECK(total < (size_t(1) << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
-                "more than 2^31 border texels (lower the scale)");
-    t.facet.reserve(total), t.index.reserve(total), t.inner.reserve(total);
-    for (size_t c = 0; c < chunks; ++c) {
-        const uint32_t base = uint32_t(t.facet.size());
-        const size_t begin = nf * c / chunks, end = nf * (c + 1) / chunks;
-        for (size_t f = begin; f < end; ++f) t.first[f + 1] += base;
-        t.facet.insert(t.facet.end(), parts[c].facet.begin(), parts[c].facet.end());
-        t.index.insert(t.index.end(), parts[c].index.begin(), parts[c].index.end());
-        t.inner.insert(t.inner.end(), parts[c].inner.begin(), parts[c].inner.end());
-        parts[c] = Part();
+        [&](size_t done, size_t all) { progress("texels", 0.4 * double(done) / double(all)); });
+    uint64_t total = 0;
+    for (size_t f = 0; f < nf; ++f) {
+        total += t.first[f + 1];
+        ISEAM_CHECK(total < (uint64_t(1) << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "more than 2^31 border texels (lower the scale)");
+        t.first[f + 1] = uint32_t(total);
     }
-    progress("texels", 1.0);
+    t.index.resize(total);
+    t.inner.resize(total);
+    t.edges.resize(total);
+    parallel_chunks(
+        nf, chunks, threads,
+        [&](size_t, size_t begin, size_t end) {
+            std::vector<Span> scratch;
+            std::vector<EdgeSpan> spans;
+            for (uint32_t f = uint32_t(begin); f < end; ++f) {
+                facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
+                size_t id = t.first[f];
+                for (size_t k = 0; k < spans.size();) {
+                    // One row: its spans sorted by first column; each texel of
+                    // their union once, with the edges of every span holding it.
+                    size_t row_end = k;
+                    while (row_end < spans.size() && spans[row_end].s.j == spans[k].s.j) ++row_end;
+                    const i64 j = spans[k].s.j;
+                    i64 done_to = INT64_MIN;
+                    for (size_t q = k; q < row_end; ++q)
+                        for (i64 i = std::max(spans[q].s.a, done_to + 1); i <= spans[q].s.b; ++i) {
+                            uint8_t bits = 0;
+                            for (size_t r = k; r < row_end && spans[r].s.a <= i; ++r)
+                                if (i <= spans[r].s.b) bits |= spans[r].edges;
+                            t.index[id] = {int32_t(i), int32_t(j)};
+                            t.inner[id] = centre_in_facet(g, m, corners, f, {i, j}) ? 1 : 0;
+                            t.edges[id] = bits;
+                            ++id;
+                            done_to = i;
+                        }
+                    k = row_end;
+                }
+            }
+        },
+        [&](size_t done, size_t all) { progress("texels", 0.4 + 0.6 * double(done) / double(all)); });
     return t;
 }
 

@@ -90,7 +90,7 @@ static void texels_meeting_an_edge_share_a_class_with_their_image(void** state) 
         const uint32_t p = s.conn.corner_facet[c], q = s.conn.corner_facet[uint32_t(o)];
         const Xform tau = s.frame.transition[c];
         for (uint32_t t = s.texels.first[p]; t < s.texels.first[p + 1]; ++t) {
-            P2 ij = s.texels.index[t];
+            P2 ij = s.texels.at(t);
             if (!square_meets_segment(texel_centre(s.g, ij.x, ij.y), s.g.half_width, false, s.frame.corners[c],
                                       s.frame.corners[s.conn.next[c]]))
                 continue;
@@ -116,7 +116,7 @@ static void only_texels_meeting_an_edge_are_stored(void** state) {
     // is not stored; every stored one lies on a cell line and, on a closed
     // surface, shares its class with its images.
     for (uint32_t t = 0; t < s.texels.size(); ++t) {
-        P2 ij = s.texels.index[t];
+        P2 ij = s.texels.at(t);
         assert_true(ij.x % 8 == 0 || ij.y % 8 == 0);
         assert_true(size[s.classes.of[t]] >= 2);
     }
@@ -184,6 +184,7 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                 (is_simple ? simple : not_simple) += 1;
                 // Brute force over a box a texel wider than the facet's reach.
                 std::vector<P2> required, border;
+                std::vector<uint8_t> border_edges;
                 P2 lo = corners[b], hi = corners[b];
                 for (uint32_t c = b; c < e; ++c)
                     lo.x = std::min(lo.x, corners[c].x), lo.y = std::min(lo.y, corners[c].y),
@@ -192,11 +193,12 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                     for (i64 i = floor_div(lo.x, kTexelOne) - 4; i <= floor_div(hi.x, kTexelOne) + 4; ++i) {
                         if (!texel_meets_facet(g, m, corners, f, {i, j})) continue;
                         required.push_back({i, j});
-                        bool on_edge = false;
+                        uint8_t bits = 0;
                         for (uint32_t c = b; c < e; ++c)
-                            on_edge |= square_meets_segment(texel_centre(g, i, j), g.half_width, g.closed, corners[c],
-                                                            corners[c + 1 < e ? c + 1 : b]);
-                        if (on_edge || !is_simple) border.push_back({i, j});
+                            if (square_meets_segment(texel_centre(g, i, j), g.half_width, g.closed, corners[c],
+                                                     corners[c + 1 < e ? c + 1 : b]))
+                                bits |= edge_bit(c - b);
+                        if (bits || !is_simple) border.push_back({i, j}), border_edges.push_back(is_simple ? bits : 0);
                     }
                 facet_required_spans(g, m, corners, f, Xform{}, spans);
                 std::vector<P2> from_spans;
@@ -206,7 +208,9 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                 for (size_t k = 0; k < required.size(); ++k) assert_true(from_spans[k] == required[k]);
                 assert_int_equal(bt.first[f + 1] - bt.first[f], border.size());
                 for (size_t k = 0; k < border.size(); ++k) {
-                    assert_true(bt.index[bt.first[f] + k] == border[k]);
+                    assert_true(bt.at(bt.first[f] + k) == border[k]);
+                    assert_int_equal(bt.edges[bt.first[f] + k], border_edges[k]);
+                    assert_int_equal(bt.facet_of(bt.first[f] + k), f);
                     assert_int_equal(bt.find(f, border[k].x, border[k].y), int32_t(bt.first[f] + k));
                 }
                 // A facet turned by a quarter turn and shifted rasterises to
@@ -264,8 +268,8 @@ static void border_texels_and_classes_do_not_depend_on_threads(void** state) {
     const Classes c1 = compute_classes(mesh, conn, frame, one, g, 1, none);
     for (unsigned threads : {2u, 8u}) {
         const BorderTexels t = border_texels(mesh, frame.corners, g, threads, none);
-        assert_true(t.facet == one.facet && t.inner == one.inner && t.first == one.first && t.simple == one.simple);
-        for (size_t k = 0; k < t.size(); ++k) assert_true(t.index[k] == one.index[k]);
+        assert_true(t.edges == one.edges && t.inner == one.inner && t.first == one.first && t.simple == one.simple);
+        for (size_t k = 0; k < t.size(); ++k) assert_true(t.at(k) == one.at(k));
         const Classes c = compute_classes(mesh, conn, frame, t, g, threads, none);
         assert_true(c.of == c1.of && c.value_texel == c1.value_texel);
         assert_int_equal(c.constrained_inner_texels, c1.constrained_inner_texels);
