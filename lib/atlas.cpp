@@ -88,7 +88,7 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     clock.lap("classes");
 
     progress("coalesce", 0);
-    s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions.firewall, o.coalesce, progress);
+    s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions, o.coalesce, threads, progress);
     clock.lap("coalesce");
 
     progress("pack", 0);

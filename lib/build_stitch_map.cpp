@@ -10,17 +10,20 @@ namespace iseam {
 
 StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const Classes& classes,
                                    const std::vector<uint32_t>& texel_memory) {
-    // Distinct (class, atlas texel) pairs: several facet texels of one chart
-    // share an atlas texel.
-    std::vector<std::pair<uint32_t, uint32_t>> members(texel_memory.size());
-    for (size_t t = 0; t < texel_memory.size(); ++t) members[t] = {classes.of[t], texel_memory[t]};
-    std::sort(members.begin(), members.end());
-    members.erase(std::unique(members.begin(), members.end()), members.end());
-
+    // Each class's distinct atlas texels other than its value texel's become rows.
+    std::vector<uint32_t> mem;
     std::vector<std::pair<uint32_t, uint32_t>> rows;  // (dst, src)
-    for (const auto& [cl, mem] : members) {
+    for (size_t cl = 0; cl < classes.count; ++cl) {
+        const uint32_t b = classes.member_start[cl], e = classes.member_start[cl + 1];
+        if (e - b < 2) continue;
+        // Several facet texels of one chart share an atlas texel.
+        mem.clear();
+        for (uint32_t k = b; k < e; ++k) mem.push_back(texel_memory[classes.members[k]]);
+        std::sort(mem.begin(), mem.end());
+        mem.erase(std::unique(mem.begin(), mem.end()), mem.end());
         const uint32_t src = texel_memory[classes.value_texel[cl]];
-        if (mem != src) rows.emplace_back(mem, src);
+        for (uint32_t m : mem)
+            if (m != src) rows.emplace_back(m, src);
     }
     std::sort(rows.begin(), rows.end());
 

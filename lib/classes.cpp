@@ -29,12 +29,39 @@ void DisjointSets::unite(uint32_t a, uint32_t b) {
 
 namespace {
 
-double segment_distance(double px, double py, P2 a, P2 b) {
+// The offset from the closest point of segment [a, b] to (px, py).
+void segment_offset(double px, double py, P2 a, P2 b, double& ex, double& ey) {
     const double ax = double(a.x), ay = double(a.y), dx = double(b.x) - ax, dy = double(b.y) - ay;
     const double len2 = dx * dx + dy * dy;
     double s = len2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0;
     s = std::min(1.0, std::max(0.0, s));
-    return std::hypot(px - (ax + s * dx), py - (ay + s * dy));
+    ex = px - (ax + s * dx), ey = py - (ay + s * dy);
+}
+
+// Distance from (px, py) to the boundary of facet corners [b, e): the least
+// hypot() over the edges. hypot is taken only for edges whose squared
+// distance is within 1e-6 of the least one; any other edge's hypot is larger
+// by far more than its rounding, so the result is the same double.
+double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
+    double ex[16], ey[16], sq[16];
+    if (n > 16) {
+        double d = INFINITY;
+        for (uint32_t c = 0; c < n; ++c) {
+            segment_offset(px, py, corners[c], corners[c + 1 < n ? c + 1 : 0], ex[0], ey[0]);
+            d = std::min(d, std::hypot(ex[0], ey[0]));
+        }
+        return d;
+    }
+    double least = INFINITY;
+    for (uint32_t c = 0; c < n; ++c) {
+        segment_offset(px, py, corners[c], corners[c + 1 < n ? c + 1 : 0], ex[c], ey[c]);
+        sq[c] = ex[c] * ex[c] + ey[c] * ey[c];
+        least = std::min(least, sq[c]);
+    }
+    double d = INFINITY;
+    for (uint32_t c = 0; c < n; ++c)
+        if (sq[c] <= least * (1 + 1e-6)) d = std::min(d, std::hypot(ex[c], ey[c]));
+    return d;
 }
 
 }  // namespace
@@ -94,55 +121,71 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     std::vector<std::vector<Pair>>().swap(pairs);
 
     Classes out;
-    out.of.assign(n, UINT32_MAX);
-    std::vector<uint32_t> root_class(n, UINT32_MAX);
-    for (uint32_t t = 0; t < n; ++t) {
-        uint32_t r = classes.find(t);
-        if (root_class[r] == UINT32_MAX) root_class[r] = uint32_t(out.count++);
-        out.of[t] = root_class[r];
+    out.of.resize(n);
+    {
+        std::vector<uint32_t> root_class(n, UINT32_MAX);
+        for (uint32_t t = 0; t < n; ++t) {
+            uint32_t r = classes.find(t);
+            if (root_class[r] == UINT32_MAX) root_class[r] = uint32_t(out.count++);
+            out.of[t] = root_class[r];
+        }
     }
+    classes = DisjointSets(0);
+    // Members grouped by class (counting sort: class ids are dense), in id order.
+    out.member_start.assign(out.count + 1, 0);
+    out.members.resize(n);
+    for (uint32_t t = 0; t < n; ++t) ++out.member_start[out.of[t] + 1];
+    for (size_t c = 0; c < out.count; ++c) out.member_start[c + 1] += out.member_start[c];
+    {
+        std::vector<uint32_t> fill(out.member_start.begin(), out.member_start.end() - 1);
+        for (uint32_t t = 0; t < n; ++t) out.members[fill[out.of[t]]++] = t;
+    }
+    // Surface points of inner texels, read below from several threads.
+    std::vector<uint32_t> point(n);
+    for (uint32_t t = 0; t < n; ++t) point[t] = tx.inner[t] ? same_point.find(t) : UINT32_MAX;
+    same_point = DisjointSets(0);
 
-    // Value positions: smallest signed distance, then (facet, j, i) — texel id
-    // order is exactly that order, so the first best member wins.
-    std::vector<double> distance(n);
+    // Per class, in parallel: the value position — smallest signed distance,
+    // then (facet, j, i), which is member order, so the first best member
+    // wins — and whether its inner members stand for two or more distinct
+    // surface points (a constraint on the painted surface).
+    out.value_texel.assign(out.count, UINT32_MAX);
     const double unit = double(kTexelOne);
-    const size_t nf = m.facet_count();
-    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
-        for (uint32_t f = uint32_t(begin); f < end; ++f) {
-            const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-            for (uint32_t t = tx.first[f]; t < tx.first[f + 1]; ++t) {
-                const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
-                const double px = double(centre.x), py = double(centre.y);
-                double d = INFINITY;
-                for (uint32_t c = b; c < e; ++c)
-                    d = std::min(d, segment_distance(px, py, corners[c], corners[c + 1 < e ? c + 1 : b]));
-                d /= unit;
-                distance[t] = tx.inner[t] ? -d : d;
+    const size_t chunks = chunk_count(out.count, 16384, threads);
+    std::vector<std::pair<size_t, size_t>> constrained(chunks, {0, 0});  // classes, inner texels
+    parallel_chunks(out.count, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        uint32_t f = 0;
+        for (size_t cl = begin; cl < end; ++cl) {
+            const uint32_t* b = out.members.data() + out.member_start[cl];
+            const uint32_t* e = out.members.data() + out.member_start[cl + 1];
+            if (e - b == 1) {
+                out.value_texel[cl] = *b;
+                continue;
             }
+            double best = INFINITY;
+            uint32_t first_point = UINT32_MAX, inner = 0;
+            bool two_points = false;
+            for (const uint32_t* it = b; it < e; ++it) {
+                const uint32_t t = *it;
+                if (t < tx.first[f] || t >= tx.first[f + 1]) f = tx.facet_of(t);
+                const uint32_t cb = m.facet_offsets[f], ce = m.facet_offsets[f + 1];
+                const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
+                double d = boundary_distance(double(centre.x), double(centre.y), corners.data() + cb, ce - cb) / unit;
+                if (tx.inner[t]) {
+                    d = -d;
+                    ++inner;
+                    if (first_point == UINT32_MAX) first_point = point[t];
+                    else if (first_point != point[t]) two_points = true;
+                }
+                if (d < best) best = d, out.value_texel[cl] = t;
+            }
+            if (two_points) ++constrained[chunk].first, constrained[chunk].second += inner;
         }
     });
-    std::vector<double> best(out.count, INFINITY);
-    out.value_texel.assign(out.count, UINT32_MAX);
-    for (uint32_t t = 0; t < n; ++t) {
-        const uint32_t cl = out.of[t];
-        if (distance[t] < best[cl]) best[cl] = distance[t], out.value_texel[cl] = t;
+    for (const auto& c : constrained) {
+        out.constrained_inner_classes += c.first;
+        out.constrained_inner_texels += c.second;
     }
-
-    // Constrained inner classes: inner members at two or more distinct surface points.
-    std::vector<uint32_t> first_point(out.count, UINT32_MAX), inner_count(out.count, 0);
-    std::vector<uint8_t> constrained(out.count, 0);
-    for (uint32_t t = 0; t < n; ++t) {
-        if (!tx.inner[t]) continue;
-        const uint32_t cl = out.of[t], pt = same_point.find(t);
-        ++inner_count[cl];
-        if (first_point[cl] == UINT32_MAX) first_point[cl] = pt;
-        else if (first_point[cl] != pt) constrained[cl] = 1;
-    }
-    for (size_t cl = 0; cl < out.count; ++cl)
-        if (constrained[cl]) {
-            ++out.constrained_inner_classes;
-            out.constrained_inner_texels += inner_count[cl];
-        }
     progress("classes", 1.0);
     return out;
 }

@@ -10,6 +10,8 @@ namespace iseam {
 struct Classes {
     std::vector<uint32_t> of;           // per border texel: class id, dense, in order of first texel
     std::vector<uint32_t> value_texel;  // per class: the member whose value every member takes
+    std::vector<uint32_t> member_start; // count + 1: members of class c are members[member_start[c] ..]
+    std::vector<uint32_t> members;      // texel ids grouped by class, in id order within a class
     size_t count = 0;
     // Classes whose inner texels are two or more distinct surface points
     // (a constraint on the painted surface), and their inner texels.

@@ -2,6 +2,7 @@
 #include "coalesce.hpp"
 
 #include "error.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <array>
@@ -162,6 +163,14 @@ struct Chart {
     std::vector<Node> nodes;
 };
 
+// What one thread needs while it coalesces a region: scratch and the memo of
+// chart pairs that failed to merge.
+struct Worker {
+    std::vector<std::array<P2, 3>> tris, mine;
+    std::vector<std::pair<uint32_t, uint8_t>> closing;
+    std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed;
+};
+
 class Coalescer {
 public:
     Coalescer(const Mesh& m, const Connectivity& conn, const TexelFrame& frame, const BorderTexels& tx,
@@ -193,11 +202,9 @@ public:
     uint32_t chart_of(uint32_t f) const { return chart_of_[f]; }
 
     // Tries to merge across half-edge c (facet p) / o (facet q).
-    bool try_merge(uint32_t c, uint32_t p, uint32_t q) {
+    bool try_merge(uint32_t c, uint32_t p, uint32_t q, Worker& w) {
         uint32_t cp = chart_of_[p], cq = chart_of_[q];
         if (cp == cq) return false;
-        ensure_indexed(cp);
-        ensure_indexed(cq);
         // chart(q) frame -> chart(p) frame: g_p . tau^-1 . g_q^-1.
         const Xform& tau = frame_.transition[c];
         Xform q_to_p = compose(xform_[p], compose(inverse(tau), inverse(xform_[q])));
@@ -206,18 +213,19 @@ public:
         // them with the same relative map is skipped.
         const Xform lo_to_hi = cq < cp ? q_to_p : inverse(q_to_p);
         const auto memo_key = std::make_tuple(std::min(cp, cq), std::max(cp, cq), lo_to_hi.r, lo_to_hi.tx, lo_to_hi.ty);
-        if (failed_.count(memo_key)) return false;
+        if (w.failed.count(memo_key)) return false;
         uint32_t big = cp, small = cq;
         Xform small_to_big = q_to_p;
         if (size(cq) > size(cp)) {
             big = cq, small = cp;
             small_to_big = inverse(q_to_p);
         }
-        if (!compatible(big, small, small_to_big)) {
-            failed_.insert(memo_key);
+        ensure_indexed(big, w);  // the smaller chart is read facet by facet
+        if (!compatible(big, small, small_to_big, w)) {
+            w.failed.insert(memo_key);
             return false;
         }
-        absorb(big, small, small_to_big);
+        absorb(big, small, small_to_big, w);
         return true;
     }
 
@@ -279,22 +287,22 @@ private:
 
     // Charts are indexed lazily: a one-facet chart that never takes part in a
     // merge costs nothing.
-    void ensure_indexed(uint32_t chart) {
+    void ensure_indexed(uint32_t chart, Worker& w) {
         Chart& ch = charts_[chart];
         if (ch.indexed) return;
         ch.indexed = true;
-        for (uint32_t f : ch.facets) insert_facet(ch, f);
+        for (uint32_t f : ch.facets) insert_facet(ch, f, w);
     }
 
-    void insert_facet(Chart& ch, uint32_t f) {
+    void insert_facet(Chart& ch, uint32_t f, Worker& w) {
         const uint8_t open = open_edges(f);
         for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
             if (!live(f, t, open)) continue;
             const P2 ij = apply_index(g_, xform_[f], tx_.at(t));
             ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
         }
-        fan(f, xform_[f], tris_);
-        for (const auto& tri : tris_) {
+        fan(f, xform_[f], w.tris);
+        for (const auto& tri : w.tris) {
             i64 c0, c1, d0, d1;
             cell_range(tri, c0, c1, d0, d1);
             for (i64 d = d0; d <= d1; ++d)
@@ -309,7 +317,7 @@ private:
         }
     }
 
-    bool compatible(uint32_t big, uint32_t small, const Xform& small_to_big) {
+    bool compatible(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
         const Chart& B = charts_[big];
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
@@ -323,16 +331,16 @@ private:
         }
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
-            fan(f, x, mine_);
-            for (const auto& tri : mine_) {
+            fan(f, x, w.mine);
+            for (const auto& tri : w.mine) {
                 i64 c0, c1, d0, d1;
                 cell_range(tri, c0, c1, d0, d1);
                 for (i64 d = d0; d <= d1; ++d)
                     for (i64 c = c0; c <= c1; ++c) {
                         for (uint32_t n = B.cells.find(key_of(c, d)); n != UINT32_MAX; n = B.nodes[n].next) {
                             const uint32_t other_facet = B.nodes[n].facet;
-                            fan(other_facet, xform_[other_facet], tris_);
-                            for (const auto& other : tris_)
+                            fan(other_facet, xform_[other_facet], w.tris);
+                            for (const auto& other : w.tris)
                                 if (triangle_interiors_overlap(tri.data(), other.data())) return false;
                             if ((!tx_.simple[f] && !texels_agree(f, x, other_facet, xform_[other_facet])) ||
                                 (!tx_.simple[other_facet] && !texels_agree(other_facet, xform_[other_facet], f, x)))
@@ -362,13 +370,13 @@ private:
         return true;
     }
 
-    void absorb(uint32_t big, uint32_t small, const Xform& small_to_big) {
+    void absorb(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
         Chart& B = charts_[big];
         Chart& S = charts_[small];
         // Edges between the two charts that the merge closes, as (big facet,
         // its edge bit); the big facets' texels that were live only through
         // them leave the live set.
-        closing_.clear();
+        w.closing.clear();
         for (uint32_t f : S.facets) {
             if (!tx_.simple[f]) continue;
             const Xform x = compose(small_to_big, xform_[f]);
@@ -378,14 +386,14 @@ private:
                 const uint32_t q = conn_.corner_facet[uint32_t(o)], k = uint32_t(o) - m_.facet_offsets[q];
                 if (chart_of_[q] != big || !tx_.simple[q] || k >= 7) continue;
                 const Xform via = compose(xform_[q], frame_.transition[c]);
-                if (via.r == x.r && via.tx == x.tx && via.ty == x.ty) closing_.push_back({q, edge_bit(k)});
+                if (via.r == x.r && via.tx == x.tx && via.ty == x.ty) w.closing.push_back({q, edge_bit(k)});
             }
         }
-        std::sort(closing_.begin(), closing_.end());
-        for (size_t i = 0; i < closing_.size();) {
-            const uint32_t q = closing_[i].first;
+        std::sort(w.closing.begin(), w.closing.end());
+        for (size_t i = 0; i < w.closing.size();) {
+            const uint32_t q = w.closing[i].first;
             uint8_t closed = 0;
-            for (; i < closing_.size() && closing_[i].first == q; ++i) closed |= closing_[i].second;
+            for (; i < w.closing.size() && w.closing[i].first == q; ++i) closed |= w.closing[i].second;
             const uint8_t before = open_edges(q), after = uint8_t(before & ~closed);
             for (uint32_t t = tx_.first[q]; t < tx_.first[q + 1]; ++t)
                 if ((tx_.edges[t] & before) && !(tx_.edges[t] & after)) {
@@ -398,7 +406,7 @@ private:
             chart_of_[f] = big;
         }
         for (uint32_t f : S.facets) {
-            insert_facet(B, f);
+            insert_facet(B, f, w);
             B.facets.push_back(f);
         }
         Chart().facets.swap(S.facets);
@@ -417,8 +425,6 @@ private:
     std::vector<uint32_t> chart_of_;
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
-    std::vector<std::array<P2, 3>> tris_, mine_;
-    std::vector<std::pair<uint32_t, uint8_t>> closing_;
     i64 cell_size_ = kTexelOne;
     std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed_;
 };
@@ -426,38 +432,60 @@ private:
 }  // namespace
 
 Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
-                       const Classes& cl, const FilterGeometry& g, const std::vector<uint8_t>& firewall, bool enabled,
-                       const Progress& progress) {
+                       const Classes& cl, const FilterGeometry& g, const Segmentation& regions, bool enabled,
+                       unsigned threads, const Progress& progress) {
     Coalescer co(m, k, frame, tx, cl, g);
     if (enabled) {
-        // Min-heap of (merged size, half-edge); stale entries are re-queued with
-        // their current size, so each edge is tried once, when it is current.
-        using Entry = std::pair<uint64_t, uint32_t>;
-        std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-        const size_t nc = m.corner_count();
-        for (uint32_t c = 0; c < nc; ++c) {
-            int32_t o = k.opposite[c];
-            if (o >= 0 && uint32_t(o) > c && (firewall.empty() || !firewall[c])) heap.push({1, c});
+        // Charts never cross a firewall, so each region coalesces on its own:
+        // the greedy order restricted to a region's edges, and its result, do
+        // not depend on the other regions, and regions run in parallel.
+        const size_t nc = m.corner_count(), nr = std::max<size_t>(regions.regions, 1);
+        const std::vector<uint8_t>& firewall = regions.firewall;
+        std::vector<uint32_t> start(nr + 1, 0), edges;
+        auto region_of = [&](uint32_t c) {
+            return regions.facet_region.empty() ? 0u : regions.facet_region[k.corner_facet[c]];
+        };
+        auto mergeable = [&](uint32_t c) {
+            const int32_t o = k.opposite[c];
+            return o >= 0 && uint32_t(o) > c && (firewall.empty() || !firewall[c]);
+        };
+        for (uint32_t c = 0; c < nc; ++c)
+            if (mergeable(c)) ++start[region_of(c) + 1];
+        for (size_t r = 0; r < nr; ++r) start[r + 1] += start[r];
+        edges.resize(start[nr]);
+        {
+            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+            for (uint32_t c = 0; c < nc; ++c)
+                if (mergeable(c)) edges[fill[region_of(c)]++] = c;
         }
-        const size_t total = heap.size();
-        size_t tried = 0;
-        while (!heap.empty()) {
-            auto [key, c] = heap.top();
-            heap.pop();
-            const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(k.opposite[c])];
-            const uint32_t cp = co.chart_of(p), cq = co.chart_of(q);
-            if (cp == cq) {
-                ++tried;
-                continue;
-            }
-            const uint64_t now = std::min(co.size(cp), co.size(cq));
-            if (now != key) {
-                heap.push({now, c});
-                continue;
-            }
-            co.try_merge(c, p, q);
-            if ((++tried & 0x3fff) == 0) progress("coalesce", double(tried) / double(total));
-        }
+        parallel_chunks(
+            nr, chunk_count(nr, 1, threads), threads,
+            [&](size_t, size_t begin, size_t end) {
+                Worker w;
+                for (size_t r = begin; r < end; ++r) {
+                    // Min-heap of (merged size, half-edge); stale entries are
+                    // re-queued with their current size, so each edge is tried
+                    // once, when it is current.
+                    using Entry = std::pair<uint64_t, uint32_t>;
+                    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+                    for (uint32_t e = start[r]; e < start[r + 1]; ++e) heap.push({1, edges[e]});
+                    while (!heap.empty()) {
+                        auto [key, c] = heap.top();
+                        heap.pop();
+                        const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(k.opposite[c])];
+                        const uint32_t cp = co.chart_of(p), cq = co.chart_of(q);
+                        if (cp == cq) continue;
+                        const uint64_t now = std::min(co.size(cp), co.size(cq));
+                        if (now != key) {
+                            heap.push({now, c});
+                            continue;
+                        }
+                        co.try_merge(c, p, q, w);
+                    }
+                    w.failed.clear();
+                }
+            },
+            [&](size_t done, size_t all) { progress("coalesce", double(done) / double(all)); });
     }
     progress("coalesce", 1.0);
     return co.result();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "classes.hpp"
+#include "segment.hpp"
 
 namespace iseam {
 
@@ -23,9 +24,11 @@ struct Charts {
 // (facet_is_simple), their texels are tested against the inner texels of the
 // facets they meet. The result is the same as comparing every required
 // texel. Half-edges with firewall[c] set are never crossed (empty: no
-// firewall). With enabled = false every facet stays its own chart.
+// firewall). Regions (which firewalls separate) coalesce in parallel on
+// `threads` threads, with the same result for any count. With enabled =
+// false every facet stays its own chart.
 Charts coalesce_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
                        const BorderTexels& texels, const Classes& classes, const FilterGeometry& g,
-                       const std::vector<uint8_t>& firewall, bool enabled, const Progress& progress);
+                       const Segmentation& regions, bool enabled, unsigned threads, const Progress& progress);
 
 }  // namespace iseam
