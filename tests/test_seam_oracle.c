@@ -1192,6 +1192,57 @@ static void oracle_generated_models(void** state) {
     assert_int_equal(g_total_failures, 0);
 }
 
+/* The build gives the same bytes whatever the thread count (DESIGN §1). */
+static void outputs_do_not_depend_on_threads(void** state) {
+    static const uint32_t threads[] = {1, 2, 8};
+    oracle_input list[64];
+    size_t n, k;
+    int f;
+    (void)state;
+    n = generated_inputs(list, 1);
+    for (k = 0; k < n; ++k) {
+        for (f = 0; f < 4; ++f) {
+            uint64_t ism[3], obj[3];
+            size_t t;
+            if (k % 3 != (size_t)f % 3) continue; /* a spread of models x filters */
+            for (t = 0; t < 3; ++t) {
+                iseam_build_options o;
+                iseam_atlas* atlas = NULL;
+                const iseam_mesh_desc d = model_desc(&list[k].model);
+                iseam_build_options_init(&o);
+                o.filter = kFilters[f];
+                o.threads = threads[t];
+                assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_OK);
+                output_digests(atlas, &ism[t], &obj[t]);
+                iseam_atlas_destroy(atlas);
+            }
+            if (ism[1] != ism[0] || ism[2] != ism[0] || obj[1] != obj[0] || obj[2] != obj[0])
+                fail_msg("%s %s: outputs differ between 1, 2 and 8 threads", list[k].name, iseam_filter_name(kFilters[f]));
+        }
+    }
+    /* A larger mesh, so that every stage splits into many chunks. */
+    {
+        model_mesh m;
+        uint64_t ism[3], obj[3];
+        size_t t;
+        assert_int_equal(model_cube_sphere(40, &m), 0);
+        for (t = 0; t < 3; ++t) {
+            iseam_build_options o;
+            iseam_atlas* atlas = NULL;
+            const iseam_mesh_desc d = model_desc(&m);
+            iseam_build_options_init(&o);
+            o.filter = ISEAM_FILTER_BICUBIC;
+            o.threads = threads[t];
+            assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_OK);
+            output_digests(atlas, &ism[t], &obj[t]);
+            iseam_atlas_destroy(atlas);
+        }
+        assert_true(ism[1] == ism[0] && ism[2] == ism[0] && obj[1] == obj[0] && obj[2] == obj[0]);
+        model_free(&m);
+    }
+    for (k = 0; k < n; ++k) model_free(&list[k].model);
+}
+
 static int name_cmp(const void* a, const void* b) { return strcmp(*(const char* const*)a, *(const char* const*)b); }
 
 /* The *.obj files of the shared folder: large ones (the 100k and
@@ -1302,6 +1353,7 @@ int main(int argc, char** argv) {
         cmocka_unit_test(metric_is_zero_when_both_sides_read_the_same_texels),
         cmocka_unit_test(metric_measures_a_constant_offset_exactly),
         cmocka_unit_test(oracle_detects_an_incomplete_stitch_map),
+        cmocka_unit_test(outputs_do_not_depend_on_threads),
         cmocka_unit_test(oracle_generated_models),
         cmocka_unit_test(oracle_shared_models),
     };

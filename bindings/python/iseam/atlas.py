@@ -32,6 +32,7 @@ _OPTIONS = {
     "square": _flag,
     "fixed_width": as_uint,
     "fixed_height": as_uint,
+    "threads": as_uint,
 }
 _FLAGS = {name for name, conv in _OPTIONS.items() if conv is _flag}
 
@@ -89,7 +90,7 @@ def _install_unraisable_hook():
 
 def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, filter=None, scale=None,
           max_size=None, coalesce=None, gpp_tolerance=None, firewalls=None, region_facets=None, rotate_charts=None,
-          power_of_two=None, square=None, fixed_width=None, fixed_height=None):
+          power_of_two=None, square=None, fixed_width=None, fixed_height=None, threads=None):
     """Builds a seamless atlas and its stitch map.
 
     mesh: a path (OBJ, PLY, OFF, OM), an iseam.Mesh, or (positions, facets, uvs);
@@ -109,6 +110,8 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
       square         make the atlas square
       fixed_width, fixed_height   both nonzero: exactly this atlas size
                      (LimitExceededError if the charts do not fit)
+      threads        build threads, at most 1024; 0 = all cores (the result is
+                     the same bytes for any count)
       progress       callable(stage: str, fraction: float); raising inside it
                      cancels the build and the exception propagates from build();
                      returning True cancels with iseam.CancelledError.

@@ -73,6 +73,7 @@ class BuildOptions(Structure):
         ("square", c_int),
         ("fixed_width", c_uint32),
         ("fixed_height", c_uint32),
+        ("threads", c_uint32),
     ]
 
 

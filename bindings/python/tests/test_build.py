@@ -18,7 +18,7 @@ def test_default_options_come_from_c(library):
     d = iseam.default_build_options()
     assert d == {"filter": iseam.Filter.BILINEAR, "scale": 0, "max_size": 16384, "coalesce": True,
                  "gpp_tolerance": 1e-4, "firewalls": True, "region_facets": 0, "rotate_charts": True,
-                 "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0}
+                 "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0, "threads": 0}
     import inspect
 
     # Every C option is a keyword of build(), and build() has no option C lacks.
@@ -86,6 +86,17 @@ def test_packing_options_reach_the_library(library, sphere_arrays):
     assert a.width > 0
     with pytest.raises(TypeError):
         iseam.build(positions=V, facets=F, uvs=UV, region_facets="many")
+
+
+def test_thread_count_changes_no_byte(library, sphere_arrays):
+    V, F, UV = sphere_arrays
+    one = iseam.build(positions=V, facets=F, uvs=UV, filter="bicubic", threads=1)
+    for n in (2, 8):
+        other = iseam.build(positions=V, facets=F, uvs=UV, filter="bicubic", threads=n)
+        assert other.stitch_map.to_bytes() == one.stitch_map.to_bytes()
+        assert np.array_equal(other.uvs, one.uvs)
+    with pytest.raises(iseam.InvalidArgumentError, match="threads 2000 is too many"):
+        iseam.build(positions=V, facets=F, uvs=UV, threads=2000)
 
 
 def test_max_size_is_enforced(library, sphere_arrays):
