@@ -101,6 +101,7 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     po.fixed_width = o.fixed_width;
     po.fixed_height = o.fixed_height;
     po.rotate = o.rotate_charts;
+    po.threads = threads;
     s.packing = pack_footprints(s.footprints.chart, po, progress);
     clock.lap("pack");
     return s;

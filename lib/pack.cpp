@@ -28,6 +28,7 @@
 #include "pack.hpp"
 
 #include "error.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <array>
@@ -320,25 +321,26 @@ Chart chart_of(const SpanFootprint& fp, size_t index, const PackOptions& o) {
     for (uint32_t y = 0; y < r0.h; ++y) r0.start[y + 1] += r0.start[y];
     c.texels = r0.texels();
     c.side = uint32_t(std::max(w, h));
+    // Turns that give the same texel set as a smaller one are not used, and
+    // not prepared.
+    std::array<RunRows, 4> rows;
+    rows[0] = std::move(r0);
     if (o.rotate) {
-        RunRows r1 = quarter_turned(r0);
-        RunRows r2 = half_turned(r0), r3 = half_turned(r1);
-        finish_shape(c.turn[1], std::move(r1), o.padding);
-        finish_shape(c.turn[2], std::move(r2), o.padding);
-        finish_shape(c.turn[3], std::move(r3), o.padding);
-        c.turn[1].min_i = -j1, c.turn[1].min_j = i0;
-        c.turn[2].min_i = -i1, c.turn[2].min_j = -j1;
-        c.turn[3].min_i = j0, c.turn[3].min_j = -i1;
+        rows[1] = quarter_turned(rows[0]);
+        rows[2] = half_turned(rows[0]);
+        rows[3] = half_turned(rows[1]);
     }
-    finish_shape(c.turn[0], std::move(r0), o.padding);
     c.turn[0].min_i = i0, c.turn[0].min_j = j0;
-    c.turn[0].usable = true;
-    if (o.rotate)
-        for (int r = 1; r < 4; ++r) {
-            bool seen = false;
-            for (int q = 0; q < r && !seen; ++q) seen = c.turn[q].usable && c.turn[q].blit() == c.turn[r].blit();
-            c.turn[r].usable = !seen;
-        }
+    c.turn[1].min_i = -j1, c.turn[1].min_j = i0;
+    c.turn[2].min_i = -i1, c.turn[2].min_j = -j1;
+    c.turn[3].min_i = j0, c.turn[3].min_j = -i1;
+    for (int r = 0; r < (o.rotate ? 4 : 1); ++r) {
+        bool seen = false;
+        for (int q = 0; q < r && !seen; ++q) seen = c.turn[q].usable && rows[q] == rows[r];
+        c.turn[r].usable = !seen;
+    }
+    for (int r = 3; r >= 0; --r)
+        if (c.turn[r].usable) finish_shape(c.turn[r], std::move(rows[r]), o.padding);
     c.test_texels = c.turn[0].test.texels();
     return c;
 }
@@ -973,12 +975,14 @@ FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const
 
 FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, const PackOptions& options,
                                  const Progress& progress) {
-    std::vector<Chart> charts;
-    charts.reserve(footprints.size());
-    for (size_t c = 0; c < footprints.size(); ++c) {
-        charts.push_back(chart_of(footprints[c], c, options));
-        if ((c & 1023) == 1023) progress("pack", 0.0);  // lets a long setup be cancelled
-    }
+    std::vector<Chart> charts(footprints.size());
+    const size_t n = footprints.size();
+    parallel_chunks(
+        n, chunk_count(n, 256, options.threads), options.threads,
+        [&](size_t, size_t begin, size_t end) {
+            for (size_t c = begin; c < end; ++c) charts[c] = chart_of(footprints[c], c, options);
+        },
+        [&](size_t, size_t) { progress("pack", 0.0); });  // lets a long setup be cancelled
     return pack_charts(charts, options, &progress);
 }
 

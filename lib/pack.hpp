@@ -22,6 +22,7 @@ struct PackOptions {
     bool rotate = true;          // allow quarter turns of charts
     uint32_t padding = 0;        // free texels kept between two footprints (0: they may touch; they
                                  // already carry their border texels); none at the atlas edges
+    unsigned threads = 1;        // threads for preparing the charts (the result does not depend on it)
 };
 
 // Atlas texel index of chart texel (i, j) = R^r (i, j) + (dx, dy), where
