@@ -166,7 +166,9 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     Placement place = place_charts(mesh, conn, s.frame, s.texels, s.charts, s.packing, g, threads);
     a.width = s.packing.width;
     a.height = s.packing.height;
-    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, s.classes, place.memory);
+    a.stitch_map = build_uniform_stitch_map(
+        o.filter, a.width, a.height, s.classes, place.memory,
+        [&](uint32_t cl) { return class_value_texel(mesh, s.frame.corners, s.texels, g, s.classes, cl); }, threads);
     clock.lap("stitch map");
 
     r.border_texels = s.texels.size();

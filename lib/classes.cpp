@@ -145,39 +145,20 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     for (uint32_t t = 0; t < n; ++t) point[t] = tx.inner[t] ? same_point.find(t) : UINT32_MAX;
     same_point = DisjointSets(0);
 
-    // Per class, in parallel: the value position — smallest signed distance,
-    // then (facet, j, i), which is member order, so the first best member
-    // wins — and whether its inner members stand for two or more distinct
-    // surface points (a constraint on the painted surface).
-    out.value_texel.assign(out.count, UINT32_MAX);
-    const double unit = double(kTexelOne);
+    // Per class, in parallel: do its inner members stand for two or more
+    // distinct surface points (a constraint on the painted surface)?
     const size_t chunks = chunk_count(out.count, 16384, threads);
     std::vector<std::pair<size_t, size_t>> constrained(chunks, {0, 0});  // classes, inner texels
     parallel_chunks(out.count, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
-        uint32_t f = 0;
         for (size_t cl = begin; cl < end; ++cl) {
-            const uint32_t* b = out.members.data() + out.member_start[cl];
-            const uint32_t* e = out.members.data() + out.member_start[cl + 1];
-            if (e - b == 1) {
-                out.value_texel[cl] = *b;
-                continue;
-            }
-            double best = INFINITY;
             uint32_t first_point = UINT32_MAX, inner = 0;
             bool two_points = false;
-            for (const uint32_t* it = b; it < e; ++it) {
-                const uint32_t t = *it;
-                if (t < tx.first[f] || t >= tx.first[f + 1]) f = tx.facet_of(t);
-                const uint32_t cb = m.facet_offsets[f], ce = m.facet_offsets[f + 1];
-                const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
-                double d = boundary_distance(double(centre.x), double(centre.y), corners.data() + cb, ce - cb) / unit;
-                if (tx.inner[t]) {
-                    d = -d;
-                    ++inner;
-                    if (first_point == UINT32_MAX) first_point = point[t];
-                    else if (first_point != point[t]) two_points = true;
-                }
-                if (d < best) best = d, out.value_texel[cl] = t;
+            for (uint32_t idx = out.member_start[cl]; idx < out.member_start[cl + 1]; ++idx) {
+                const uint32_t t = out.members[idx];
+                if (!tx.inner[t]) continue;
+                ++inner;
+                if (first_point == UINT32_MAX) first_point = point[t];
+                else if (first_point != point[t]) two_points = true;
             }
             if (two_points) ++constrained[chunk].first, constrained[chunk].second += inner;
         }
@@ -188,6 +169,28 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     }
     progress("classes", 1.0);
     return out;
+}
+
+uint32_t class_value_texel(const Mesh& m, const std::vector<P2>& corners, const BorderTexels& tx,
+                           const FilterGeometry& g, const Classes& classes, uint32_t cl) {
+    // Smallest signed distance, then (facet, j, i), which is member order,
+    // so the first best member wins.
+    const uint32_t* b = classes.members.data() + classes.member_start[cl];
+    const uint32_t* e = classes.members.data() + classes.member_start[cl + 1];
+    if (e - b == 1) return *b;
+    const double unit = double(kTexelOne);
+    double best = INFINITY;
+    uint32_t value = *b, f = tx.facet_of(*b);
+    for (const uint32_t* it = b; it < e; ++it) {
+        const uint32_t t = *it;
+        if (t >= tx.first[f + 1]) f = tx.facet_of(t);
+        const uint32_t cb = m.facet_offsets[f], ce = m.facet_offsets[f + 1];
+        const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
+        const double d = boundary_distance(double(centre.x), double(centre.y), corners.data() + cb, ce - cb) / unit;
+        const double signed_d = tx.inner[t] ? -d : d;
+        if (signed_d < best) best = signed_d, value = t;
+    }
+    return value;
 }
 
 }  // namespace iseam

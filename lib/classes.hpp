@@ -9,7 +9,6 @@ namespace iseam {
 // Classes of the border texels; every other required texel is a class of its own.
 struct Classes {
     std::vector<uint32_t> of;           // per border texel: class id, dense, in order of first texel
-    std::vector<uint32_t> value_texel;  // per class: the member whose value every member takes
     std::vector<uint32_t> member_start; // count + 1: members of class c are members[member_start[c] ..]
     std::vector<uint32_t> members;      // texel ids grouped by class, in id order within a class
     size_t count = 0;
@@ -20,12 +19,17 @@ struct Classes {
 
 // For every interior edge e of facet p, each texel t of p whose influence area
 // meets the closed segment e is united with tau_e(t) of the neighbour (DESIGN §4.3).
-// The value position of a class is its member with the smallest signed distance
-// to its own facet (negative inside), ties by (facet, j, i) (DESIGN §4.4).
-// Unions happen in half-edge order whatever the thread count.
+// The classes (connected components) do not depend on the thread count.
 Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
                         const BorderTexels& texels, const FilterGeometry& g, unsigned threads,
                         const Progress& progress);
+
+// The value position of class cl (DESIGN §4.4): its member with the smallest
+// signed distance to its own facet's boundary (negative inside), ties by
+// (facet, j, i). Only classes that reach two atlas texels need one, so the
+// stitch map asks for it class by class.
+uint32_t class_value_texel(const Mesh& mesh, const std::vector<P2>& corners, const BorderTexels& texels,
+                           const FilterGeometry& g, const Classes& classes, uint32_t cl);
 
 // Disjoint sets with path halving and union by rank; the smaller root index
 // wins ties so the result does not depend on the order of unions' arguments.

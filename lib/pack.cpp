@@ -834,12 +834,15 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     const double area = double(texels) + 0.5 * double(test_texels - texels);
 
     // OR levels up to the longest run, within a memory budget for the bitmap.
-    auto levels_for = [&](uint32_t width) {
+    auto bitmap_words = [&](uint32_t width, uint32_t levels) {
         const double words = std::ceil((width + 2.0 * o.padding) / 64.0) + 1;
         const double rows = std::max<double>(width, 2.0 * area / width) + 2.0 * o.padding;
+        return levels * words * rows;
+    };
+    auto levels_for = [&](uint32_t width) {
         const double budget = double(size_t(1) << 28) / 8;  // 256 MiB of words
         uint32_t lv = floor_log2(longest) + 1;
-        while (lv > 1 && lv * words * rows > budget) --lv;
+        while (lv > 1 && bitmap_words(width, lv) > budget) --lv;
         return lv;
     };
 
@@ -861,26 +864,66 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     Size best_size;
     bool have = false;
     std::vector<std::pair<uint32_t, const std::vector<uint32_t>*>> tried;
-    // Packs a strip `width` wide in the order `ord`; keeps it if it fits the
-    // limits and beats the best so far.
+    // Keeps a finished trial if it fits and beats the best so far (earlier
+    // trials win ties).
+    auto keep = [&](Strip& strip) {
+        if (!strip.complete) return;
+        const Size s = final_size(strip.used_width, strip.height, o);
+        if (!have || better(s, best_size)) {
+            have = true;
+            best_size = s;
+            best = std::move(strip);
+        }
+    };
+    // The final size is at least final_size(used width, height so far) on
+    // both sides: a trial stops once it cannot beat `bound`.
+    auto hopeless_against = [&](bool bounded, Size bound) {
+        return [&o, &better, lim_w, lim_h, bounded, bound](uint32_t uw, uint32_t h) {
+            const Size s = final_size(uw, h, o);
+            if (h > lim_h || s.w > lim_w || s.h > lim_h) return true;
+            return bounded && s.w * s.h >= bound.w * bound.h && !better(s, bound);
+        };
+    };
+    // Trials queued by attempt() while `batch` is set run together on the
+    // pool, each stopped against the best found before the batch. A trial
+    // that a sequential run would stop cannot beat the best it would meet
+    // (sizes only grow), so keeping the finished ones in trial order picks
+    // the same strip as a sequential run.
+    bool batch = false;
+    std::vector<std::pair<uint32_t, const std::vector<uint32_t>*>> queued;
+    // Packs a strip `width` wide in the order `ord` (or queues it).
     auto attempt = [&](uint32_t width, const std::vector<uint32_t>& ord) {
         width = std::max(min_width, std::min(width, lim_w));
         if (std::find(tried.begin(), tried.end(), std::make_pair(width, &ord)) != tried.end()) return;
         tried.emplace_back(width, &ord);
-        // The final size is at least final_size(used width, height so far) on both sides.
-        auto hopeless = [&](uint32_t uw, uint32_t h) {
-            const Size s = final_size(uw, h, o);
-            if (h > lim_h || s.w > lim_w || s.h > lim_h) return true;
-            return have && s.w * s.h >= best_size.w * best_size.h && !better(s, best_size);
-        };
-        last = pack_strip(charts, ord, width, o.padding, levels_for(width), hopeless, tick);
-        if (!last.complete) return;
-        const Size s = final_size(last.used_width, last.height, o);
-        if (!have || better(s, best_size)) {
-            have = true;
-            best_size = s;
-            best = std::move(last);
+        if (batch) {
+            queued.emplace_back(width, &ord);
+            return;
         }
+        last = pack_strip(charts, ord, width, o.padding, levels_for(width), hopeless_against(have, best_size), tick);
+        keep(last);
+    };
+    // Bitmaps of the batch's trials exist at once: only small ones run in parallel.
+    auto run_batch = [&] {
+        batch = false;
+        double largest = 0;
+        for (const auto& q : queued) largest = std::max(largest, 8 * bitmap_words(q.first, levels_for(q.first)));
+        const unsigned threads = largest * std::max(1u, o.threads) <= double(256u << 20) ? o.threads : 1;
+        std::vector<Strip> strips(queued.size());
+        const auto bounded = hopeless_against(have, best_size);
+        parallel_chunks(
+            queued.size(), queued.size(), threads,
+            [&](size_t k, size_t, size_t) {
+                strips[k] = pack_strip(charts, *queued[k].second, queued[k].first, o.padding,
+                                       levels_for(queued[k].first), bounded, [] {});
+            },
+            [&](size_t finished, size_t all) {
+                if (progress) (*progress)("pack", std::min(0.99, (done + double(finished * order.size())) / total_work));
+                (void)all;
+            });
+        done += double(queued.size() * order.size());
+        for (Strip& strip : strips) keep(strip);
+        queued.clear();
     };
     const uint64_t available = uint64_t(lim_w) * lim_h;
     auto share = [&] { return 100.0 * double(texels) / double(available); };
@@ -916,17 +959,20 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
             uint32_t k = 0;
             while (k < 16 && double(1u << k) < guess) ++k;
             attempt(1u << k, order);
+            batch = true;
             if (some) {
                 if (k > 0) attempt(1u << (k - 1), order);
                 attempt(1u << (k + 1), order);
             }
             if (few)
                 for (uint32_t e : {k, k > 0 ? k - 1 : k, k + 1}) attempt(1u << e, by_box);
+            run_batch();
         } else {
             attempt(uint32_t(std::ceil(guess)), order);
             if (have) {
                 const double measured = std::sqrt(double(best.used_width) * best.height);
                 auto width = [&](double f) { return uint32_t(std::ceil(measured * (o.square ? 1 + (f - 1) / 3 : f))); };
+                batch = true;
                 if (o.square || some) attempt(width(1), order);
                 if (some)
                     for (double f : {0.92, 1.08}) attempt(width(f), order);
@@ -934,6 +980,7 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
                     for (double f : {0.84, 1.16, 0.96, 1.04}) attempt(width(f), order);
                     for (double f : {1.0, 0.92, 1.08, 0.84, 1.16}) attempt(width(f), by_box);
                 }
+                run_batch();
             }
         }
         // Nothing fitted within max_size: the widest strip allowed is the last chance.

@@ -271,7 +271,7 @@ static void border_texels_and_classes_do_not_depend_on_threads(void** state) {
         assert_true(t.edges == one.edges && t.inner == one.inner && t.first == one.first && t.simple == one.simple);
         for (size_t k = 0; k < t.size(); ++k) assert_true(t.at(k) == one.at(k));
         const Classes c = compute_classes(mesh, conn, frame, t, g, threads, none);
-        assert_true(c.of == c1.of && c.value_texel == c1.value_texel);
+        assert_true(c.of == c1.of && c.members == c1.members && c.member_start == c1.member_start);
         assert_int_equal(c.constrained_inner_texels, c1.constrained_inner_texels);
     }
     model_free(&m), model_free(&r);
@@ -286,7 +286,7 @@ static void value_texel_is_an_inner_member_when_the_class_has_one(void** state) 
     for (uint32_t t = 0; t < s.texels.size(); ++t)
         if (s.texels.inner[t]) has_inner[s.classes.of[t]] = 1;
     for (size_t cl = 0; cl < s.classes.count; ++cl) {
-        const uint32_t v = s.classes.value_texel[cl];
+        const uint32_t v = class_value_texel(s.mesh, s.frame.corners, s.texels, s.g, s.classes, uint32_t(cl));
         assert_int_equal(s.classes.of[v], cl);
         if (has_inner[cl]) assert_true(s.texels.inner[v]);
     }
