@@ -3,7 +3,7 @@
  * chart borders, not the texel area (issue 10). In one run, for
  *   - nefertiti_100k at the automatic scale k and at 4k (about a 4K^2 atlas),
  *   - nefertiti_100k_ccquad (600K facets) at the automatic scale and at 8,
- *   - a generated cube-sphere of about 1M facets at k = 6 (about an 8K^2 atlas),
+ *   - a generated cube-sphere of about 1M facets at k = 7 (about an 8K^2 atlas),
  * with 1 thread and with all cores, it prints facets, atlas size, required /
  * border / constrained texels, seconds per stage, the total, and the peak
  * resident memory of the build. Each build runs in a child process of its
@@ -13,10 +13,11 @@
  * facet stay fixed) give the exponent of build time against facets (a
  * least-squares slope of log time over log facets; 1 means linear).
  *
- *   bench_scale [--gpp DIR] [--threads N] [--quick]
+ *   bench_scale [--gpp DIR] [--threads N] [--quick] [--only TEXT]
  *
  * --threads N sets "all cores" (default 0: every hardware thread); --quick
- * leaves out the 600K and 1M meshes.
+ * leaves out the 600K and 1M meshes; --only TEXT runs the rows whose name
+ * contains TEXT (and no exponent series unless TEXT is "series").
  */
 #define _DEFAULT_SOURCE
 #include <math.h>
@@ -162,6 +163,9 @@ static void print_header(void) {
     printf("---|---|\n");
 }
 
+static const char* g_only = NULL;
+static int selected(const char* name) { return !g_only || strstr(name, g_only) != NULL; }
+
 static void print_row(const char* name, uint32_t threads, const result* r) {
     int k;
     if (!r->ok) {
@@ -194,8 +198,9 @@ int main(int argc, char** argv) {
         if (strcmp(argv[a], "--gpp") == 0 && a + 1 < argc) gpp = argv[++a];
         else if (strcmp(argv[a], "--threads") == 0 && a + 1 < argc) all = (uint32_t)atoi(argv[++a]);
         else if (strcmp(argv[a], "--quick") == 0) quick = 1;
+        else if (strcmp(argv[a], "--only") == 0 && a + 1 < argc) g_only = argv[++a];
         else {
-            printf("usage: bench_scale [--gpp DIR] [--threads N] [--quick]\n");
+            printf("usage: bench_scale [--gpp DIR] [--threads N] [--quick] [--only TEXT]\n");
             return strcmp(argv[a], "--help") == 0 ? 0 : 2;
         }
     }
@@ -207,7 +212,7 @@ int main(int argc, char** argv) {
     snprintf(ccq, sizeof ccq, "%s/nefertiti_100k_ccquad_gpp.obj.gz", gpp);
     for (i = 0; i < 2; ++i) {
         const uint32_t threads = i == 0 ? 1 : all;
-        if (exists(nef)) {
+        if (exists(nef) && selected("nefertiti_100k, ")) {
             result r = run_child(nef, 0, 0, threads);
             print_row("nefertiti_100k, automatic k", threads, &r);
             if (r.ok) {
@@ -215,18 +220,19 @@ int main(int argc, char** argv) {
                 print_row("nefertiti_100k, 4x automatic k", threads, &r4);
             }
         }
-        if (!quick && exists(ccq)) {
+        if (!quick && exists(ccq) && selected("nefertiti_100k_ccquad")) {
             result r = run_child(ccq, 0, 0, threads);
             print_row("nefertiti_100k_ccquad, automatic k", threads, &r);
             r = run_child(ccq, 0, 8, threads);
             print_row("nefertiti_100k_ccquad, k = 8", threads, &r);
         }
-        if (!quick) {
-            result r = run_child(NULL, 408, 6, threads);
-            print_row("cube-sphere 6x408^2", threads, &r);
+        if (!quick && selected("cube-sphere 6x408^2, k = 7")) {
+            result r = run_child(NULL, 408, 7, threads);
+            print_row("cube-sphere 6x408^2, k = 7", threads, &r);
         }
     }
 
+    if (!selected("series")) return 0;
     printf("\nTime against facets at k = 6 (36 texels per grid cell), all threads:\n\n");
     printf("| cube-sphere | facets | atlas | border | total s | peak RSS MB |\n|---|---|---|---|---|---|\n");
     for (i = 0; i < 4; ++i) {

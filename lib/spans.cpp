@@ -62,6 +62,30 @@ void segment_spans(const FilterGeometry& g, P2 a, P2 b, std::vector<Span>& out) 
     }, out);
 }
 
+void convex_polygon_spans(const FilterGeometry& g, const P2* v, int n, std::vector<Span>& out) {
+    convex_spans(g, v, n, [&](P2 ij) {
+        const P2 c = texel_centre(g, ij.x, ij.y);
+        for (int k = 1; k + 1 < n; ++k)
+            if (square_meets_triangle(c, g.half_width, g.closed, v[0], v[k], v[k + 1])) return true;
+        return false;
+    }, out);
+}
+
+bool is_convex_quad_or_triangle(const P2* v, int n) {
+    // Turning one way at every corner: convex for 3 or 4 corners (the
+    // exterior angles, each below a half turn, cannot add up to two turns).
+    if (n < 3 || n > 4) return false;
+    int sign = 0;
+    for (int k = 0; k < n; ++k) {
+        const i128 o = orient(v[k], v[(k + 1) % n], v[(k + 2) % n]);
+        if (o == 0) return false;
+        const int s = o > 0 ? 1 : -1;
+        if (sign && s != sign) return false;
+        sign = s;
+    }
+    return true;
+}
+
 void merge_spans(std::vector<Span>& s) {
     std::sort(s.begin(), s.end(), [](const Span& x, const Span& y) { return x.j < y.j || (x.j == y.j && x.a < y.a); });
     size_t n = 0;

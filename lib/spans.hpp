@@ -23,6 +23,10 @@ inline bool operator==(const Span& x, const Span& y) { return x.j == y.j && x.a 
 void triangle_spans(const FilterGeometry& g, P2 a, P2 b, P2 c, std::vector<Span>& out);
 // The same for the closed segment [a, b].
 void segment_spans(const FilterGeometry& g, P2 a, P2 b, std::vector<Span>& out);
+// The same for a closed convex polygon of n corners (is_convex_quad_or_triangle).
+void convex_polygon_spans(const FilterGeometry& g, const P2* corners, int n, std::vector<Span>& out);
+// Are the n corners a triangle or quadrilateral turning one way at every corner?
+bool is_convex_quad_or_triangle(const P2* corners, int n);
 // Sorts spans by (row, first column) and merges the overlapping or adjacent
 // ones of each row: the result lists every texel once, in (j, i) order.
 void merge_spans(std::vector<Span>& spans);

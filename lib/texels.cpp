@@ -78,6 +78,15 @@ void facet_required_spans(const FilterGeometry& g, const Mesh& m, const std::vec
                           const Xform& x, std::vector<Span>& out) {
     out.clear();
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+    if (e - b <= 4) {
+        // A convex facet is one convex set: one interval per row.
+        P2 v[4];
+        for (uint32_t c = b; c < e; ++c) v[c - b] = apply(x, corners[c]);
+        if (is_convex_quad_or_triangle(v, int(e - b))) {
+            convex_polygon_spans(g, v, int(e - b), out);
+            return;
+        }
+    }
     const P2 o = apply(x, corners[b]);
     for (uint32_t k = b + 1; k + 1 < e; ++k) triangle_spans(g, o, apply(x, corners[k]), apply(x, corners[k + 1]), out);
     merge_spans(out);
