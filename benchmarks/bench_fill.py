@@ -9,9 +9,13 @@ For every mesh in ../shared/gpp (and an optional list of files), in one run:
     atlas of about 1024^2) on the same triangles; utilisation computed the same
     way from its UVs and atlas size.
 Prints a table: facets, iseam charts / fill / seconds (both modes), xatlas
-charts / fill / seconds, and the ratio iseam / xatlas.
+charts / fill / seconds, the fill ratio iseam / xatlas, and the speed ratio:
+xatlas seconds (add_mesh + generate on arrays) over iseam's build from arrays
+(report.json "total", file reading and writing excluded). iseam's "s" columns
+are the whole CLI run, OBJ reading and writing included.
 
-Usage: benchmarks/bench_fill.py [--iseam build/bin/iseam] [--gpp ../shared/gpp] [--filter bilinear] [FILES...]
+Usage: benchmarks/bench_fill.py [--iseam build/bin/iseam] [--gpp ../shared/gpp] [--filter bilinear]
+                                [--only TEXT] [FILES...]
 The script creates its own venv (benchmarks/.venv) with numpy and xatlas.
 """
 import argparse
@@ -108,17 +112,19 @@ def main():
     ap.add_argument("--iseam", default=os.path.join(ROOT, "build", "bin", "iseam"))
     ap.add_argument("--gpp", default=os.path.join(ROOT, "..", "shared", "gpp"))
     ap.add_argument("--filter", default="bilinear")
+    ap.add_argument("--only", default="", help="only the meshes whose file name contains TEXT")
     ap.add_argument("files", nargs="*")
     args = ap.parse_args()
     files = list(args.files)
     if os.path.isdir(args.gpp):
         files += sorted(os.path.join(args.gpp, f) for f in os.listdir(args.gpp)
                         if f.endswith(".obj") and "600" not in f)
+    files = [f for f in files if args.only in os.path.basename(f)]
     print(f"fill ratio = sum of facet areas in texels / atlas area; iseam filter {args.filter}, automatic scale;"
           " xatlas default options\n")
-    print("| mesh | facets | iseam charts | iseam size | iseam fill | s | no-firewall charts | fill | s |"
-          " xatlas charts | xatlas size | xatlas fill | s | iseam/xatlas |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| mesh | facets | iseam charts | iseam size | iseam fill | s | build s | no-firewall charts | fill | s |"
+          " xatlas charts | xatlas size | xatlas fill | s | fill iseam/xatlas | speed xatlas s / iseam build s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for mesh in files:
         name = os.path.basename(mesh)
         _, _, tris, _ = read_obj(mesh)
@@ -128,10 +134,11 @@ def main():
         def cells(r, e):
             return f'{r["charts"]} | {r["fill"]:.3f} | {r["seconds"]:.2f}' if r else f"failed: {e} | | "
         ratio = f'{a["fill"] / x["fill"]:.2f}' if a else "-"
+        speed = f'{x["seconds"] / a["build"]:.1f}' if a else "-"
         print(f'| {name} | {len(tris)} | {a["charts"] if a else "-"} | {a["size"] if a else "-"} | '
-              f'{a["fill"]:.3f} | {a["seconds"]:.2f} | {cells(b, err_b)} | {x["charts"]} | {x["size"]} | '
-              f'{x["fill"]:.3f} | {x["seconds"]:.2f} | {ratio} |' if a else f"| {name} | iseam failed: {err} |",
-              flush=True)
+              f'{a["fill"]:.3f} | {a["seconds"]:.2f} | {a["build"]:.2f} | {cells(b, err_b)} | {x["charts"]} | '
+              f'{x["size"]} | {x["fill"]:.3f} | {x["seconds"]:.2f} | {ratio} | {speed} |'
+              if a else f"| {name} | iseam failed: {err} |", flush=True)
 
 
 if __name__ == "__main__":
