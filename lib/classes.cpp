@@ -5,26 +5,35 @@
 #include "parallel.hpp"
 
 #include <cmath>
-#include <numeric>
 
 namespace iseam {
 
-DisjointSets::DisjointSets(size_t n) : parent_(n), rank_(n, 0) { std::iota(parent_.begin(), parent_.end(), 0u); }
+DisjointSets::DisjointSets(size_t n) : parent_(n) {
+    for (size_t x = 0; x < n; ++x) parent_[x].store(uint32_t(x), std::memory_order_relaxed);
+}
 
+// Lock-free union-find (linking by index, finding with path halving): every
+// link points a root at a smaller index, so no cycle can form, and a link is
+// a compare-and-swap on a root, so a root that another thread just linked is
+// found again. The sets, not the trees, are the result.
 uint32_t DisjointSets::find(uint32_t x) {
-    while (parent_[x] != x) {
-        parent_[x] = parent_[parent_[x]];
-        x = parent_[x];
+    for (;;) {
+        uint32_t p = parent_[x].load(std::memory_order_acquire);
+        if (p == x) return x;
+        const uint32_t gp = parent_[p].load(std::memory_order_acquire);
+        if (gp != p) parent_[x].compare_exchange_weak(p, gp, std::memory_order_acq_rel);
+        x = gp;
     }
-    return x;
 }
 
 void DisjointSets::unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a == b) return;
-    if (rank_[a] < rank_[b] || (rank_[a] == rank_[b] && b < a)) std::swap(a, b);
-    parent_[b] = a;
-    if (rank_[a] == rank_[b]) ++rank_[a];
+    for (;;) {
+        a = find(a), b = find(b);
+        if (a == b) return;
+        if (a > b) std::swap(a, b);
+        uint32_t root = b;
+        if (parent_[b].compare_exchange_strong(root, a, std::memory_order_acq_rel)) return;
+    }
 }
 
 namespace {
@@ -71,24 +80,13 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     const size_t n = tx.size();
     const std::vector<P2>& corners = frame.corners;
     DisjointSets classes(n), same_point(n);
-    // The pairs each interior edge unites, found in parallel per chunk of
-    // half-edges, a batch of chunks at a time (bounded memory), then united;
-    // the components do not depend on the order of unions.
-    struct Pair {
-        uint32_t t, u;
-        bool same_point;
-    };
+    // Each interior edge's pairs are united as they are found, in parallel
+    // per chunk of half-edges: the sets do not depend on the order of unions.
     const size_t nc = m.corner_count();
-    const size_t batch = size_t(1) << 18;
-    std::vector<std::vector<Pair>> pairs;
-    for (size_t first_corner = 0; first_corner < nc; first_corner += batch) {
-        const size_t count = std::min(batch, nc - first_corner);
-        const size_t chunks = chunk_count(count, 8192, threads);
-        pairs.resize(chunks);
-        parallel_chunks(count, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
-            std::vector<Pair>& out = pairs[chunk];
-            out.clear();
-            for (uint32_t c = uint32_t(first_corner + begin); c < first_corner + end; ++c) {
+    parallel_chunks(
+        nc, chunk_count(nc, 8192, threads), threads,
+        [&](size_t, size_t begin, size_t end) {
+            for (uint32_t c = uint32_t(begin); c < end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
                 const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
@@ -107,28 +105,20 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                                 "texel (%lld, %lld) of facet %u meets the edge to facet %u, but its image (%lld, "
                                 "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
-                    out.push_back({t, uint32_t(u), point_on_segment(centre, a, b)});
+                    classes.unite(t, uint32_t(u));
+                    if (point_on_segment(centre, a, b)) same_point.unite(t, uint32_t(u));
                 }
             }
-        });
-        for (const std::vector<Pair>& chunk : pairs)
-            for (const Pair& pr : chunk) {
-                classes.unite(pr.t, pr.u);
-                if (pr.same_point) same_point.unite(pr.t, pr.u);
-            }
-        progress("classes", 0.6 * double(first_corner + count) / double(nc));
-    }
-    std::vector<std::vector<Pair>>().swap(pairs);
+        },
+        [&](size_t done, size_t all) { progress("classes", 0.6 * double(done) / double(all)); });
 
     Classes out;
     out.of.resize(n);
-    {
-        std::vector<uint32_t> root_class(n, UINT32_MAX);
-        for (uint32_t t = 0; t < n; ++t) {
-            uint32_t r = classes.find(t);
-            if (root_class[r] == UINT32_MAX) root_class[r] = uint32_t(out.count++);
-            out.of[t] = root_class[r];
-        }
+    // A set's root is its smallest member, so classes are numbered in order
+    // of their first texel as the texels are scanned.
+    for (uint32_t t = 0; t < n; ++t) {
+        const uint32_t r = classes.find(t);
+        out.of[t] = r == t ? uint32_t(out.count++) : out.of[r];
     }
     classes = DisjointSets(0);
     // Members grouped by class (counting sort: class ids are dense), in id order.

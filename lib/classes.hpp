@@ -4,6 +4,8 @@
 
 #include "texels.hpp"
 
+#include <atomic>
+
 namespace iseam {
 
 // Classes of the border texels; every other required texel is a class of its own.
@@ -31,8 +33,8 @@ Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const TexelF
 uint32_t class_value_texel(const Mesh& mesh, const std::vector<P2>& corners, const BorderTexels& texels,
                            const FilterGeometry& g, const Classes& classes, uint32_t cl);
 
-// Disjoint sets with path halving and union by rank; the smaller root index
-// wins ties so the result does not depend on the order of unions' arguments.
+// Disjoint sets that several threads may unite at once (find and unite are
+// lock-free); a set's root is its smallest member.
 class DisjointSets {
 public:
     explicit DisjointSets(size_t n);
@@ -40,8 +42,7 @@ public:
     void unite(uint32_t a, uint32_t b);
 
 private:
-    std::vector<uint32_t> parent_;
-    std::vector<uint8_t> rank_;
+    std::vector<std::atomic<uint32_t>> parent_;
 };
 
 }  // namespace iseam

@@ -61,7 +61,7 @@ void validate_stitch_map(const StitchMap& map) {
                             "stitch map: level %zu wave %zu term %zu has a non-finite weight", l, k, t);
             }
         }
-        std::sort(written.begin(), written.end());
+        if (!std::is_sorted(written.begin(), written.end())) std::sort(written.begin(), written.end());
         for (size_t i = 1; i < written.size(); ++i)
             ISEAM_CHECK(written[i].first != written[i - 1].first, bad,
                         "stitch map: level %zu writes texel %u twice (waves %u and %u)", l, written[i].first,
