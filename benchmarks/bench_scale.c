@@ -64,6 +64,22 @@ static double json_number(const char* json, const char* key) {
     return p ? strtod(p + strlen(pattern), NULL) : -1;
 }
 
+/* Peak RSS of a child that only loads the library (its dependencies' pages). */
+static long baseline_rss_kb(void) {
+    struct rusage ru;
+    int status = 0;
+    pid_t pid;
+    fflush(stdout);
+    pid = fork();
+    if (pid == 0) {
+        iseam_build_options o;
+        iseam_build_options_init(&o);
+        _exit(iseam_version_number() > 0 ? 0 : 1);
+    }
+    if (pid < 0 || wait4(pid, &status, 0, &ru) != pid) return 0;
+    return ru.ru_maxrss;
+}
+
 /* One build: from the file `path`, or from a cube-sphere of n x n quads per
  * cube face when path is NULL. Runs in the child. */
 static void build_once(const char* path, uint32_t cube_n, uint32_t scale, uint32_t threads, result* r) {
@@ -207,6 +223,8 @@ int main(int argc, char** argv) {
     printf("bench_scale: %ld hardware threads, \"all\" = %u threads; stage seconds from the build report "
            "(\"transitions\" includes the input checks); total = the whole build from arrays\n\n",
            sysconf(_SC_NPROCESSORS_ONLN), all ? all : (unsigned)sysconf(_SC_NPROCESSORS_ONLN));
+    printf("A process that only loads libiseam (and its dependencies) peaks at %.0f MB: it is part of every "
+           "peak RSS below.\n\n", baseline_rss_kb() / 1024.0);
     print_header();
     snprintf(nef, sizeof nef, "%s/nefertiti_100k_gpp.obj", gpp);
     snprintf(ccq, sizeof ccq, "%s/nefertiti_100k_ccquad_gpp.obj.gz", gpp);

@@ -89,6 +89,7 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
 
     progress("coalesce", 0);
     s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions, o.coalesce, threads, progress);
+    std::vector<uint32_t>().swap(s.classes.of);  // later stages read classes by their members
     clock.lap("coalesce");
 
     progress("pack", 0);

@@ -130,10 +130,6 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
         std::vector<uint32_t> fill(out.member_start.begin(), out.member_start.end() - 1);
         for (uint32_t t = 0; t < n; ++t) out.members[fill[out.of[t]]++] = t;
     }
-    // Surface points of inner texels, read below from several threads.
-    std::vector<uint32_t> point(n);
-    for (uint32_t t = 0; t < n; ++t) point[t] = tx.inner[t] ? same_point.find(t) : UINT32_MAX;
-    same_point = DisjointSets(0);
 
     // Per class, in parallel: do its inner members stand for two or more
     // distinct surface points (a constraint on the painted surface)?
@@ -147,8 +143,9 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                 const uint32_t t = out.members[idx];
                 if (!tx.inner[t]) continue;
                 ++inner;
-                if (first_point == UINT32_MAX) first_point = point[t];
-                else if (first_point != point[t]) two_points = true;
+                const uint32_t pt = same_point.find(t);
+                if (first_point == UINT32_MAX) first_point = pt;
+                else if (first_point != pt) two_points = true;
             }
             if (two_points) ++constrained[chunk].first, constrained[chunk].second += inner;
         }

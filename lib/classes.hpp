@@ -11,6 +11,7 @@ namespace iseam {
 // Classes of the border texels; every other required texel is a class of its own.
 struct Classes {
     std::vector<uint32_t> of;           // per border texel: class id, dense, in order of first texel
+                                        // (the build drops it after coalescing)
     std::vector<uint32_t> member_start; // count + 1: members of class c are members[member_start[c] ..]
     std::vector<uint32_t> members;      // texel ids grouped by class, in id order within a class
     size_t count = 0;
