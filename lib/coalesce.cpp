@@ -16,6 +16,14 @@ namespace {
 
 inline uint64_t key_of(i64 i, i64 j) { return (uint64_t(uint32_t(int32_t(i))) << 32) | uint32_t(int32_t(j)); }
 
+// The hash of the position maps below (the finaliser of MurmurHash3).
+inline size_t mix(uint64_t k) {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdull;
+    k ^= k >> 33;
+    return size_t(k);
+}
+
 // Open-addressing hash map from packed (i, j) keys to uint32 values (UINT32_MAX
 // marks an empty slot): the coalescer's hot path, several times faster than
 // std::unordered_map. Only looked up, never iterated, so its layout cannot
@@ -57,12 +65,7 @@ private:
         uint64_t key;
         uint32_t value;
     };
-    static size_t hash(uint64_t k) {
-        k ^= k >> 33;
-        k *= 0xff51afd7ed558ccdull;
-        k ^= k >> 33;
-        return size_t(k);
-    }
+    static size_t hash(uint64_t k) { return mix(k); }
     void grow() {
         std::vector<Slot> old;
         old.swap(slots_);
@@ -127,12 +130,7 @@ private:
         uint64_t key;
         uint32_t cls, count;  // count 0: empty slot
     };
-    static size_t hash(uint64_t k) {
-        k ^= k >> 33;
-        k *= 0xff51afd7ed558ccdull;
-        k ^= k >> 33;
-        return size_t(k);
-    }
+    static size_t hash(uint64_t k) { return mix(k); }
     void grow() {
         std::vector<Slot> old;
         old.swap(slots_);
@@ -174,8 +172,8 @@ struct Worker {
 class Coalescer {
 public:
     Coalescer(const Mesh& m, const Connectivity& conn, const TexelFrame& frame, const BorderTexels& tx,
-              const Classes& cl, const FilterGeometry& g)
-        : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g) {
+              const Classes& cl, const FilterGeometry& g, const std::vector<uint8_t>& firewall)
+        : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g), firewall_(firewall) {
         const size_t nf = m.facet_count();
         chart_of_.resize(nf);
         xform_.assign(nf, Xform{});
@@ -268,7 +266,9 @@ private:
     // overlap test). Only live texels need their classes compared.
     bool edge_open(uint32_t c) const {
         const int32_t o = conn_.opposite[c];
-        if (o < 0) return true;
+        // A firewall edge leads to another region, which another thread may
+        // be coalescing: nothing of the far side is read.
+        if (o < 0 || (!firewall_.empty() && firewall_[c])) return true;
         const uint32_t p = conn_.corner_facet[c], q = conn_.corner_facet[uint32_t(o)];
         if (chart_of_[p] != chart_of_[q] || !tx_.simple[p] || !tx_.simple[q]) return true;
         const Xform via = compose(xform_[q], frame_.transition[c]);
@@ -382,7 +382,7 @@ private:
             const Xform x = compose(small_to_big, xform_[f]);
             for (uint32_t c = m_.facet_offsets[f]; c < m_.facet_offsets[f + 1]; ++c) {
                 const int32_t o = conn_.opposite[c];
-                if (o < 0) continue;
+                if (o < 0 || (!firewall_.empty() && firewall_[c])) continue;
                 const uint32_t q = conn_.corner_facet[uint32_t(o)], k = uint32_t(o) - m_.facet_offsets[q];
                 if (chart_of_[q] != big || !tx_.simple[q] || k >= 7) continue;
                 const Xform via = compose(xform_[q], frame_.transition[c]);
@@ -422,6 +422,7 @@ private:
     const BorderTexels& tx_;
     const Classes& cl_;
     const FilterGeometry& g_;
+    const std::vector<uint8_t>& firewall_;
     std::vector<uint32_t> chart_of_;
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
@@ -434,7 +435,7 @@ private:
 Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
                        const Classes& cl, const FilterGeometry& g, const Segmentation& regions, bool enabled,
                        unsigned threads, const Progress& progress) {
-    Coalescer co(m, k, frame, tx, cl, g);
+    Coalescer co(m, k, frame, tx, cl, g, regions.firewall);
     if (enabled) {
         // Charts never cross a firewall, so each region coalesces on its own:
         // the greedy order restricted to a region's edges, and its result, do
