@@ -13,11 +13,13 @@
  * facet stay fixed) give the exponent of build time against facets (a
  * least-squares slope of log time over log facets; 1 means linear).
  *
- *   bench_scale [--gpp DIR] [--threads N] [--quick] [--only TEXT]
+ *   bench_scale [--gpp DIR] [--threads N] [--repeat R] [--quick] [--only TEXT]
  *
  * --threads N sets "all cores" (default 0: every hardware thread); --quick
  * leaves out the 600K and 1M meshes; --only TEXT runs the rows whose name
- * contains TEXT (and no exponent series unless TEXT is "series").
+ * contains TEXT (and no exponent series unless TEXT is "series"); --repeat R
+ * builds each row R times and prints the run of median total time (its peak
+ * RSS is the largest of the R).
  */
 #define _DEFAULT_SOURCE
 #include <math.h>
@@ -141,7 +143,7 @@ static void build_once(const char* path, uint32_t cube_n, uint32_t scale, uint32
 }
 
 /* The build in a child process; its result through a pipe, its peak RSS from wait4. */
-static result run_child(const char* path, uint32_t cube_n, uint32_t scale, uint32_t threads) {
+static result run_child_once(const char* path, uint32_t cube_n, uint32_t scale, uint32_t threads) {
     result r;
     int fd[2];
     pid_t pid;
@@ -168,6 +170,29 @@ static result run_child(const char* path, uint32_t cube_n, uint32_t scale, uint3
     close(fd[0]);
     if (pid > 0 && wait4(pid, &status, 0, &ru) == pid) r.rss_kb = ru.ru_maxrss;
     return r;
+}
+
+static int g_repeat = 1;
+
+static int by_total(const void* a, const void* b) {
+    const double x = ((const result*)a)->total, y = ((const result*)b)->total;
+    return (x > y) - (x < y);
+}
+
+/* g_repeat builds; the one of median total time, with the largest peak RSS. */
+static result run_child(const char* path, uint32_t cube_n, uint32_t scale, uint32_t threads) {
+    result runs[15];
+    long rss = 0;
+    int n = 0, k;
+    for (k = 0; k < g_repeat; ++k) {
+        runs[n] = run_child_once(path, cube_n, scale, threads);
+        if (!runs[n].ok) return runs[n];
+        if (runs[n].rss_kb > rss) rss = runs[n].rss_kb;
+        ++n;
+    }
+    qsort(runs, (size_t)n, sizeof runs[0], by_total);
+    runs[n / 2].rss_kb = rss;
+    return runs[n / 2];
 }
 
 static void print_header(void) {
@@ -214,15 +239,20 @@ int main(int argc, char** argv) {
         if (strcmp(argv[a], "--gpp") == 0 && a + 1 < argc) gpp = argv[++a];
         else if (strcmp(argv[a], "--threads") == 0 && a + 1 < argc) all = (uint32_t)atoi(argv[++a]);
         else if (strcmp(argv[a], "--quick") == 0) quick = 1;
+        else if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc) {
+            g_repeat = atoi(argv[++a]);
+            if (g_repeat < 1 || g_repeat > 15) g_repeat = 1;
+        }
         else if (strcmp(argv[a], "--only") == 0 && a + 1 < argc) g_only = argv[++a];
         else {
-            printf("usage: bench_scale [--gpp DIR] [--threads N] [--quick] [--only TEXT]\n");
+            printf("usage: bench_scale [--gpp DIR] [--threads N] [--repeat R] [--quick] [--only TEXT]\n");
             return strcmp(argv[a], "--help") == 0 ? 0 : 2;
         }
     }
     printf("bench_scale: %ld hardware threads, \"all\" = %u threads; stage seconds from the build report "
-           "(\"transitions\" includes the input checks); total = the whole build from arrays\n\n",
-           sysconf(_SC_NPROCESSORS_ONLN), all ? all : (unsigned)sysconf(_SC_NPROCESSORS_ONLN));
+           "(\"transitions\" includes the input checks); total = the whole build from arrays; the run of median "
+           "total of %d\n\n",
+           sysconf(_SC_NPROCESSORS_ONLN), all ? all : (unsigned)sysconf(_SC_NPROCESSORS_ONLN), g_repeat);
     printf("A process that only loads libiseam (and its dependencies) peaks at %.0f MB: it is part of every "
            "peak RSS below.\n\n", baseline_rss_kb() / 1024.0);
     print_header();
