@@ -89,7 +89,6 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
 
     progress("coalesce", 0);
     s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions, o.coalesce, threads, progress);
-    std::vector<uint32_t>().swap(s.classes.of);  // later stages read classes by their members
     clock.lap("coalesce");
 
     progress("pack", 0);
@@ -164,12 +163,11 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     }
 
     progress("stitch map", 0);
-    Placement place = place_charts(mesh, conn, s.frame, s.texels, s.charts, s.packing, g, threads);
+    Placement place = place_charts(mesh, conn, s.frame, s.charts, s.packing, g);
     a.width = s.packing.width;
     a.height = s.packing.height;
-    a.stitch_map = build_uniform_stitch_map(
-        o.filter, a.width, a.height, s.classes, place.memory,
-        [&](uint32_t cl) { return class_value_texel(mesh, s.frame.corners, s.texels, g, s.classes, cl); }, threads);
+    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, mesh, s.frame.corners, s.texels, s.classes, g,
+                                            place.facet_atlas, threads);
     clock.lap("stitch map");
 
     r.border_texels = s.texels.size();

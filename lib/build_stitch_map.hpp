@@ -3,19 +3,17 @@
 
 #include "classes.hpp"
 
-#include <functional>
-
 namespace iseam {
 
 // One row dst <- src per atlas texel of a class that is not the class's value
 // texel (copies: one term of weight 1). At uniform resolution every row reads
 // a texel no row writes, so all rows form one wave; rows are sorted by dst.
-// texel_memory[t] is the memory index (row * W + column) of border texel t in
-// the atlas; value_texel(c) gives class c's value texel (class_value_texel),
-// asked only for classes that reach two or more atlas texels, possibly from
-// several threads at once.
-StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const Classes& classes,
-                                   const std::vector<uint32_t>& texel_memory,
-                                   const std::function<uint32_t(uint32_t)>& value_texel, unsigned threads);
+// facet_atlas[f] maps facet f's texel frame to atlas texel indices (Placement);
+// a border texel placed outside the width x height atlas is an internal error.
+// Rows are found on `threads` threads; the map does not depend on the count.
+StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const Mesh& mesh,
+                                   const std::vector<P2>& corners, const BorderTexels& texels,
+                                   const Classes& classes, const FilterGeometry& g,
+                                   const std::vector<Xform>& facet_atlas, unsigned threads);
 
 }  // namespace iseam

@@ -4,6 +4,7 @@
 #include "error.hpp"
 #include "parallel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace iseam {
@@ -34,6 +35,22 @@ void DisjointSets::unite(uint32_t a, uint32_t b) {
         uint32_t root = b;
         if (parent_[b].compare_exchange_strong(root, a, std::memory_order_acq_rel)) return;
     }
+}
+
+Labels DisjointSets::take_labels(size_t& count) {
+    // Every root is its set's smallest member, so in one pass upwards each
+    // element's parent is already a root or points at one: point every
+    // element at its root, then, upwards again, give each root the next
+    // number and every other element its root's (already written) number.
+    const size_t n = parent_.size();
+    auto get = [&](size_t x) { return parent_[x].load(std::memory_order_relaxed); };
+    auto put = [&](size_t x, uint32_t v) { parent_[x].store(v, std::memory_order_relaxed); };
+    for (size_t x = 0; x < n; ++x) put(x, get(get(x)));
+    count = 0;
+    for (size_t x = 0; x < n; ++x) put(x, get(x) == x ? uint32_t(count++) : get(get(x)));
+    Labels out;
+    out.v_.swap(parent_);
+    return out;
 }
 
 namespace {
@@ -73,19 +90,43 @@ double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
     return d;
 }
 
+// Texels whose centres coincide on an edge (one surface point): the pairs
+// are few (centres exactly on an edge), so their sets are found sparsely.
+class SamePoint {
+public:
+    explicit SamePoint(std::vector<std::pair<uint32_t, uint32_t>> pairs) : sets_(0) {
+        for (const auto& [a, b] : pairs) ids_.push_back(a), ids_.push_back(b);
+        std::sort(ids_.begin(), ids_.end());
+        ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+        sets_ = DisjointSets(ids_.size());
+        for (const auto& [a, b] : pairs) sets_.unite(slot(a), slot(b));
+    }
+    // The point's smallest texel id.
+    uint32_t point(uint32_t t) {
+        const auto it = std::lower_bound(ids_.begin(), ids_.end(), t);
+        return it != ids_.end() && *it == t ? ids_[sets_.find(uint32_t(it - ids_.begin()))] : t;
+    }
+
+private:
+    uint32_t slot(uint32_t t) const { return uint32_t(std::lower_bound(ids_.begin(), ids_.end(), t) - ids_.begin()); }
+    std::vector<uint32_t> ids_;
+    DisjointSets sets_;
+};
+
 }  // namespace
 
 Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
                         const FilterGeometry& g, unsigned threads, const Progress& progress) {
     const size_t n = tx.size();
     const std::vector<P2>& corners = frame.corners;
-    DisjointSets classes(n), same_point(n);
+    DisjointSets classes(n);
     // Each interior edge's pairs are united as they are found, in parallel
     // per chunk of half-edges: the sets do not depend on the order of unions.
-    const size_t nc = m.corner_count();
+    const size_t nc = m.corner_count(), edge_chunks = chunk_count(nc, 8192, threads);
+    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> on_edge(edge_chunks);  // same-point pairs
     parallel_chunks(
-        nc, chunk_count(nc, 8192, threads), threads,
-        [&](size_t, size_t begin, size_t end) {
+        nc, edge_chunks, threads,
+        [&](size_t chunk, size_t begin, size_t end) {
             for (uint32_t c = uint32_t(begin); c < end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
@@ -94,11 +135,10 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                 const Xform& tau = frame.transition[c];
                 const uint8_t bit = edge_bit(c - m.facet_offsets[p]);
                 const bool all = !tx.simple[p];
-                for (uint32_t t = tx.first[p]; t < tx.first[p + 1]; ++t) {
-                    if (!all && !(tx.edges[t] & bit)) continue;
-                    const P2 ij = tx.at(t);
+                tx.for_each(p, [&](uint32_t t, P2 ij) {
+                    if (!all && !(tx.edges[t] & bit)) return;
                     const P2 centre = texel_centre(g, ij.x, ij.y);
-                    if ((all || bit == 0x80) && !square_meets_segment(centre, g.half_width, g.closed, a, b)) continue;
+                    if ((all || bit == 0x80) && !square_meets_segment(centre, g.half_width, g.closed, a, b)) return;
                     const P2 image = apply_index(g, tau, ij);
                     const int32_t u = tx.find(q, image.x, image.y);
                     ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
@@ -106,76 +146,60 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                                 "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
                     classes.unite(t, uint32_t(u));
-                    if (point_on_segment(centre, a, b)) same_point.unite(t, uint32_t(u));
-                }
+                    if (point_on_segment(centre, a, b)) on_edge[chunk].emplace_back(t, uint32_t(u));
+                });
             }
         },
         [&](size_t done, size_t all) { progress("classes", 0.6 * double(done) / double(all)); });
 
     Classes out;
-    out.of.resize(n);
     // A set's root is its smallest member, so classes are numbered in order
-    // of their first texel as the texels are scanned.
-    for (uint32_t t = 0; t < n; ++t) {
-        const uint32_t r = classes.find(t);
-        out.of[t] = r == t ? uint32_t(out.count++) : out.of[r];
-    }
-    classes = DisjointSets(0);
-    // Members grouped by class (counting sort: class ids are dense), in id order.
-    out.member_start.assign(out.count + 1, 0);
-    out.members.resize(n);
-    for (uint32_t t = 0; t < n; ++t) ++out.member_start[out.of[t] + 1];
-    for (size_t c = 0; c < out.count; ++c) out.member_start[c + 1] += out.member_start[c];
-    {
-        std::vector<uint32_t> fill(out.member_start.begin(), out.member_start.end() - 1);
-        for (uint32_t t = 0; t < n; ++t) out.members[fill[out.of[t]]++] = t;
-    }
+    // of their first texel.
+    out.of = classes.take_labels(out.count);
+    std::vector<std::pair<uint32_t, uint32_t>> pairs;
+    for (auto& part : on_edge) pairs.insert(pairs.end(), part.begin(), part.end());
+    SamePoint same_point(std::move(pairs));
+    progress("classes", 0.7);
 
-    // Per class, in parallel: do its inner members stand for two or more
-    // distinct surface points (a constraint on the painted surface)?
-    const size_t chunks = chunk_count(out.count, 16384, threads);
-    std::vector<std::pair<size_t, size_t>> constrained(chunks, {0, 0});  // classes, inner texels
-    parallel_chunks(out.count, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
-        for (size_t cl = begin; cl < end; ++cl) {
-            uint32_t first_point = UINT32_MAX, inner = 0;
-            bool two_points = false;
-            for (uint32_t idx = out.member_start[cl]; idx < out.member_start[cl + 1]; ++idx) {
-                const uint32_t t = out.members[idx];
-                if (!tx.inner[t]) continue;
-                ++inner;
-                const uint32_t pt = same_point.find(t);
-                if (first_point == UINT32_MAX) first_point = pt;
-                else if (first_point != pt) two_points = true;
-            }
-            if (two_points) ++constrained[chunk].first, constrained[chunk].second += inner;
-        }
+    // Which texels are inner (centre inside their facet), in parallel.
+    const size_t nf = m.facet_count();
+    std::vector<uint8_t> inner(n);
+    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (uint32_t f = uint32_t(begin); f < end; ++f)
+            tx.for_each(f, [&](uint32_t t, P2 ij) { inner[t] = centre_in_facet(g, m, corners, f, ij); });
     });
-    for (const auto& c : constrained) {
-        out.constrained_inner_classes += c.first;
-        out.constrained_inner_texels += c.second;
+    // Per class, do its inner members stand for two or more distinct surface
+    // points (a constraint on the painted surface)? point[c]: the point of
+    // its first inner member, with kTwo set once another point is seen.
+    constexpr uint32_t kNone = UINT32_MAX, kTwo = 1u << 31;  // texel ids are below 2^31
+    std::vector<uint32_t> point(out.count, kNone);
+    for (uint32_t t = 0; t < n; ++t) {
+        if (!inner[t]) continue;
+        uint32_t& p = point[out.of[t]];
+        const uint32_t pt = same_point.point(t);
+        if (p == kNone) p = pt;
+        else if ((p & ~kTwo) != pt) p |= kTwo;
     }
+    for (uint32_t t = 0; t < n; ++t)
+        if (inner[t] && point[out.of[t]] != kNone && (point[out.of[t]] & kTwo)) ++out.constrained_inner_texels;
+    for (uint32_t p : point)
+        if (p != kNone && (p & kTwo)) ++out.constrained_inner_classes;
     progress("classes", 1.0);
     return out;
 }
 
-uint32_t class_value_texel(const Mesh& m, const std::vector<P2>& corners, const BorderTexels& tx,
-                           const FilterGeometry& g, const Classes& classes, uint32_t cl) {
-    // Smallest signed distance, then (facet, j, i), which is member order,
-    // so the first best member wins.
-    const uint32_t* b = classes.members.data() + classes.member_start[cl];
-    const uint32_t* e = classes.members.data() + classes.member_start[cl + 1];
-    if (e - b == 1) return *b;
+size_t class_value_texel(const Mesh& m, const std::vector<P2>& corners, const BorderTexels& tx,
+                         const FilterGeometry& g, const ClassMember* members, size_t count) {
     const double unit = double(kTexelOne);
     double best = INFINITY;
-    uint32_t value = *b, f = tx.facet_of(*b);
-    for (const uint32_t* it = b; it < e; ++it) {
-        const uint32_t t = *it;
-        if (t >= tx.first[f + 1]) f = tx.facet_of(t);
-        const uint32_t cb = m.facet_offsets[f], ce = m.facet_offsets[f + 1];
-        const P2 centre = texel_centre(g, tx.index[t].i, tx.index[t].j);
+    size_t value = 0;
+    for (size_t k = 0; k < count; ++k) {
+        const uint32_t f = members[k].facet, cb = m.facet_offsets[f], ce = m.facet_offsets[f + 1];
+        const P2 ij = tx.at(f, members[k].texel);
+        const P2 centre = texel_centre(g, ij.x, ij.y);
         const double d = boundary_distance(double(centre.x), double(centre.y), corners.data() + cb, ce - cb) / unit;
-        const double signed_d = tx.inner[t] ? -d : d;
-        if (signed_d < best) best = signed_d, value = t;
+        const double signed_d = centre_in_facet(g, m, corners, f, ij) ? -d : d;
+        if (signed_d < best) best = signed_d, value = k;
     }
     return value;
 }

@@ -296,11 +296,11 @@ private:
 
     void insert_facet(Chart& ch, uint32_t f, Worker& w) {
         const uint8_t open = open_edges(f);
-        for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
-            if (!live(f, t, open)) continue;
-            const P2 ij = apply_index(g_, xform_[f], tx_.at(t));
+        tx_.for_each(f, [&](uint32_t t, P2 at) {
+            if (!live(f, t, open)) return;
+            const P2 ij = apply_index(g_, xform_[f], at);
             ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
-        }
+        });
         fan(f, xform_[f], w.tris);
         for (const auto& tri : w.tris) {
             i64 c0, c1, d0, d1;
@@ -322,12 +322,14 @@ private:
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
             const uint8_t open = open_edges(f);
-            for (uint32_t t = tx_.first[f]; t < tx_.first[f + 1]; ++t) {
-                if (!live(f, t, open)) continue;
-                const P2 ij = apply_index(g_, x, tx_.at(t));
+            bool agree = true;
+            tx_.for_each(f, [&](uint32_t t, P2 at) {
+                if (!agree || !live(f, t, open)) return;
+                const P2 ij = apply_index(g_, x, at);
                 const uint32_t there = B.live.find(key_of(ij.x, ij.y));
-                if (there != UINT32_MAX && there != cl_.of[t]) return false;
-            }
+                if (there != UINT32_MAX && there != cl_.of[t]) agree = false;
+            });
+            if (!agree) return false;
         }
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
@@ -361,13 +363,15 @@ private:
     // frames -> one chart frame.
     bool texels_agree(uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
         const Xform a_to_b = compose(inverse(xb), xa);
-        for (uint32_t t = tx_.first[a]; t < tx_.first[a + 1]; ++t) {
-            const P2 q = apply_index(g_, a_to_b, tx_.at(t));
-            if (!texel_meets_facet(g_, m_, corners_, b, q)) continue;
+        bool agree = true;
+        tx_.for_each(a, [&](uint32_t t, P2 at) {
+            if (!agree) return;
+            const P2 q = apply_index(g_, a_to_b, at);
+            if (!texel_meets_facet(g_, m_, corners_, b, q)) return;
             const int32_t u = tx_.find(b, q.x, q.y);
-            if (u < 0 || cl_.of[uint32_t(u)] != cl_.of[t]) return false;
-        }
-        return true;
+            if (u < 0 || cl_.of[uint32_t(u)] != cl_.of[t]) agree = false;
+        });
+        return agree;
     }
 
     void absorb(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
@@ -395,11 +399,12 @@ private:
             uint8_t closed = 0;
             for (; i < w.closing.size() && w.closing[i].first == q; ++i) closed |= w.closing[i].second;
             const uint8_t before = open_edges(q), after = uint8_t(before & ~closed);
-            for (uint32_t t = tx_.first[q]; t < tx_.first[q + 1]; ++t)
+            tx_.for_each(q, [&](uint32_t t, P2 at) {
                 if ((tx_.edges[t] & before) && !(tx_.edges[t] & after)) {
-                    const P2 ij = apply_index(g_, xform_[q], tx_.at(t));
+                    const P2 ij = apply_index(g_, xform_[q], at);
                     B.live.remove(key_of(ij.x, ij.y));
                 }
+            });
         }
         for (uint32_t f : S.facets) {
             xform_[f] = compose(small_to_big, xform_[f]);
@@ -427,7 +432,6 @@ private:
     std::vector<Xform> xform_;
     std::vector<Chart> charts_;
     i64 cell_size_ = kTexelOne;
-    std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed_;
 };
 
 }  // namespace

@@ -364,8 +364,12 @@ inline u64 bits_at_bounded(const u64* row, uint32_t s, uint32_t words) {
 // OR of each row's band and its longest free run.
 class Bitmap {
 public:
-    Bitmap(uint32_t width, uint32_t levels)
-        : width_(width), words_((width + 63) / 64), stride_(words_ + 1), levels_(levels), masks_((words_ + 63) / 64) {
+    // rows_hint: the rows the strip is expected to reach. Their storage is
+    // reserved at once (untouched pages cost no memory), so growing the
+    // bitmap row by row copies nothing until it passes the hint.
+    Bitmap(uint32_t width, uint32_t levels, uint32_t rows_hint)
+        : width_(width), words_((width + 63) / 64), stride_(words_ + 1), levels_(levels), masks_((words_ + 63) / 64),
+          rows_hint_(rows_hint) {
         // The word mask of an empty row: a bit per word.
         empty_mask_.assign(masks_, 0);
         for (uint32_t w = 0; w < words_; ++w) empty_mask_[w >> 6] |= u64(1) << (w & 63);
@@ -373,8 +377,13 @@ public:
 
     void ensure_rows(uint32_t rows) {
         if (rows <= rows_) return;
-        level_.resize(levels_);
-        open_.resize(levels_);
+        if (level_.empty()) {
+            const size_t hint = std::max<size_t>(rows, rows_hint_);
+            level_.resize(levels_);
+            open_.resize(levels_);
+            for (uint32_t k = 0; k < levels_; ++k) level_[k].reserve(hint * stride_), open_[k].reserve(hint * masks_);
+            for (int b = 1; b < kBands; ++b) band_[b].reserve(hint * stride_);
+        }
         for (uint32_t k = 0; k < levels_; ++k) {
             level_[k].resize(size_t(rows) * stride_, 0);
             open_[k].resize(size_t(rows) * masks_);
@@ -623,6 +632,7 @@ private:
     std::array<std::vector<uint32_t>, kBands> blocks_;  // per band and 64 rows: the largest free_
     std::vector<std::vector<u64>> open_;  // [level][row][masks_]: bit w set when word w of the level is not all ones
     std::vector<u64> empty_mask_;  // open_ of an empty row
+    size_t rows_hint_;
     mutable std::vector<u64> scratch_;  // leftmost's candidate words
 };
 
@@ -645,12 +655,12 @@ struct Strip {
 // (complete = false) as soon as hopeless(used width, height) says the result
 // cannot win. `tick` is called after each chart.
 Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& order, uint32_t width,
-                 uint32_t padding, uint32_t levels, const std::function<bool(uint32_t, uint32_t)>& hopeless,
+                 uint32_t padding, uint32_t levels, uint32_t rows_hint, const std::function<bool(uint32_t, uint32_t)>& hopeless,
                  const std::function<void()>& tick) {
     Strip out;
     out.spot.resize(charts.size());
     const uint32_t p = padding, wb = width + 2 * p;  // bitmap column = atlas column + p, row likewise
-    Bitmap bm(wb, levels);
+    Bitmap bm(wb, levels, rows_hint);
     // Hole memory (a heuristic, the one inexact step of the search): a block of
     // kHoleRows atlas rows that kHoleTries charts in a row passed over (placed
     // higher up) is skipped by charts with more than kHoleShrink times the
@@ -834,10 +844,12 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     const double area = double(texels) + 0.5 * double(test_texels - texels);
 
     // OR levels up to the longest run, within a memory budget for the bitmap.
+    auto expected_rows = [&](uint32_t width) {  // generous: half the expected utilisation
+        return std::min<double>(std::max<double>(width, 2.0 * area / width) + 2.0 * o.padding, lim_h + 2.0 * o.padding);
+    };
     auto bitmap_words = [&](uint32_t width, uint32_t levels) {
         const double words = std::ceil((width + 2.0 * o.padding) / 64.0) + 1;
-        const double rows = std::max<double>(width, 2.0 * area / width) + 2.0 * o.padding;
-        return levels * words * rows;
+        return levels * words * expected_rows(width);
     };
     auto levels_for = [&](uint32_t width) {
         const double budget = double(size_t(1) << 28) / 8;  // 256 MiB of words
@@ -900,7 +912,8 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
             queued.emplace_back(width, &ord);
             return;
         }
-        last = pack_strip(charts, ord, width, o.padding, levels_for(width), hopeless_against(have, best_size), tick);
+        last = pack_strip(charts, ord, width, o.padding, levels_for(width), uint32_t(expected_rows(width)),
+                          hopeless_against(have, best_size), tick);
         keep(last);
     };
     // Bitmaps of the batch's trials exist at once: only small ones run in parallel.
@@ -914,8 +927,9 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
         parallel_chunks(
             queued.size(), queued.size(), threads,
             [&](size_t k, size_t, size_t) {
-                strips[k] = pack_strip(charts, *queued[k].second, queued[k].first, o.padding,
-                                       levels_for(queued[k].first), bounded, [] {});
+                const uint32_t width = queued[k].first;
+                strips[k] = pack_strip(charts, *queued[k].second, width, o.padding, levels_for(width),
+                                       uint32_t(expected_rows(width)), bounded, [] {});
             },
             [&](size_t finished, size_t all) {
                 if (progress) (*progress)("pack", std::min(0.99, (done + double(finished * order.size())) / total_work));

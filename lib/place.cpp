@@ -1,14 +1,11 @@
-// Stage 8a (DESIGN §2, §4.7): placement, memory indices, final UVs.
+// Stage 8a (DESIGN §2, §4.7): placement and final UVs.
 #include "place.hpp"
 
-#include "error.hpp"
-#include "parallel.hpp"
 
 namespace iseam {
 
-Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
-                       const BorderTexels& texels, const Charts& charts, const FootprintPacking& packing,
-                       const FilterGeometry& g, unsigned threads) {
+Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame, const Charts& charts,
+                       const FootprintPacking& packing, const FilterGeometry& g) {
     Placement out;
     const uint32_t W = packing.width, H = packing.height;
     const size_t nf = mesh.facet_count();
@@ -24,18 +21,6 @@ Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFr
         place.ty -= c_r.y;
         out.facet_atlas[f] = compose(place, charts.facet_xform[f]);
     }
-
-    out.memory.resize(texels.size());
-    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
-        for (uint32_t f = uint32_t(begin); f < end; ++f)
-            for (uint32_t t = texels.first[f]; t < texels.first[f + 1]; ++t) {
-                const P2 ij = apply_index(g, out.facet_atlas[f], texels.at(t));
-                ISEAM_CHECK(ij.x >= 0 && ij.y >= 0 && ij.x < W && ij.y < H, ISEAM_STATUS_INTERNAL_ERROR,
-                            "texel of facet %u placed outside the atlas at (%lld, %lld)", f, (long long)ij.x,
-                            (long long)ij.y);
-                out.memory[t] = uint32_t((int64_t(H) - 1 - ij.y) * W + ij.x);
-            }
-    });
 
     // Final UVs: hardware convention (DESIGN §2).
     const size_t nc = mesh.corner_count();

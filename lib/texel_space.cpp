@@ -35,7 +35,7 @@ TexelFrame texel_frame(const Mesh& m, const Gpp& gpp, uint32_t scale) {
     t.corners.resize(m.corner_count());
     t.transition.resize(m.corner_count());
     const i64 factor = 2 * i64(scale);  // 2^-20 grid units -> 2^-21 texels
-    // Texel indices stay 32-bit (TexelIndex): corners within 2^30 texels.
+    // Texel indices stay 32-bit (BorderTexels::Run): corners within 2^30 texels.
     const i64 limit = std::min(kCoordinateLimit, kTexelLimit * kTexelOne) / factor;
     for (size_t c = 0; c < t.corners.size(); ++c) {
         const P2 x = gpp.fixed_uv[c];

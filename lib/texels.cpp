@@ -7,16 +7,35 @@
 namespace iseam {
 
 int32_t BorderTexels::find(uint32_t f, i64 i, i64 j) const {
-    const TexelIndex* b = index.data() + first[f];
-    const TexelIndex* e = index.data() + first[f + 1];
-    const TexelIndex* p = std::lower_bound(b, e, P2{i, j}, [](TexelIndex x, P2 y) {
-        return x.j < y.y || (x.j == y.y && x.i < y.x);
+    // The last run of f starting at or before (i, j) in (j, i) order.
+    const Run* b = runs.data() + run_first[f];
+    const Run* e = runs.data() + run_first[f + 1];
+    const Run* p = std::upper_bound(b, e, P2{i, j}, [](P2 y, const Run& x) {
+        return y.y < x.j || (y.y == x.j && y.x < x.i);
     });
-    return p != e && p->i == i && p->j == j ? int32_t(p - index.data()) : -1;
+    if (p == b) return -1;
+    --p;
+    const i64 len = i64(p[1].start) - i64(p->start);
+    return p->j == j && i - p->i < len ? int32_t(p->start + uint32_t(i - p->i)) : -1;
+}
+
+P2 BorderTexels::at(uint32_t f, uint32_t t) const {
+    const Run* b = runs.data() + run_first[f];
+    const Run* e = runs.data() + run_first[f + 1];
+    const Run* p = std::upper_bound(b, e, t, [](uint32_t x, const Run& r) { return x < r.start; }) - 1;
+    return {i64(p->i) + (t - p->start), p->j};
 }
 
 uint32_t BorderTexels::facet_of(size_t t) const {
     return uint32_t(std::upper_bound(first.begin(), first.end(), uint32_t(t)) - first.begin() - 1);
+}
+
+bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
+    const P2 c = texel_centre(g, ij.x, ij.y);
+    const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+    for (uint32_t k = b + 1; k + 1 < e; ++k)
+        if (point_in_triangle(c, corners[b], corners[k], corners[k + 1])) return true;
+    return false;
 }
 
 bool texel_meets_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
@@ -47,14 +66,6 @@ bool facet_is_simple(const Mesh& m, const std::vector<P2>& corners, uint32_t f) 
 }
 
 namespace {
-
-bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
-    const P2 c = texel_centre(g, ij.x, ij.y);
-    const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-    for (uint32_t k = b + 1; k + 1 < e; ++k)
-        if (point_in_triangle(c, corners[b], corners[k], corners[k + 1])) return true;
-    return false;
-}
 
 // A facet's texels must stay few enough to enumerate (the same bound as the
 // candidate box of a per-texel scan).
@@ -96,20 +107,21 @@ namespace {
 
 // Facet f's border texels as spans, each tagged with the edges it meets:
 // one list of spans per edge (DESIGN §4.3), or for a facet that is not simple
-// its required spans with no edge bit. Returns the texel count.
+// its required spans with no edge bit; sorted by (row, first column). Their
+// union is the facet's border texels.
 struct EdgeSpan {
     Span s;
     uint8_t edges;
 };
 
-size_t facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f,
-                          bool simple, std::vector<Span>& scratch, std::vector<EdgeSpan>& out) {
+void facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f,
+                        bool simple, std::vector<Span>& scratch, std::vector<EdgeSpan>& out) {
     out.clear();
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     if (!simple) {
         facet_required_spans(g, m, corners, f, Xform{}, scratch);
         for (const Span& s : scratch) out.push_back({s, 0});
-        return span_texels(scratch);
+        return;
     }
     for (uint32_t c = b; c < e; ++c) {
         scratch.clear();
@@ -119,18 +131,22 @@ size_t facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vec
     std::sort(out.begin(), out.end(), [](const EdgeSpan& x, const EdgeSpan& y) {
         return x.s.j < y.s.j || (x.s.j == y.s.j && x.s.a < y.s.a);
     });
-    // Texels in the union of each row's spans.
-    size_t n = 0;
-    for (size_t k = 0; k < out.size();) {
-        const i64 j = out[k].s.j;
-        i64 end = INT64_MIN;  // last column counted in this row
-        for (; k < out.size() && out[k].s.j == j; ++k) {
-            const Span& s = out[k].s;
-            const i64 from = std::max(s.a, end + 1);
-            if (s.b >= from) n += size_t(s.b - from + 1), end = s.b;
+}
+
+// Calls run(j, a, b) for each maximal run a..b of the union of every row's
+// spans, in (j, a) order.
+template <class RunFn>
+void union_runs(const std::vector<EdgeSpan>& spans, RunFn&& run) {
+    for (size_t k = 0; k < spans.size();) {
+        const i64 j = spans[k].s.j;
+        i64 a = spans[k].s.a, b = spans[k].s.b;
+        for (++k; k < spans.size() && spans[k].s.j == j; ++k) {
+            const Span& s = spans[k].s;
+            if (s.a > b + 1) run(j, a, b), a = s.a;
+            b = std::max(b, s.b);
         }
+        run(j, a, b);
     }
-    return n;
 }
 
 }  // namespace
@@ -140,8 +156,10 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
     const size_t nf = m.facet_count();
     BorderTexels t;
     t.first.assign(nf + 1, 0);
+    t.run_first.assign(nf + 1, 0);
     t.simple.assign(nf, 0);
-    // Two passes over the facets: count, then fill in place (no second copy).
+    // Two passes over the facets: count texels and runs, then fill in place
+    // (no second copy).
     const size_t chunks = chunk_count(nf, 4096, threads);
     parallel_chunks(
         nf, chunks, threads,
@@ -151,9 +169,13 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
                 check_facet_extent(g, m, corners, f);
                 t.simple[f] = facet_is_simple(m, corners, f);
-                const size_t n = facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
+                facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
+                uint64_t n = 0;
+                uint32_t runs = 0;
+                union_runs(spans, [&](i64, i64 a, i64 b) { n += uint64_t(b - a + 1), ++runs; });
                 ISEAM_CHECK(n > 0, ISEAM_STATUS_INTERNAL_ERROR, "facet %u has no required texel", f);
-                t.first[f + 1] = uint32_t(std::min<size_t>(n, UINT32_MAX));
+                t.first[f + 1] = uint32_t(std::min<uint64_t>(n, UINT32_MAX));
+                t.run_first[f + 1] = runs;
             }
         },
         [&](size_t done, size_t all) { progress("texels", 0.4 * double(done) / double(all)); });
@@ -163,9 +185,10 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
         ISEAM_CHECK(total < (uint64_t(1) << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
                     "more than 2^31 border texels (lower the scale)");
         t.first[f + 1] = uint32_t(total);
+        t.run_first[f + 1] += t.run_first[f];  // at most one run per texel
     }
-    t.index.resize(total);
-    t.inner.resize(total);
+    t.runs.resize(size_t(t.run_first[nf]) + 1);
+    t.runs.back() = {0, 0, uint32_t(total)};
     t.edges.resize(total);
     parallel_chunks(
         nf, chunks, threads,
@@ -174,27 +197,19 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
             std::vector<EdgeSpan> spans;
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
                 facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
-                size_t id = t.first[f];
-                for (size_t k = 0; k < spans.size();) {
-                    // One row: its spans sorted by first column; each texel of
-                    // their union once, with the edges of every span holding it.
-                    size_t row_end = k;
-                    while (row_end < spans.size() && spans[row_end].s.j == spans[k].s.j) ++row_end;
-                    const i64 j = spans[k].s.j;
-                    i64 done_to = INT64_MIN;
-                    for (size_t q = k; q < row_end; ++q)
-                        for (i64 i = std::max(spans[q].s.a, done_to + 1); i <= spans[q].s.b; ++i) {
-                            uint8_t bits = 0;
-                            for (size_t r = k; r < row_end && spans[r].s.a <= i; ++r)
-                                if (i <= spans[r].s.b) bits |= spans[r].edges;
-                            t.index[id] = {int32_t(i), int32_t(j)};
-                            t.inner[id] = centre_in_facet(g, m, corners, f, {i, j}) ? 1 : 0;
-                            t.edges[id] = bits;
-                            ++id;
-                            done_to = i;
-                        }
-                    k = row_end;
-                }
+                uint32_t id = t.first[f], r = t.run_first[f];
+                size_t row = 0;  // first span of the run's row
+                union_runs(spans, [&](i64 j, i64 a, i64 b) {
+                    t.runs[r++] = {int32_t(a), int32_t(j), id};
+                    while (spans[row].s.j != j) ++row;
+                    // Each texel with the edges of every span holding it.
+                    for (i64 i = a; i <= b; ++i) {
+                        uint8_t bits = 0;
+                        for (size_t q = row; q < spans.size() && spans[q].s.j == j && spans[q].s.a <= i; ++q)
+                            if (i <= spans[q].s.b) bits |= spans[q].edges;
+                        t.edges[id++] = bits;
+                    }
+                });
             }
         },
         [&](size_t done, size_t all) { progress("texels", 0.4 + 0.6 * double(done) / double(all)); });

@@ -31,6 +31,21 @@ static Stages run(Mesh mesh, iseam_filter filter, uint32_t k) {
     return s;
 }
 
+// (i, j) of every border texel, by id.
+static std::vector<P2> positions(const BorderTexels& tx) {
+    std::vector<P2> out(tx.size());
+    for (uint32_t f = 0; f + 1 < tx.first.size(); ++f) tx.for_each(f, [&](uint32_t t, P2 ij) { out[t] = ij; });
+    return out;
+}
+
+// Is each border texel inner (centre inside its facet)?
+static std::vector<uint8_t> inner_texels(const Stages& s) {
+    std::vector<uint8_t> out(s.texels.size());
+    for (uint32_t f = 0; f < s.mesh.facet_count(); ++f)
+        s.texels.for_each(f, [&](uint32_t t, P2 ij) { out[t] = centre_in_facet(s.g, s.mesh, s.frame.corners, f, ij); });
+    return out;
+}
+
 static Mesh unit_cell() {
     Mesh m;
     m.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
@@ -57,7 +72,7 @@ static void required_texels_of_a_grid_cell_follow_the_influence_width(void** sta
         assert_int_equal(span_texels(spans), required[f]);
         assert_int_equal(s.texels.size(), border[f]);
         size_t n = 0;
-        for (uint8_t x : s.texels.inner) n += x;
+        for (uint8_t x : inner_texels(s)) n += x;
         assert_int_equal(n, inner[f]);
     }
 }
@@ -90,7 +105,7 @@ static void texels_meeting_an_edge_share_a_class_with_their_image(void** state) 
         const uint32_t p = s.conn.corner_facet[c], q = s.conn.corner_facet[uint32_t(o)];
         const Xform tau = s.frame.transition[c];
         for (uint32_t t = s.texels.first[p]; t < s.texels.first[p + 1]; ++t) {
-            P2 ij = s.texels.at(t);
+            P2 ij = s.texels.at(p, t);
             if (!square_meets_segment(texel_centre(s.g, ij.x, ij.y), s.g.half_width, false, s.frame.corners[c],
                                       s.frame.corners[s.conn.next[c]]))
                 continue;
@@ -111,12 +126,13 @@ static void only_texels_meeting_an_edge_are_stored(void** state) {
     assert_int_equal(model_torus(4, 4, &m), 0);
     Stages s = run(mesh_of(m), ISEAM_FILTER_BILINEAR, 8);
     std::vector<size_t> size(s.classes.count, 0);
-    for (uint32_t cl : s.classes.of) ++size[cl];
+    for (uint32_t t = 0; t < s.texels.size(); ++t) ++size[s.classes.of[t]];
     // Cells are [8a, 8a+8]: a texel strictly inside a cell meets no edge and
     // is not stored; every stored one lies on a cell line and, on a closed
     // surface, shares its class with its images.
+    const std::vector<P2> at = positions(s.texels);
     for (uint32_t t = 0; t < s.texels.size(); ++t) {
-        P2 ij = s.texels.at(t);
+        P2 ij = at[t];
         assert_true(ij.x % 8 == 0 || ij.y % 8 == 0);
         assert_true(size[s.classes.of[t]] >= 2);
     }
@@ -208,7 +224,7 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                 for (size_t k = 0; k < required.size(); ++k) assert_true(from_spans[k] == required[k]);
                 assert_int_equal(bt.first[f + 1] - bt.first[f], border.size());
                 for (size_t k = 0; k < border.size(); ++k) {
-                    assert_true(bt.at(bt.first[f] + k) == border[k]);
+                    assert_true(bt.at(f, bt.first[f] + k) == border[k]);
                     assert_int_equal(bt.edges[bt.first[f] + k], border_edges[k]);
                     assert_int_equal(bt.facet_of(bt.first[f] + k), f);
                     assert_int_equal(bt.find(f, border[k].x, border[k].y), int32_t(bt.first[f] + k));
@@ -268,11 +284,14 @@ static void border_texels_and_classes_do_not_depend_on_threads(void** state) {
     const Classes c1 = compute_classes(mesh, conn, frame, one, g, 1, none);
     for (unsigned threads : {2u, 8u}) {
         const BorderTexels t = border_texels(mesh, frame.corners, g, threads, none);
-        assert_true(t.edges == one.edges && t.inner == one.inner && t.first == one.first && t.simple == one.simple);
-        for (size_t k = 0; k < t.size(); ++k) assert_true(t.at(k) == one.at(k));
-        const Classes c = compute_classes(mesh, conn, frame, t, g, threads, none);
-        assert_true(c.of == c1.of && c.members == c1.members && c.member_start == c1.member_start);
+        assert_true(t.edges == one.edges && t.first == one.first && t.run_first == one.run_first &&
+                    t.simple == one.simple);
+        assert_true(positions(t) == positions(one));
+        Classes c = compute_classes(mesh, conn, frame, t, g, threads, none);
+        assert_int_equal(c.count, c1.count);
+        for (size_t k = 0; k < t.size(); ++k) assert_int_equal(c.of[k], c1.of[k]);
         assert_int_equal(c.constrained_inner_texels, c1.constrained_inner_texels);
+        assert_int_equal(c.constrained_inner_classes, c1.constrained_inner_classes);
     }
     model_free(&m), model_free(&r);
 }
@@ -282,14 +301,20 @@ static void value_texel_is_an_inner_member_when_the_class_has_one(void** state) 
     model_mesh m;
     assert_int_equal(model_cube_sphere(2, &m), 0);
     Stages s = run(mesh_of(m), ISEAM_FILTER_BIQUADRATIC, 2);
-    std::vector<uint8_t> has_inner(s.classes.count, 0);
-    for (uint32_t t = 0; t < s.texels.size(); ++t)
-        if (s.texels.inner[t]) has_inner[s.classes.of[t]] = 1;
+    const std::vector<uint8_t> inner = inner_texels(s);
+    std::vector<std::vector<ClassMember>> members(s.classes.count);
+    for (uint32_t f = 0; f < s.mesh.facet_count(); ++f)
+        s.texels.for_each(f, [&](uint32_t t, P2) { members[s.classes.of[t]].push_back({t, f}); });
+    size_t with_inner = 0;
     for (size_t cl = 0; cl < s.classes.count; ++cl) {
-        const uint32_t v = class_value_texel(s.mesh, s.frame.corners, s.texels, s.g, s.classes, uint32_t(cl));
-        assert_int_equal(s.classes.of[v], cl);
-        if (has_inner[cl]) assert_true(s.texels.inner[v]);
+        const std::vector<ClassMember>& list = members[cl];
+        const size_t v = class_value_texel(s.mesh, s.frame.corners, s.texels, s.g, list.data(), list.size());
+        assert_true(v < list.size());
+        bool has_inner = false;
+        for (const ClassMember& x : list) has_inner = has_inner || inner[x.texel];
+        if (has_inner) assert_true(inner[list[v].texel]), ++with_inner;
     }
+    assert_true(with_inner > 0);
     model_free(&m);
 }
 
