@@ -92,7 +92,7 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     clock.lap("coalesce");
 
     progress("pack", 0);
-    s.footprints = chart_footprints(g, mesh, s.frame.corners, s.charts.facet_chart, s.charts.facet_xform,
+    s.footprints = chart_footprints(g, mesh, s.frame.corners, s.texels, s.charts.facet_chart, s.charts.facet_xform,
                                     s.charts.count, threads, progress);
     PackOptions po;
     po.max_size = o.max_size;

@@ -94,23 +94,24 @@ double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
 // are few (centres exactly on an edge), so their sets are found sparsely.
 class SamePoint {
 public:
-    explicit SamePoint(std::vector<std::pair<uint32_t, uint32_t>> pairs) : sets_(0) {
+    explicit SamePoint(const std::vector<std::pair<uint32_t, uint32_t>>& pairs) {
         for (const auto& [a, b] : pairs) ids_.push_back(a), ids_.push_back(b);
         std::sort(ids_.begin(), ids_.end());
         ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
-        sets_ = DisjointSets(ids_.size());
-        for (const auto& [a, b] : pairs) sets_.unite(slot(a), slot(b));
+        DisjointSets sets(ids_.size());
+        for (const auto& [a, b] : pairs) sets.unite(slot(a), slot(b));
+        point_.resize(ids_.size());
+        for (uint32_t k = 0; k < ids_.size(); ++k) point_[k] = ids_[sets.find(k)];
     }
     // The point's smallest texel id.
-    uint32_t point(uint32_t t) {
-        const auto it = std::lower_bound(ids_.begin(), ids_.end(), t);
-        return it != ids_.end() && *it == t ? ids_[sets_.find(uint32_t(it - ids_.begin()))] : t;
+    uint32_t point(uint32_t t) const {
+        const uint32_t k = slot(t);
+        return k < ids_.size() && ids_[k] == t ? point_[k] : t;
     }
 
 private:
     uint32_t slot(uint32_t t) const { return uint32_t(std::lower_bound(ids_.begin(), ids_.end(), t) - ids_.begin()); }
-    std::vector<uint32_t> ids_;
-    DisjointSets sets_;
+    std::vector<uint32_t> ids_, point_;
 };
 
 }  // namespace
@@ -158,32 +159,39 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     out.of = classes.take_labels(out.count);
     std::vector<std::pair<uint32_t, uint32_t>> pairs;
     for (auto& part : on_edge) pairs.insert(pairs.end(), part.begin(), part.end());
-    SamePoint same_point(std::move(pairs));
+    const SamePoint same_point(pairs);
     progress("classes", 0.7);
 
-    // Which texels are inner (centre inside their facet), in parallel.
-    const size_t nf = m.facet_count();
+    // Per class, do its inner members (centre inside their facet) stand for
+    // two or more distinct surface points (a constraint on the painted
+    // surface)? point[c]: the point of an inner member, with kTwo set once
+    // another member's differs. Written by several threads at once; whether
+    // kTwo ends up set does not depend on the order of the writes.
+    constexpr uint32_t kNone = 0x7fffffffu, kTwo = 0x80000000u;  // texel ids are below 2^31
+    const size_t nf = m.facet_count(), facet_chunks = chunk_count(nf, 4096, threads);
     std::vector<uint8_t> inner(n);
-    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
+    std::vector<std::atomic<uint32_t>> point(out.count);
+    for (auto& p : point) p.store(kNone, std::memory_order_relaxed);
+    parallel_chunks(nf, facet_chunks, threads, [&](size_t, size_t begin, size_t end) {
         for (uint32_t f = uint32_t(begin); f < end; ++f)
-            tx.for_each(f, [&](uint32_t t, P2 ij) { inner[t] = centre_in_facet(g, m, corners, f, ij); });
+            tx.for_each(f, [&](uint32_t t, P2 ij) {
+                inner[t] = centre_in_facet(g, m, corners, f, ij);
+                if (!inner[t]) return;
+                std::atomic<uint32_t>& p = point[out.of[t]];
+                const uint32_t pt = same_point.point(t);
+                uint32_t seen = p.load(std::memory_order_relaxed);
+                if (seen == kNone && p.compare_exchange_strong(seen, pt, std::memory_order_relaxed)) return;
+                if (!(seen & kTwo) && seen != pt) p.fetch_or(kTwo, std::memory_order_relaxed);
+            });
     });
-    // Per class, do its inner members stand for two or more distinct surface
-    // points (a constraint on the painted surface)? point[c]: the point of
-    // its first inner member, with kTwo set once another point is seen.
-    constexpr uint32_t kNone = UINT32_MAX, kTwo = 1u << 31;  // texel ids are below 2^31
-    std::vector<uint32_t> point(out.count, kNone);
-    for (uint32_t t = 0; t < n; ++t) {
-        if (!inner[t]) continue;
-        uint32_t& p = point[out.of[t]];
-        const uint32_t pt = same_point.point(t);
-        if (p == kNone) p = pt;
-        else if ((p & ~kTwo) != pt) p |= kTwo;
-    }
-    for (uint32_t t = 0; t < n; ++t)
-        if (inner[t] && point[out.of[t]] != kNone && (point[out.of[t]] & kTwo)) ++out.constrained_inner_texels;
-    for (uint32_t p : point)
-        if (p != kNone && (p & kTwo)) ++out.constrained_inner_classes;
+    std::vector<size_t> constrained(facet_chunks, 0);
+    parallel_chunks(n, facet_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        for (size_t t = begin; t < end; ++t)
+            if (inner[t] && (point[out.of[t]].load(std::memory_order_relaxed) & kTwo)) ++constrained[chunk];
+    });
+    for (size_t c : constrained) out.constrained_inner_texels += c;
+    for (const auto& p : point)
+        if (p.load(std::memory_order_relaxed) & kTwo) ++out.constrained_inner_classes;
     progress("classes", 1.0);
     return out;
 }

@@ -284,6 +284,12 @@ private:
         return open;
     }
     bool live(uint32_t f, uint32_t t, uint8_t open) const { return !tx_.simple[f] || (tx_.edges[t] & open) != 0; }
+    // Can facet f have a live texel with these open edges? A simple facet
+    // whose edges are all closed has none (most facets inside a chart).
+    bool may_have_live(uint32_t f, uint8_t open) const {
+        const uint32_t n = m_.facet_offsets[f + 1] - m_.facet_offsets[f];
+        return !tx_.simple[f] || n > 7 || (open & ((1u << n) - 1)) != 0;
+    }
 
     // Charts are indexed lazily: a one-facet chart that never takes part in a
     // merge costs nothing.
@@ -296,7 +302,7 @@ private:
 
     void insert_facet(Chart& ch, uint32_t f, Worker& w) {
         const uint8_t open = open_edges(f);
-        tx_.for_each(f, [&](uint32_t t, P2 at) {
+        if (may_have_live(f, open)) tx_.for_each(f, [&](uint32_t t, P2 at) {
             if (!live(f, t, open)) return;
             const P2 ij = apply_index(g_, xform_[f], at);
             ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
@@ -322,6 +328,7 @@ private:
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
             const uint8_t open = open_edges(f);
+            if (!may_have_live(f, open)) continue;
             bool agree = true;
             tx_.for_each(f, [&](uint32_t t, P2 at) {
                 if (!agree || !live(f, t, open)) return;

@@ -56,15 +56,18 @@ SpanFootprint spans_of(const Footprint& texels);
 
 // The footprints of charts made of facets (DESIGN §4.7): the union of the
 // required texels of each chart's facets, every facet rasterised from its
-// exact polygon as it sits in the chart (facet_xform), on `threads` threads.
+// exact polygon as it sits in the chart (facet_xform) or, for convex facets,
+// from the hull of its border texels (texels), on `threads` threads.
 // facet_required[f] counts facet f's own required texels.
 struct ChartFootprints {
     std::vector<SpanFootprint> chart;     // per chart
     std::vector<uint64_t> facet_required; // #F
 };
+struct BorderTexels;
 ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners,
-                                 const std::vector<uint32_t>& facet_chart, const std::vector<Xform>& facet_xform,
-                                 size_t chart_count, unsigned threads, const Progress& progress);
+                                 const BorderTexels& texels, const std::vector<uint32_t>& facet_chart,
+                                 const std::vector<Xform>& facet_xform, size_t chart_count, unsigned threads,
+                                 const Progress& progress);
 
 // Raster packing of chart footprints (in the spirit of xatlas's bitmap packer).
 // footprints[c]: the required texels of chart c (an empty footprint is placed

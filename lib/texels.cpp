@@ -158,27 +158,48 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
     t.first.assign(nf + 1, 0);
     t.run_first.assign(nf + 1, 0);
     t.simple.assign(nf, 0);
-    // Two passes over the facets: count texels and runs, then fill in place
-    // (no second copy).
+    // Per chunk of facets, its runs (starts counted from the chunk's first
+    // texel) and edge bits; then concatenated in chunk order.
+    struct Part {
+        size_t begin = 0;
+        std::vector<BorderTexels::Run> runs;
+        std::vector<uint8_t> edges;
+    };
     const size_t chunks = chunk_count(nf, 4096, threads);
+    std::vector<Part> parts(chunks);
     parallel_chunks(
         nf, chunks, threads,
-        [&](size_t, size_t begin, size_t end) {
+        [&](size_t chunk, size_t begin, size_t end) {
+            Part& part = parts[chunk];
+            part.begin = begin;
             std::vector<Span> scratch;
             std::vector<EdgeSpan> spans;
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
                 check_facet_extent(g, m, corners, f);
                 t.simple[f] = facet_is_simple(m, corners, f);
                 facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
-                uint64_t n = 0;
-                uint32_t runs = 0;
-                union_runs(spans, [&](i64, i64 a, i64 b) { n += uint64_t(b - a + 1), ++runs; });
-                ISEAM_CHECK(n > 0, ISEAM_STATUS_INTERNAL_ERROR, "facet %u has no required texel", f);
-                t.first[f + 1] = uint32_t(std::min<uint64_t>(n, UINT32_MAX));
-                t.run_first[f + 1] = runs;
+                const size_t runs_before = part.runs.size(), texels_before = part.edges.size();
+                size_t row = 0;  // first span of the run's row
+                union_runs(spans, [&](i64 j, i64 a, i64 b) {
+                    ISEAM_CHECK(part.edges.size() + size_t(b - a + 1) < (size_t(1) << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
+                                "more than 2^31 border texels (lower the scale)");
+                    part.runs.push_back({int32_t(a), int32_t(j), uint32_t(part.edges.size())});
+                    while (spans[row].s.j != j) ++row;
+                    // Each texel with the edges of every span holding it.
+                    for (i64 i = a; i <= b; ++i) {
+                        uint8_t bits = 0;
+                        for (size_t q = row; q < spans.size() && spans[q].s.j == j && spans[q].s.a <= i; ++q)
+                            if (i <= spans[q].s.b) bits |= spans[q].edges;
+                        part.edges.push_back(bits);
+                    }
+                });
+                ISEAM_CHECK(part.edges.size() > texels_before, ISEAM_STATUS_INTERNAL_ERROR,
+                            "facet %u has no required texel", f);
+                t.first[f + 1] = uint32_t(part.edges.size() - texels_before);
+                t.run_first[f + 1] = uint32_t(part.runs.size() - runs_before);
             }
         },
-        [&](size_t done, size_t all) { progress("texels", 0.4 * double(done) / double(all)); });
+        [&](size_t done, size_t all) { progress("texels", 0.8 * double(done) / double(all)); });
     uint64_t total = 0;
     for (size_t f = 0; f < nf; ++f) {
         total += t.first[f + 1];
@@ -190,29 +211,15 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
     t.runs.resize(size_t(t.run_first[nf]) + 1);
     t.runs.back() = {0, 0, uint32_t(total)};
     t.edges.resize(total);
-    parallel_chunks(
-        nf, chunks, threads,
-        [&](size_t, size_t begin, size_t end) {
-            std::vector<Span> scratch;
-            std::vector<EdgeSpan> spans;
-            for (uint32_t f = uint32_t(begin); f < end; ++f) {
-                facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);
-                uint32_t id = t.first[f], r = t.run_first[f];
-                size_t row = 0;  // first span of the run's row
-                union_runs(spans, [&](i64 j, i64 a, i64 b) {
-                    t.runs[r++] = {int32_t(a), int32_t(j), id};
-                    while (spans[row].s.j != j) ++row;
-                    // Each texel with the edges of every span holding it.
-                    for (i64 i = a; i <= b; ++i) {
-                        uint8_t bits = 0;
-                        for (size_t q = row; q < spans.size() && spans[q].s.j == j && spans[q].s.a <= i; ++q)
-                            if (i <= spans[q].s.b) bits |= spans[q].edges;
-                        t.edges[id++] = bits;
-                    }
-                });
-            }
-        },
-        [&](size_t done, size_t all) { progress("texels", 0.4 + 0.6 * double(done) / double(all)); });
+    parallel_chunks(chunks, chunks, threads, [&](size_t chunk, size_t, size_t) {
+        Part& part = parts[chunk];
+        const uint32_t base = t.first[part.begin];
+        BorderTexels::Run* out = t.runs.data() + t.run_first[part.begin];
+        for (const BorderTexels::Run& r : part.runs) *out++ = {r.i, r.j, r.start + base};
+        std::copy(part.edges.begin(), part.edges.end(), t.edges.begin() + base);
+        part = Part();
+    });
+    progress("texels", 1.0);
     return t;
 }
 

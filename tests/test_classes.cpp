@@ -1,6 +1,7 @@
 // Stages 3-4 (lib/texels.*, lib/spans.*, lib/classes.*): border and required
 // texels, classes, value positions. DESIGN §2, §4.3-4.4.
 #include "classes.hpp"
+#include "pack.hpp"
 #include "stage_test.hpp"
 
 #include <random>
@@ -247,6 +248,35 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
     assert_true(simple > 100 && not_simple > 100);
 }
 
+// The packer's footprints take convex facets' required texels from the
+// hull of their border runs: each facet as its own chart, under every
+// quarter turn, they must equal the rasterised polygon.
+static void footprints_from_border_runs_match_the_rasterised_polygons(void** state) {
+    (void)state;
+    const iseam_filter filters[4] = {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BILINEAR, ISEAM_FILTER_BIQUADRATIC,
+                                     ISEAM_FILTER_BICUBIC};
+    Progress none(nullptr, nullptr);
+    for (uint64_t seed = 1; seed <= 2; ++seed) {
+        std::vector<P2> corners;
+        const Mesh m = random_polygons(seed, corners);
+        const size_t nf = m.facet_count();
+        std::vector<uint32_t> chart(nf);
+        std::vector<Xform> xform(nf);
+        for (uint32_t f = 0; f < nf; ++f) chart[f] = f, xform[f] = Xform{int((f + seed) % 4), i64(f % 5) - 2, i64(f % 3)};
+        for (iseam_filter filter : filters) {
+            const FilterGeometry g = filter_geometry(filter);
+            const BorderTexels bt = border_texels(m, corners, g, 2, none);
+            const ChartFootprints fp = chart_footprints(g, m, corners, bt, chart, xform, nf, 2, none);
+            std::vector<Span> spans;
+            for (uint32_t f = 0; f < nf; ++f) {
+                facet_required_spans(g, m, corners, f, xform[f], spans);
+                assert_true(fp.chart[f] == spans);
+                assert_int_equal(fp.facet_required[f], span_texels(spans));
+            }
+        }
+    }
+}
+
 static void simple_facets_are_fans_bounded_by_their_edges(void** state) {
     (void)state;
     const i64 u = kTexelOne;
@@ -325,6 +355,7 @@ int main(void) {
         cmocka_unit_test(texels_meeting_an_edge_share_a_class_with_their_image),
         cmocka_unit_test(only_texels_meeting_an_edge_are_stored),
         cmocka_unit_test(spans_match_a_texel_by_texel_scan),
+        cmocka_unit_test(footprints_from_border_runs_match_the_rasterised_polygons),
         cmocka_unit_test(simple_facets_are_fans_bounded_by_their_edges),
         cmocka_unit_test(border_texels_and_classes_do_not_depend_on_threads),
         cmocka_unit_test(value_texel_is_an_inner_member_when_the_class_has_one),
