@@ -107,6 +107,23 @@ public:
             }
         }
     }
+    // add(key, cls) unless a live texel of another class is at key: then
+    // false, and nothing changes.
+    bool add_if_same(uint64_t key, uint32_t cls) {
+        if (2 * (size_ + 1) > slots_.size()) grow();
+        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+            if (slots_[i].count == 0) {
+                slots_[i] = {key, cls, 1};
+                ++size_;
+                return true;
+            }
+            if (slots_[i].key == key) {
+                if (slots_[i].cls != cls) return false;
+                ++slots_[i].count;
+                return true;
+            }
+        }
+    }
     // One live texel fewer at key (present).
     void remove(uint64_t key) {
         size_t i = hash(key) & mask_;
@@ -161,11 +178,18 @@ struct Chart {
     std::vector<Node> nodes;
 };
 
+// A chart `small` taken into `big` through small_to_big (none: big = small = UINT32_MAX).
+struct Merge {
+    uint32_t big = UINT32_MAX, small = UINT32_MAX;
+    Xform small_to_big;
+};
+
 // What one thread needs while it coalesces a region: scratch and the memo of
 // chart pairs that failed to merge.
 struct Worker {
     std::vector<std::array<P2, 3>> tris, mine;
     std::vector<std::pair<uint32_t, uint8_t>> closing;
+    std::vector<uint64_t> added;
     std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed;
 };
 
@@ -219,7 +243,7 @@ public:
             small_to_big = inverse(q_to_p);
         }
         ensure_indexed(big, w);  // the smaller chart is read facet by facet
-        if (!compatible(big, small, small_to_big, w)) {
+        if (!disjoint(big, small, small_to_big, w) || !add_live(big, small, small_to_big, w)) {
             w.failed.insert(memo_key);
             return false;
         }
@@ -264,23 +288,28 @@ private:
     // chart but none of those lies inside the union: any texel of another
     // chart landing on it means overlapping interiors (found exactly by the
     // overlap test). Only live texels need their classes compared.
-    bool edge_open(uint32_t c) const {
+    // With a merge given, the edge is open as it will be after that merge.
+    bool edge_open(uint32_t c, const Merge& mg = Merge()) const {
         const int32_t o = conn_.opposite[c];
         // A firewall edge leads to another region, which another thread may
         // be coalescing: nothing of the far side is read.
         if (o < 0 || (!firewall_.empty() && firewall_[c])) return true;
         const uint32_t p = conn_.corner_facet[c], q = conn_.corner_facet[uint32_t(o)];
-        if (chart_of_[p] != chart_of_[q] || !tx_.simple[p] || !tx_.simple[q]) return true;
-        const Xform via = compose(xform_[q], frame_.transition[c]);
-        return via.r != xform_[p].r || via.tx != xform_[p].tx || via.ty != xform_[p].ty;
+        auto chart = [&](uint32_t f) { return chart_of_[f] == mg.small ? mg.big : chart_of_[f]; };
+        auto place = [&](uint32_t f) {
+            return chart_of_[f] == mg.small ? compose(mg.small_to_big, xform_[f]) : xform_[f];
+        };
+        if (chart(p) != chart(q) || !tx_.simple[p] || !tx_.simple[q]) return true;
+        const Xform xp = place(p), via = compose(place(q), frame_.transition[c]);
+        return via.r != xp.r || via.tx != xp.tx || via.ty != xp.ty;
     }
     // The open edges of facet f as BorderTexels::edges bits (edges from
     // corner 7 on always count as open).
-    uint8_t open_edges(uint32_t f) const {
+    uint8_t open_edges(uint32_t f, const Merge& mg = Merge()) const {
         const uint32_t b = m_.facet_offsets[f], e = std::min(m_.facet_offsets[f + 1], b + 7);
         uint8_t open = 0x80;
         for (uint32_t c = b; c < e; ++c)
-            if (edge_open(c)) open |= edge_bit(c - b);
+            if (edge_open(c, mg)) open |= edge_bit(c - b);
         return open;
     }
     bool live(uint32_t f, uint32_t t, uint8_t open) const { return !tx_.simple[f] || (tx_.edges[t] & open) != 0; }
@@ -297,16 +326,19 @@ private:
         Chart& ch = charts_[chart];
         if (ch.indexed) return;
         ch.indexed = true;
-        for (uint32_t f : ch.facets) insert_facet(ch, f, w);
+        for (uint32_t f : ch.facets) {
+            const uint8_t open = open_edges(f);
+            if (may_have_live(f, open)) tx_.for_each(f, [&](uint32_t t, P2 at) {
+                if (!live(f, t, open)) return;
+                const P2 ij = apply_index(g_, xform_[f], at);
+                ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
+            });
+            index_cells(ch, f, w);
+        }
     }
 
-    void insert_facet(Chart& ch, uint32_t f, Worker& w) {
-        const uint8_t open = open_edges(f);
-        if (may_have_live(f, open)) tx_.for_each(f, [&](uint32_t t, P2 at) {
-            if (!live(f, t, open)) return;
-            const P2 ij = apply_index(g_, xform_[f], at);
-            ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
-        });
+    // Enters facet f (placed by xform_[f]) in the chart's cells.
+    void index_cells(Chart& ch, uint32_t f, Worker& w) {
         fan(f, xform_[f], w.tris);
         for (const auto& tri : w.tris) {
             i64 c0, c1, d0, d1;
@@ -323,21 +355,10 @@ private:
         }
     }
 
-    bool compatible(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
+    // No facet of the small chart overlaps one of the big chart, and the
+    // texels of facets that are not simple agree (texels_agree).
+    bool disjoint(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
         const Chart& B = charts_[big];
-        for (uint32_t f : charts_[small].facets) {
-            const Xform x = compose(small_to_big, xform_[f]);
-            const uint8_t open = open_edges(f);
-            if (!may_have_live(f, open)) continue;
-            bool agree = true;
-            tx_.for_each(f, [&](uint32_t t, P2 at) {
-                if (!agree || !live(f, t, open)) return;
-                const P2 ij = apply_index(g_, x, at);
-                const uint32_t there = B.live.find(key_of(ij.x, ij.y));
-                if (there != UINT32_MAX && there != cl_.of[t]) agree = false;
-            });
-            if (!agree) return false;
-        }
         for (uint32_t f : charts_[small].facets) {
             const Xform x = compose(small_to_big, xform_[f]);
             fan(f, x, w.mine);
@@ -356,6 +377,40 @@ private:
                                 return false;
                         }
                     }
+            }
+        }
+        return true;
+    }
+
+    // The class test, and the small chart's share of the merged live set in
+    // one pass: each small-chart texel that is live after the merge goes into
+    // the big chart's live set, unless a live texel of another class is there
+    // (then every texel added is taken out again, and false). The texels that
+    // the merge stops being live need no test: each lies on an edge the merge
+    // closes, where the big chart holds its image, of its own class, at the
+    // same place. A small texel that is live after the merge landing on
+    // another small texel meets its own class there (the small chart's live
+    // set holds both). So the test decides as comparing every live texel of
+    // both charts did.
+    bool add_live(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
+        Chart& B = charts_[big];
+        const Merge mg{big, small, small_to_big};
+        w.added.clear();
+        for (uint32_t f : charts_[small].facets) {
+            const Xform x = compose(small_to_big, xform_[f]);
+            const uint8_t open = open_edges(f, mg);
+            if (!may_have_live(f, open)) continue;
+            bool agree = true;
+            tx_.for_each(f, [&](uint32_t t, P2 at) {
+                if (!agree || !live(f, t, open)) return;
+                const P2 ij = apply_index(g_, x, at);
+                const uint64_t key = key_of(ij.x, ij.y);
+                if (B.live.add_if_same(key, cl_.of[t])) w.added.push_back(key);
+                else agree = false;
+            });
+            if (!agree) {
+                for (uint64_t key : w.added) B.live.remove(key);
+                return false;
             }
         }
         return true;
@@ -418,7 +473,7 @@ private:
             chart_of_[f] = big;
         }
         for (uint32_t f : S.facets) {
-            insert_facet(B, f, w);
+            index_cells(B, f, w);
             B.facets.push_back(f);
         }
         Chart().facets.swap(S.facets);

@@ -145,17 +145,17 @@ struct Probe {
 
 // One quarter turn of one chart.
 struct Shape {
-    RunRows test;                  // the footprint dilated by the padding: what must be free
     RunRows raw;                   // the footprint, at (padding, padding) inside test; empty when padding == 0
     std::array<std::vector<uint32_t>, kBands> need;  // per band and test row (see kBands)
     std::array<uint32_t, kBands> key{};  // per band: the lowest row with the largest need
-    Probe exact;                   // test itself
+    Probe exact;                   // the footprint dilated by the padding: what must be free
     std::vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
     uint32_t raw_w = 0, raw_h = 0;
     int64_t min_i = 0, min_j = 0;  // the turned chart index that lands on raw column 0, row 0
     bool usable = false;           // allowed and not the same shape as a smaller turn
 
-    const RunRows& blit() const { return raw.h ? raw : test; }
+    const RunRows& test() const { return exact.rows; }
+    const RunRows& blit() const { return raw.h ? raw : test(); }
 };
 
 struct Chart {
@@ -187,7 +187,7 @@ RunRows and_rows(const RunRows& s, uint32_t gap) {
     return o;
 }
 
-Probe probe_of(const RunRows& rows, uint32_t dy) {
+Probe probe_of(RunRows rows, uint32_t dy) {
     Probe p;
     p.dy = dy;
     std::vector<uint32_t> longest(rows.h, 0), count(size_t(rows.w) + 2, 0);
@@ -207,25 +207,26 @@ Probe probe_of(const RunRows& rows, uint32_t dy) {
             if (!best || rows.runs[k].b - rows.runs[k].a > best->b - best->a) best = &rows.runs[k];
         p.word.push_back({floor_log2(best->b - best->a), best->a >> 6, (best->a & 63) != 0});
     }
-    p.rows = rows;
+    p.rows = std::move(rows);
     return p;
 }
 
 void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     s.raw_w = raw.w, s.raw_h = raw.h;
+    RunRows test;
     if (padding) {
-        s.test = dilated(raw, padding);
+        test = dilated(raw, padding);
         s.raw = std::move(raw);
     } else {
-        s.test = std::move(raw);
+        test = std::move(raw);
     }
-    const uint32_t h = s.test.h;
+    const uint32_t h = test.h;
     for (int b = 0; b < kBands; ++b) s.need[b].assign(h, 0);
     // band: row y is the AND of test rows y .. y + rows - 1.
     RunRows band;
     std::vector<std::pair<uint32_t, Probe>> eroded;
     for (uint32_t b = 0, rows = 1; b < uint32_t(kBands) && rows <= h; ++b, rows *= 2) {
-        const RunRows& cur = b ? band : s.test;
+        const RunRows& cur = b ? band : test;
         for (uint32_t y = 0; y < cur.h; ++y)
             for (uint32_t k = cur.start[y]; k < cur.start[y + 1]; ++k)
                 s.need[b][y] = std::max(s.need[b][y], cur.runs[k].b - cur.runs[k].a);
@@ -239,7 +240,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
             if (s.need[b][y] > s.need[b][s.key[b]]) s.key[b] = y;
     std::sort(eroded.begin(), eroded.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     s.eroded = std::move(eroded);
-    s.exact = probe_of(s.test, 0);
+    s.exact = probe_of(std::move(test), 0);
 }
 
 // The set s turned by a quarter turn: texel (x, y) goes to (s.h - 1 - y, x).
@@ -341,7 +342,7 @@ Chart chart_of(const SpanFootprint& fp, size_t index, const PackOptions& o) {
     }
     for (int r = 3; r >= 0; --r)
         if (c.turn[r].usable) finish_shape(c.turn[r], std::move(rows[r]), o.padding);
-    c.test_texels = c.turn[0].test.texels();
+    c.test_texels = c.turn[0].test().texels();
     return c;
 }
 
@@ -422,7 +423,7 @@ public:
         for (int b = kBands - 1; b >= 0; --b) {
             const uint32_t* f = &free_[b][y];
             const uint32_t* need = s.need[b].data();
-            for (uint32_t cy = 0; cy < s.test.h; ++cy)
+            for (uint32_t cy = 0; cy < s.test().h; ++cy)
                 if (f[cy] < need[cy]) return false;
         }
         return true;
@@ -674,7 +675,7 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
         const Chart& ch = charts[c];
         uint32_t tallest = 0;
         for (const Shape& s : ch.turn)
-            if (s.usable) tallest = std::max(tallest, s.test.h);
+            if (s.usable) tallest = std::max(tallest, s.test().h);
         // Rows at or above top + p are empty, so every chart fits at y = top + p.
         bm.ensure_rows(top + p + tallest + 1);
         if (hole_cap.size() < (top + p + tallest) / kHoleRows + 1) {
@@ -691,8 +692,8 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
         Spot best;
         for (int r = 0; r < 4; ++r) {
             const Shape& s = ch.turn[r];
-            if (!s.usable || s.test.w > wb) continue;
-            const uint32_t xmax = wb - s.test.w;
+            if (!s.usable || s.test().w > wb) continue;
+            const uint32_t xmax = wb - s.test().w;
             // Placements at or past y can still win (monotone in y).
             auto allowed = [&](uint32_t y) {
                 const uint64_t e = std::max<uint64_t>(top, uint64_t(y) + s.raw_h);
@@ -853,7 +854,10 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     };
     auto levels_for = [&](uint32_t width) {
         const double budget = double(size_t(1) << 28) / 8;  // 256 MiB of words
-        uint32_t lv = floor_log2(longest) + 1;
+        // Runs longer than the widest level are tested in several windows:
+        // past 2^7 columns the extra reads cost less than the memory levels
+        // take (a full bitmap each).
+        uint32_t lv = std::min(floor_log2(longest) + 1, 8u);
         while (lv > 1 && bitmap_words(width, lv) > budget) --lv;
         return lv;
     };
