@@ -17,8 +17,9 @@
 #include "iseam/iseam.h"
 
 #define MAX_REPEAT 15
-static const char* stages[] = {"input", "transitions", "segment", "texels", "classes", "coalesce", "pack", "stitch map", "total"};
-#define NSTAGES 9
+static const char* stages[] = {"input",      "transitions", "segment", "texels", "classes", "coalesce", "footprints",
+                               "seams",      "pack",        "stitch map", "total"};
+#define NSTAGES 11
 
 static double json_number(const char* json, const char* key) {
     char pattern[64];

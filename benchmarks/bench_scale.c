@@ -40,8 +40,9 @@
 #define ISEAM_SHARED_GPP_DIR "../shared/gpp"
 #endif
 
-static const char* kStages[] = {"input", "transitions", "segment", "texels", "classes", "coalesce", "pack", "stitch map"};
-#define NSTAGES 8
+static const char* kStages[] = {"input",    "transitions", "segment", "texels", "classes",
+                                "coalesce", "footprints",  "seams",   "pack",   "stitch map"};
+#define NSTAGES 10
 
 typedef struct result {
     int ok;

@@ -14,6 +14,7 @@ add_library(iseam_objects OBJECT
   segment.cpp
   coalesce.cpp
   footprints.cpp
+  seams.cpp
   pack.cpp
   place.cpp
   stitch_map.cpp

@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace iseam {
 
@@ -64,13 +67,26 @@ uint32_t automatic_scale(double area, uint32_t side) {
 }
 
 
+// Coalescing grows and frees many small maps on several threads; the C
+// library keeps their pages for reuse, but the next stages allocate a few
+// large arrays instead, so the pages are handed back (glibc only; other C
+// libraries return large frees on their own or need no help).
+void release_free_memory() {
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+}
+
 // One try of the scale-dependent stages (texels to packing) at base scale k.
+// The border texels and their classes are dropped once the charts' seam
+// classes and footprints are known: packing needs neither.
 struct ScaledStages {
     TexelFrame frame;
-    BorderTexels texels;
-    Classes classes;
+    size_t border_texels = 0;
+    Classes classes;  // counts only, by then
     Charts charts;
     ChartFootprints footprints;
+    SeamClasses seams;
     FootprintPacking packing;
 };
 
@@ -80,20 +96,31 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     ScaledStages s;
     progress("texels", 0);
     s.frame = texel_frame(mesh, gpp, k);
-    s.texels = border_texels(mesh, s.frame.corners, g, threads, progress);
+    BorderTexels texels = border_texels(mesh, s.frame.corners, g, threads, progress);
+    s.border_texels = texels.size();
     clock.lap("texels");
 
     progress("classes", 0);
-    s.classes = compute_classes(mesh, conn, s.frame, s.texels, g, threads, progress);
+    s.classes = compute_classes(mesh, conn, s.frame, texels, g, threads, progress);
     clock.lap("classes");
 
     progress("coalesce", 0);
-    s.charts = coalesce_charts(mesh, conn, s.frame, s.texels, s.classes, g, regions, o.coalesce, threads, progress);
+    s.charts = coalesce_charts(mesh, conn, s.frame, texels, s.classes, g, regions, o.coalesce, threads, progress);
+    release_free_memory();
     clock.lap("coalesce");
 
-    progress("pack", 0);
-    s.footprints = chart_footprints(g, mesh, s.frame.corners, s.texels, s.charts.facet_chart, s.charts.facet_xform,
+    progress("footprints", 0);
+    s.footprints = chart_footprints(g, mesh, s.frame.corners, texels, s.charts.facet_chart, s.charts.facet_xform,
                                     s.charts.count, threads, progress);
+    clock.lap("footprints");
+
+    progress("seams", 0);
+    s.seams = seam_classes(mesh, s.frame.corners, texels, s.classes, s.charts, s.footprints, g, threads);
+    s.classes.of.clear();
+    texels = BorderTexels();
+    clock.lap("seams");
+
+    progress("pack", 0);
     PackOptions po;
     po.max_size = o.max_size;
     po.power_of_two = o.power_of_two;
@@ -166,11 +193,10 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     Placement place = place_charts(mesh, conn, s.frame, s.charts, s.packing, g);
     a.width = s.packing.width;
     a.height = s.packing.height;
-    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, mesh, s.frame.corners, s.texels, s.classes, g,
-                                            place.facet_atlas, threads);
+    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, s.seams, place.chart_atlas, g);
     clock.lap("stitch map");
 
-    r.border_texels = s.texels.size();
+    r.border_texels = s.border_texels;
     for (uint64_t n : s.footprints.facet_required) r.required_texels += n;
     r.classes = s.classes.count;
     r.constrained_inner_classes = s.classes.constrained_inner_classes;

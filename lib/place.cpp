@@ -1,7 +1,6 @@
 // Stage 8a (DESIGN §2, §4.7): placement and final UVs.
 #include "place.hpp"
 
-
 namespace iseam {
 
 Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame, const Charts& charts,
@@ -9,18 +8,20 @@ Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFr
     Placement out;
     const uint32_t W = packing.width, H = packing.height;
     const size_t nf = mesh.facet_count();
-    // Facet frame -> atlas texel space: the chart's placement after the
-    // facet's chart transform. The packer speaks texel indices
-    // (R^r ij + d); for centred texels the index shift of a turn is c_r.
-    out.facet_atlas.resize(nf);
-    for (uint32_t f = 0; f < nf; ++f) {
-        const ChartPlacement& p = packing.placed[charts.facet_chart[f]];
+    // Chart frame -> atlas texel space: the chart's placement. The packer
+    // speaks texel indices (R^r ij + d); for centred texels the index shift
+    // of a turn is c_r. A facet's map is its chart's after its chart transform.
+    out.chart_atlas.resize(packing.placed.size());
+    for (size_t c = 0; c < packing.placed.size(); ++c) {
+        const ChartPlacement& p = packing.placed[c];
         Xform place{p.r & 3, p.dx, p.dy};
         const P2 c_r = apply_index(g, Xform{p.r & 3, 0, 0}, P2{0, 0});  // index image of (0, 0)
         place.tx -= c_r.x;
         place.ty -= c_r.y;
-        out.facet_atlas[f] = compose(place, charts.facet_xform[f]);
+        out.chart_atlas[c] = place;
     }
+    out.facet_atlas.resize(nf);
+    for (uint32_t f = 0; f < nf; ++f) out.facet_atlas[f] = compose(out.chart_atlas[charts.facet_chart[f]], charts.facet_xform[f]);
 
     // Final UVs: hardware convention (DESIGN §2).
     const size_t nc = mesh.corner_count();

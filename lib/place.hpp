@@ -9,6 +9,7 @@
 namespace iseam {
 
 struct Placement {
+    std::vector<Xform> chart_atlas;     // per chart: chart texel frame -> atlas texel space
     std::vector<Xform> facet_atlas;     // #F: facet texel frame -> atlas texel space
     std::vector<double> texel_coords;   // 2 per corner, exact atlas texel space
     std::vector<double> uvs;            // 2 per corner, hardware convention (DESIGN §2)

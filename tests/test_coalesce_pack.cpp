@@ -2,6 +2,7 @@
 // DESIGN §4.6-4.8.
 #include "atlas.hpp"
 #include "pack.hpp"
+#include "seams.hpp"
 #include "segment.hpp"
 #include "stitch_map.hpp"
 #include "stage_test.hpp"
@@ -180,6 +181,47 @@ static int cancel_at_coalesce(void* user, const char* stage, double fraction) {
     return std::strcmp(stage, "coalesce") == 0;
 }
 
+// The seam classes (what the stitch map is made of) are the same whatever
+// the key width and the thread count; each holds distinct chart texels.
+static void seam_classes_do_not_depend_on_key_width_or_threads(void** state) {
+    (void)state;
+    model_mesh m, r;
+    assert_int_equal(model_cube_sphere(6, &m), 0);
+    assert_int_equal(model_rerandomize(&m, 7, 50, &r), 0);
+    Mesh mesh = mesh_of(r);
+    const Connectivity conn = build_connectivity(mesh);
+    const Gpp gpp = compute_gpp(mesh, conn, 1e-4);
+    const TexelFrame frame = texel_frame(mesh, gpp, 4);
+    const FilterGeometry g = filter_geometry(ISEAM_FILTER_BICUBIC);
+    Progress none(nullptr, nullptr);
+    SegmentOptions so;
+    const Segmentation regions = segment_surface(mesh, conn, so, none);
+    const BorderTexels tx = border_texels(mesh, frame.corners, g, 2, none);
+    const Classes cl = compute_classes(mesh, conn, frame, tx, g, 2, none);
+    const Charts charts = coalesce_charts(mesh, conn, frame, tx, cl, g, regions, true, 2, none);
+    const ChartFootprints fp = chart_footprints(g, mesh, frame.corners, tx, charts.facet_chart, charts.facet_xform,
+                                                charts.count, 2, none);
+    const SeamClasses one = seam_classes(mesh, frame.corners, tx, cl, charts, fp, g, 1);
+    assert_true(one.count() > 100);
+    for (size_t s = 0; s < one.count(); ++s) {
+        assert_true(one.start[s + 1] - one.start[s] >= 2);
+        for (uint32_t a = one.start[s]; a < one.start[s + 1]; ++a)
+            for (uint32_t b = one.start[s]; b < a; ++b) {
+                const ChartTexel &x = one.texel[a], &y = one.texel[b];
+                assert_false(x.chart == y.chart && x.i == y.i && x.j == y.j);
+            }
+    }
+    for (unsigned threads : {2u, 8u})
+        for (bool wide : {false, true}) {
+            const SeamClasses other = seam_classes(mesh, frame.corners, tx, cl, charts, fp, g, threads, wide);
+            assert_true(other.start == one.start);
+            for (size_t k = 0; k < one.texel.size(); ++k)
+                assert_true(other.texel[k].chart == one.texel[k].chart && other.texel[k].i == one.texel[k].i &&
+                            other.texel[k].j == one.texel[k].j);
+        }
+    model_free(&m), model_free(&r);
+}
+
 static void progress_callback_can_cancel(void** state) {
     (void)state;
     model_mesh m;
@@ -204,6 +246,7 @@ int main(void) {
         cmocka_unit_test(atlas_facets_do_not_overlap),
         cmocka_unit_test(builds_are_byte_identical),
         cmocka_unit_test(progress_callback_can_cancel),
+        cmocka_unit_test(seam_classes_do_not_depend_on_key_width_or_threads),
         cmocka_unit_test(charts_never_cross_a_firewall),
         cmocka_unit_test(fixed_size_too_small_is_an_error),
     };
