@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
 namespace iseam {
 
@@ -90,28 +92,24 @@ double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
     return d;
 }
 
-// Texels whose centres coincide on an edge (one surface point): the pairs
-// are few (centres exactly on an edge), so their sets are found sparsely.
+// Texels whose centres coincide on an edge are one surface point. On most
+// GPPs no texel centre lies exactly on an edge, so the sets of such texels
+// are allocated only when the first pair turns up (on quad grids at some
+// scales, most edge texels have one).
 class SamePoint {
 public:
-    explicit SamePoint(const std::vector<std::pair<uint32_t, uint32_t>>& pairs) {
-        for (const auto& [a, b] : pairs) ids_.push_back(a), ids_.push_back(b);
-        std::sort(ids_.begin(), ids_.end());
-        ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
-        DisjointSets sets(ids_.size());
-        for (const auto& [a, b] : pairs) sets.unite(slot(a), slot(b));
-        point_.resize(ids_.size());
-        for (uint32_t k = 0; k < ids_.size(); ++k) point_[k] = ids_[sets.find(k)];
+    explicit SamePoint(size_t n) : n_(n) {}
+    void unite(uint32_t a, uint32_t b) {
+        std::call_once(once_, [&] { sets_ = std::make_unique<DisjointSets>(n_); });
+        sets_->unite(a, b);
     }
-    // The point's smallest texel id.
-    uint32_t point(uint32_t t) const {
-        const uint32_t k = slot(t);
-        return k < ids_.size() && ids_[k] == t ? point_[k] : t;
-    }
+    // The point's smallest texel id (after the last unite).
+    uint32_t point(uint32_t t) const { return sets_ ? sets_->find(t) : t; }
 
 private:
-    uint32_t slot(uint32_t t) const { return uint32_t(std::lower_bound(ids_.begin(), ids_.end(), t) - ids_.begin()); }
-    std::vector<uint32_t> ids_, point_;
+    size_t n_;
+    std::once_flag once_;
+    std::unique_ptr<DisjointSets> sets_;
 };
 
 }  // namespace
@@ -124,10 +122,10 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     // Each interior edge's pairs are united as they are found, in parallel
     // per chunk of half-edges: the sets do not depend on the order of unions.
     const size_t nc = m.corner_count(), edge_chunks = chunk_count(nc, 8192, threads);
-    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> on_edge(edge_chunks);  // same-point pairs
+    SamePoint same_point(n);
     parallel_chunks(
         nc, edge_chunks, threads,
-        [&](size_t chunk, size_t begin, size_t end) {
+        [&](size_t, size_t begin, size_t end) {
             for (uint32_t c = uint32_t(begin); c < end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
@@ -147,7 +145,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                                 "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
                     classes.unite(t, uint32_t(u));
-                    if (point_on_segment(centre, a, b)) on_edge[chunk].emplace_back(t, uint32_t(u));
+                    if (point_on_segment(centre, a, b)) same_point.unite(t, uint32_t(u));
                 });
             }
         },
@@ -157,9 +155,6 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     // A set's root is its smallest member, so classes are numbered in order
     // of their first texel.
     out.of = classes.take_labels(out.count);
-    std::vector<std::pair<uint32_t, uint32_t>> pairs;
-    for (auto& part : on_edge) pairs.insert(pairs.end(), part.begin(), part.end());
-    const SamePoint same_point(pairs);
     progress("classes", 0.7);
 
     // Per class, do its inner members (centre inside their facet) stand for
