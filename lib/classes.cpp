@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
-#include <mutex>
 
 namespace iseam {
 
@@ -92,40 +90,70 @@ double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
     return d;
 }
 
-// Texels whose centres coincide on an edge are one surface point. On most
-// GPPs no texel centre lies exactly on an edge, so the sets of such texels
-// are allocated only when the first pair turns up (on quad grids at some
-// scales, most edge texels have one).
+// Texels whose centres coincide on an edge are one surface point. Most GPPs
+// have few such pairs, and then their sets are kept sparsely (the texels
+// that have one, sorted, with a bit per texel to skip the others); on quad
+// grids at some scales most edge texels have one, and a set per texel is
+// cheaper.
 class SamePoint {
 public:
-    explicit SamePoint(size_t n) : n_(n) {}
-    void unite(uint32_t a, uint32_t b) {
-        std::call_once(once_, [&] { sets_ = std::make_unique<DisjointSets>(n_); });
-        sets_->unite(a, b);
+    SamePoint(size_t n, std::vector<std::vector<std::pair<uint32_t, uint32_t>>>& parts, PointSets kind) : dense_(0) {
+        size_t pairs = 0;
+        for (const auto& p : parts) pairs += p.size();
+        if (pairs == 0) return;
+        if (kind == PointSets::dense || (kind == PointSets::automatic && 32 * pairs >= n)) {
+            dense_ = DisjointSets(n);
+            for (auto& p : parts) {
+                for (const auto& [a, b] : p) dense_.unite(a, b);
+                std::vector<std::pair<uint32_t, uint32_t>>().swap(p);
+            }
+            is_dense_ = true;
+            return;
+        }
+        for (const auto& p : parts)
+            for (const auto& [a, b] : p) ids_.push_back(a), ids_.push_back(b);
+        std::sort(ids_.begin(), ids_.end());
+        ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+        DisjointSets sets(ids_.size());
+        for (auto& p : parts) {
+            for (const auto& [a, b] : p) sets.unite(slot(a), slot(b));
+            std::vector<std::pair<uint32_t, uint32_t>>().swap(p);
+        }
+        point_.resize(ids_.size());
+        for (uint32_t k = 0; k < ids_.size(); ++k) point_[k] = ids_[sets.find(k)];
+        has_.assign((n + 63) / 64, 0);
+        for (uint32_t t : ids_) has_[t >> 6] |= uint64_t(1) << (t & 63);
     }
-    // The point's smallest texel id (after the last unite).
-    uint32_t point(uint32_t t) const { return sets_ ? sets_->find(t) : t; }
+    // The point's smallest texel id (safe on several threads at once).
+    uint32_t point(uint32_t t) {
+        if (is_dense_) return dense_.find(t);
+        if (has_.empty() || !(has_[t >> 6] >> (t & 63) & 1)) return t;
+        return point_[slot(t)];
+    }
 
 private:
-    size_t n_;
-    std::once_flag once_;
-    std::unique_ptr<DisjointSets> sets_;
+    uint32_t slot(uint32_t t) const { return uint32_t(std::lower_bound(ids_.begin(), ids_.end(), t) - ids_.begin()); }
+    bool is_dense_ = false;
+    DisjointSets dense_;
+    std::vector<uint32_t> ids_, point_;
+    std::vector<uint64_t> has_;
 };
 
 }  // namespace
 
 Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
-                        const FilterGeometry& g, unsigned threads, const Progress& progress) {
+                        const FilterGeometry& g, unsigned threads, const Progress& progress,
+                        PointSets point_sets) {
     const size_t n = tx.size();
     const std::vector<P2>& corners = frame.corners;
     DisjointSets classes(n);
     // Each interior edge's pairs are united as they are found, in parallel
     // per chunk of half-edges: the sets do not depend on the order of unions.
     const size_t nc = m.corner_count(), edge_chunks = chunk_count(nc, 8192, threads);
-    SamePoint same_point(n);
+    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> on_edge(edge_chunks);  // same-point pairs
     parallel_chunks(
         nc, edge_chunks, threads,
-        [&](size_t, size_t begin, size_t end) {
+        [&](size_t chunk, size_t begin, size_t end) {
             for (uint32_t c = uint32_t(begin); c < end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
@@ -145,7 +173,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                                 "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
                     classes.unite(t, uint32_t(u));
-                    if (point_on_segment(centre, a, b)) same_point.unite(t, uint32_t(u));
+                    if (point_on_segment(centre, a, b)) on_edge[chunk].emplace_back(t, uint32_t(u));
                 });
             }
         },
@@ -155,6 +183,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     // A set's root is its smallest member, so classes are numbered in order
     // of their first texel.
     out.of = classes.take_labels(out.count);
+    SamePoint same_point(n, on_edge, point_sets);
     progress("classes", 0.7);
 
     // Per class, do its inner members (centre inside their facet) stand for

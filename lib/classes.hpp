@@ -33,9 +33,12 @@ struct Classes {
 // For every interior edge e of facet p, each texel t of p whose influence area
 // meets the closed segment e is united with tau_e(t) of the neighbour (DESIGN §4.3).
 // The classes (connected components) do not depend on the thread count.
+// Texels whose centres coincide on an edge (one surface point) are kept in
+// sparse sets when they are few, else one set per texel; tests force either.
+enum class PointSets { automatic, sparse, dense };
 Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
                         const BorderTexels& texels, const FilterGeometry& g, unsigned threads,
-                        const Progress& progress);
+                        const Progress& progress, PointSets point_sets = PointSets::automatic);
 
 // A member of a class: a border texel and its facet.
 struct ClassMember {

@@ -84,32 +84,10 @@ private:
 // leave when they stop being live. Only looked up, never iterated.
 class PositionClasses {
 public:
-    uint32_t find(uint64_t key) const {
-        if (slots_.empty()) return UINT32_MAX;
-        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-            if (slots_[i].count == 0) return UINT32_MAX;
-            if (slots_[i].key == key) return slots_[i].cls;
-        }
-    }
-    // One more live texel of class cls at key (every texel at one position
-    // has one class: coalescing keeps it so).
-    void add(uint64_t key, uint32_t cls) {
-        if (2 * (size_ + 1) > slots_.size()) grow();
-        for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-            if (slots_[i].count == 0) {
-                slots_[i] = {key, cls, 1};
-                ++size_;
-                return;
-            }
-            if (slots_[i].key == key) {
-                ++slots_[i].count;
-                return;
-            }
-        }
-    }
-    // add(key, cls) unless a live texel of another class is at key: then
-    // false, and nothing changes.
-    bool add_if_same(uint64_t key, uint32_t cls) {
+    // One more live texel of class cls at key, unless a live texel of
+    // another class is there: then false, and nothing changes. (Coalescing
+    // keeps every position to one class.)
+    bool add(uint64_t key, uint32_t cls) {
         if (2 * (size_ + 1) > slots_.size()) grow();
         for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
             if (slots_[i].count == 0) {
@@ -331,7 +309,8 @@ private:
             if (may_have_live(f, open)) tx_.for_each(f, [&](uint32_t t, P2 at) {
                 if (!live(f, t, open)) return;
                 const P2 ij = apply_index(g_, xform_[f], at);
-                ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
+                const bool one_class = ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
+                ISEAM_CHECK(one_class, ISEAM_STATUS_INTERNAL_ERROR, "chart %u holds two classes at one texel", chart);
             });
             index_cells(ch, f, w);
         }
@@ -405,7 +384,7 @@ private:
                 if (!agree || !live(f, t, open)) return;
                 const P2 ij = apply_index(g_, x, at);
                 const uint64_t key = key_of(ij.x, ij.y);
-                if (B.live.add_if_same(key, cl_.of[t])) w.added.push_back(key);
+                if (B.live.add(key, cl_.of[t])) w.added.push_back(key);
                 else agree = false;
             });
             if (!agree) {

@@ -18,7 +18,7 @@ struct Stages {
     Classes classes;
 };
 
-static Stages run(Mesh mesh, iseam_filter filter, uint32_t k) {
+static Stages run(Mesh mesh, iseam_filter filter, uint32_t k, PointSets point_sets = PointSets::automatic) {
     Stages s;
     s.mesh = std::move(mesh);
     if (!s.mesh.has_uvs()) assign_quad_uvs(s.mesh);
@@ -28,7 +28,7 @@ static Stages run(Mesh mesh, iseam_filter filter, uint32_t k) {
     s.frame = texel_frame(s.mesh, s.gpp, k);
     Progress none(nullptr, nullptr);
     s.texels = border_texels(s.mesh, s.frame.corners, s.g, 2, none);
-    s.classes = compute_classes(s.mesh, s.conn, s.frame, s.texels, s.g, 2, none);
+    s.classes = compute_classes(s.mesh, s.conn, s.frame, s.texels, s.g, 2, none, point_sets);
     return s;
 }
 
@@ -76,6 +76,58 @@ static void required_texels_of_a_grid_cell_follow_the_influence_width(void** sta
         for (uint8_t x : inner_texels(s)) n += x;
         assert_int_equal(n, inner[f]);
     }
+}
+
+// The constrained counts against a plain recount: every same-point pair
+// (texel centres coinciding on an edge) in one disjoint-set forest over all
+// texels, then the distinct points among each class's inner members; with
+// the sets kept either way.
+static void constrained_counts_match_a_plain_recount(void** state) {
+    (void)state;
+    model_mesh cube, rr;
+    assert_int_equal(model_cube_sphere(4, &cube), 0);
+    assert_int_equal(model_rerandomize(&cube, 11, 40, &rr), 0);
+    size_t with_pairs = 0, constrained = 0;
+    for (const model_mesh* mm : {&cube, &rr})
+        for (iseam_filter filter : {ISEAM_FILTER_NEAREST, ISEAM_FILTER_BILINEAR, ISEAM_FILTER_BICUBIC})
+            for (uint32_t k : {2u, 3u})
+                for (PointSets sets : {PointSets::sparse, PointSets::dense}) {
+                    Stages s = run(mesh_of(*mm), filter, k, sets);
+                    const size_t n = s.texels.size();
+                    const std::vector<P2> at = positions(s.texels);
+                    DisjointSets points(n);
+                    size_t pairs = 0;
+                    for (uint32_t c = 0; c < s.mesh.corner_count(); ++c) {
+                        const int32_t o = s.conn.opposite[c];
+                        if (o < 0) continue;
+                        const uint32_t p = s.conn.corner_facet[c], q = s.conn.corner_facet[uint32_t(o)];
+                        const P2 a = s.frame.corners[c], b = s.frame.corners[s.conn.next[c]];
+                        for (uint32_t t = s.texels.first[p]; t < s.texels.first[p + 1]; ++t) {
+                            const P2 centre = texel_centre(s.g, at[t].x, at[t].y);
+                            if (!point_on_segment(centre, a, b)) continue;
+                            const P2 image = apply_index(s.g, s.frame.transition[c], at[t]);
+                            const int32_t u = s.texels.find(q, image.x, image.y);
+                            assert_true(u >= 0);
+                            points.unite(t, uint32_t(u)), ++pairs;
+                        }
+                    }
+                    with_pairs += pairs > 0;
+                    const std::vector<uint8_t> inner = inner_texels(s);
+                    std::vector<std::vector<uint32_t>> class_points(s.classes.count);
+                    for (uint32_t t = 0; t < n; ++t)
+                        if (inner[t]) class_points[s.classes.of[t]].push_back(points.find(t));
+                    size_t classes = 0, texels = 0;
+                    for (auto& v : class_points) {
+                        const size_t members = v.size();
+                        std::sort(v.begin(), v.end());
+                        if (std::unique(v.begin(), v.end()) - v.begin() >= 2) ++classes, texels += members;
+                    }
+                    assert_int_equal(s.classes.constrained_inner_classes, classes);
+                    assert_int_equal(s.classes.constrained_inner_texels, texels);
+                    constrained += classes;
+                }
+    assert_true(with_pairs >= 4 && constrained > 0);
+    model_free(&cube), model_free(&rr);
 }
 
 static void bilinear_even_scale_leaves_inner_texels_unconstrained(void** state) {
@@ -351,6 +403,7 @@ static void value_texel_is_an_inner_member_when_the_class_has_one(void** state) 
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(required_texels_of_a_grid_cell_follow_the_influence_width),
+        cmocka_unit_test(constrained_counts_match_a_plain_recount),
         cmocka_unit_test(bilinear_even_scale_leaves_inner_texels_unconstrained),
         cmocka_unit_test(texels_meeting_an_edge_share_a_class_with_their_image),
         cmocka_unit_test(only_texels_meeting_an_edge_are_stored),
