@@ -302,8 +302,9 @@ static void help_build(FILE* out) {
             "usage: iseam build MESH -o DIR [options]\n"
             "\n"
             "Builds a texture atlas and its stitch map from MESH, a mesh with a grid-preserving\n"
-            "parameterization (OBJ with per-corner vt, .obj.gz, PLY, OFF or OM; a pure quad mesh\n"
-            "without UVs is accepted too: each quad is one grid cell). The build completes before\n"
+            "parameterization (OBJ with per-corner vt, .obj.gz, PLY, OFF or OM; a polygon mesh\n"
+            "without UVs is accepted too: each quad is one grid cell, after splitting every facet\n"
+            "into quads unless all are quads already). The build completes before\n"
             "anything is written; on failure no file is left in DIR. Writes:\n"
             "  DIR/atlas.obj    the mesh with its atlas UVs\n"
             "  DIR/atlas.ism    the stitch map, for 'iseam stitch'\n"
@@ -327,7 +328,7 @@ static void help_build(FILE* out) {
             "  --size WxH         exactly this atlas size; fails if the charts do not fit\n"
             "  --threads N        build threads, 1 to 1024 (default: all cores); the outputs are\n"
             "                     the same bytes for any N\n"
-            "  --quiet            no progress on stderr\n"
+            "  --quiet            print nothing but errors (no progress, no summary)\n"
             "  -h, --help         this help\n");
 }
 
@@ -477,6 +478,8 @@ static int cmd_build(int argc, char** argv) {
     if (!ok) {
         for (i = 0; i < written; ++i) remove(paths[i]);
         remove_created_dirs(&created);
+    } else if (quiet) {
+        free_created_dirs(&created);
     } else {
         /* Summary: sizes from the atlas, charts and fill ratio from its arrays. */
         iseam_mesh_desc m;
@@ -500,8 +503,11 @@ static int cmd_build(int argc, char** argv) {
         }
         printf("atlas %u x %u texels, filter %s, scale %u\n", w, h, iseam_filter_name(iseam_atlas_filter(atlas)),
                iseam_atlas_scale(atlas));
-        printf("%zu facets, %u chart%s, fill ratio %.3f\n", m.facet_count, charts, charts == 1 ? "" : "s",
-               w && h ? area / ((double)w * (double)h) : 0.0);
+        printf("%zu facets%s, %u chart%s, fill ratio %.3f\n", m.facet_count,
+               strstr(report, "\"quad_split\": true") ? " (the input split into quads: it has no UVs and is not "
+                                                         "all quads)"
+                                                       : "",
+               charts, charts == 1 ? "" : "s", w && h ? area / ((double)w * (double)h) : 0.0);
         printf("wrote %s, %s, %s\n", paths[0], paths[1], paths[2]);
         free_created_dirs(&created);
     }

@@ -145,7 +145,10 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
 
     progress("input", 0);
     validate_mesh(mesh);
-    if (!mesh.has_uvs()) assign_quad_uvs(mesh);
+    if (!mesh.has_uvs()) {
+        r.quad_split = split_into_quads(mesh);
+        assign_quad_uvs(mesh);
+    }
     const Connectivity conn = build_connectivity(mesh);
     r.facets = mesh.facet_count();
     r.vertices = mesh.vertex_count();
@@ -243,6 +246,7 @@ std::string report_json(const Atlas& a) {
     count("scale", a.scale);
     count("width", a.width);
     count("height", a.height);
+    field("quad_split", r.quad_split ? "true" : "false");
     count("facets", r.facets);
     count("vertices", r.vertices);
     count("corners", r.corners);

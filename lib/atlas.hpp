@@ -27,6 +27,7 @@ struct BuildOptions {
 };
 
 struct Report {
+    bool quad_split = false;  // a UV-less polygon mesh was split into quads (split_into_quads)
     size_t facets = 0, vertices = 0, corners = 0;
     size_t interior_edges = 0, boundary_edges = 0, seam_edges = 0;
     GppStats gpp_stats;

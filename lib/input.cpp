@@ -142,6 +142,76 @@ Connectivity build_connectivity(const Mesh& m) {
     return k;
 }
 
+bool split_into_quads(Mesh& m) {
+    const size_t nf = m.facet_count(), nv = m.vertex_count();
+    bool all_quads = true;
+    for (size_t f = 0; f < nf && all_quads; ++f) all_quads = m.facet_size(f) == 4;
+    if (all_quads) return false;
+    const size_t nc = m.corner_count();
+    ISEAM_CHECK(nv + nc + nf < (size_t(1) << 32) && 4 * nc < (size_t(1) << 32), ISEAM_STATUS_LIMIT_EXCEEDED,
+                "mesh too large to split into quads (%zu vertices, %zu corners)", nv, nc);
+    // Midpoints by edge (smaller vertex, larger vertex), numbered in order of first use.
+    std::vector<std::pair<uint64_t, uint32_t>> edges(nc);  // (edge key, corner)
+    for (size_t f = 0; f < nf; ++f)
+        for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
+            const uint32_t a = m.corners[c], b = m.corners[c + 1 < m.facet_offsets[f + 1] ? c + 1 : m.facet_offsets[f]];
+            edges[c] = {(uint64_t(std::min(a, b)) << 32) | std::max(a, b), c};
+        }
+    std::sort(edges.begin(), edges.end());
+    std::vector<uint32_t> midpoint(nc);  // per corner: the midpoint of the edge it starts
+    {
+        std::vector<uint32_t> first_use;  // per distinct edge, its smallest corner
+        std::vector<uint32_t> edge_of(nc);
+        for (size_t k = 0; k < nc; ++k) {
+            if (k == 0 || edges[k].first != edges[k - 1].first) first_use.push_back(edges[k].second);
+            edge_of[edges[k].second] = uint32_t(first_use.size() - 1);
+        }
+        std::vector<uint32_t> order(first_use.size());
+        for (uint32_t e = 0; e < order.size(); ++e) order[e] = e;
+        std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return first_use[x] < first_use[y]; });
+        std::vector<uint32_t> number(order.size());
+        for (uint32_t k = 0; k < order.size(); ++k) number[order[k]] = uint32_t(nv + k);
+        for (size_t c = 0; c < nc; ++c) midpoint[c] = number[edge_of[c]];
+    }
+    const size_t edge_count = midpoint.empty() ? 0 : *std::max_element(midpoint.begin(), midpoint.end()) + 1 - nv;
+    Mesh q;
+    q.positions = m.positions;
+    q.positions.resize(3 * (nv + edge_count + nf));
+    const bool colours = !m.colors.empty();
+    if (colours) q.colors = m.colors, q.colors.resize(3 * (nv + edge_count + nf));
+    std::vector<uint8_t> done(edge_count, 0);
+    q.corners.reserve(4 * nc);
+    std::vector<uint32_t> sizes;
+    sizes.reserve(nc);
+    for (size_t f = 0; f < nf; ++f) {
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1], n = e - b;
+        const uint32_t centre = uint32_t(nv + edge_count + f);
+        for (uint32_t c = b; c < e; ++c) {
+            const uint32_t a = m.corners[c], z = m.corners[c + 1 < e ? c + 1 : b];
+            for (int d = 0; d < 3; ++d) q.positions[3 * centre + d] += m.positions[3 * a + d] / n;
+            if (colours)
+                for (int d = 0; d < 3; ++d) q.colors[3 * centre + d] += m.colors[3 * a + d] / float(n);
+            const uint32_t mid = midpoint[c];
+            if (!done[mid - nv]) {
+                done[mid - nv] = 1;
+                for (int d = 0; d < 3; ++d) q.positions[3 * mid + d] = (m.positions[3 * a + d] + m.positions[3 * z + d]) / 2;
+                if (colours)
+                    for (int d = 0; d < 3; ++d) q.colors[3 * mid + d] = (m.colors[3 * a + d] + m.colors[3 * z + d]) / 2;
+            }
+        }
+        // Corner k's quad: the corner, the midpoint of the edge it starts, the
+        // centroid, the midpoint of the edge it ends (the facet's orientation).
+        for (uint32_t c = b; c < e; ++c) {
+            const uint32_t before = c > b ? c - 1 : e - 1;
+            q.corners.insert(q.corners.end(), {m.corners[c], midpoint[c], centre, midpoint[before]});
+            sizes.push_back(4);
+        }
+    }
+    q.set_facet_sizes(std::move(sizes));
+    m = std::move(q);
+    return true;
+}
+
 void assign_quad_uvs(Mesh& m) {
     static const double unit[8] = {0, 0, 1, 0, 1, 1, 0, 1};
     m.uvs.resize(2 * m.corner_count());

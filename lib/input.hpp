@@ -29,6 +29,15 @@ struct Connectivity {
 // vertex whose facets form more than one fan).
 Connectivity build_connectivity(const Mesh& mesh);
 
+// A mesh without UVs whose facets are not all quads (quad-dominant remesher
+// output: quads with some triangles and pentagons) becomes a quad mesh by one
+// linear split: each n-gon becomes n quads through its centroid and its edge
+// midpoints, a midpoint shared by the facets on its edge. Vertices: the
+// input's, then the midpoints in order of first use (facets, then corners, in
+// order), then the centroids in facet order; positions (and colours) are the
+// averages. Returns false, leaving the mesh as it is, for a pure quad mesh.
+bool split_into_quads(Mesh& mesh);
+
 // Each quad becomes the unit grid cell (0,0),(1,0),(1,1),(0,1) in its own frame:
 // a valid GPP (DESIGN §4.1). Rejects any non-quad facet, naming it.
 void assign_quad_uvs(Mesh& mesh);

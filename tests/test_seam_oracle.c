@@ -1173,6 +1173,9 @@ static size_t generated_inputs(oracle_input* list, int quick) {
             add_generated(list, &n, name, rc, m);
         }
     }
+    /* No UVs and not all quads: the library splits it into quads (no
+     * re-randomisation: that needs UVs). */
+    rc = model_mixed_polygons(&m), add_generated(list, &n, "mixed_polygons_nouv", rc, m);
     return n;
 }
 
@@ -1331,6 +1334,20 @@ static void run_shared(int large) {
             }
             iseam_mesh_destroy(mesh);
         }
+    }
+    /* Real quad-remesher output without UVs (../shared/remeshed): a pure quad
+     * mesh, and a quad-dominant one that the library splits into quads. */
+    for (k = 0; !large && k < 2; ++k) {
+        static const char* remeshed[] = {"bunny_instantmeshes_quad", "bunny_instantmeshes_quaddominant"};
+        oracle_input in;
+        FILE* exists;
+        int f;
+        memset(&in, 0, sizeof in);
+        snprintf(in.name, sizeof in.name, "%s", remeshed[k]);
+        snprintf(in.path, sizeof in.path, "%s/../remeshed/%s.obj", ISEAM_SHARED_GPP_DIR, remeshed[k]);
+        if (!(exists = fopen(in.path, "rb"))) continue;
+        fclose(exists);
+        for (f = 0; f < 4; ++f) run_config(&in, kFilters[f], 0, 1, f == 1);
     }
     printf("oracle: shared %s models in %.1fs, %d failures\n", large ? "large" : "default", now_seconds() - t0,
            g_total_failures);

@@ -44,6 +44,43 @@ static void cube_sphere_has_eight_plus_quarter_singularities(void** state) {
     model_free(&m);
 }
 
+// A UV-less mesh of triangles, quads and a pentagon becomes a quad mesh
+// (an n-gon: n quads through its centroid and edge midpoints), closed and
+// manifold, with the singularities its valences give; a pure quad mesh is
+// left as it is.
+static void polygon_mesh_without_uvs_is_split_into_quads(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_mixed_polygons(&m), 0);
+    Mesh mesh = mesh_of(m);
+    const Mesh before = mesh;
+    assert_true(split_into_quads(mesh));
+    // 1 pentagon, 5 quads, 5 triangles; 20 edges.
+    assert_int_equal(mesh.facet_count(), 5 + 5 * 4 + 5 * 3);
+    assert_int_equal(mesh.vertex_count(), 11 + 20 + 11);
+    for (size_t f = 0; f < mesh.facet_count(); ++f) assert_int_equal(mesh.facet_size(f), 4);
+    // Input vertices keep their positions; midpoints are edge averages.
+    for (size_t k = 0; k < 3 * before.vertex_count(); ++k) assert_true(mesh.positions[k] == before.positions[k]);
+    const uint32_t a = before.corners[0], b = before.corners[1], mid = mesh.corners[1];
+    for (int d = 0; d < 3; ++d)
+        assert_true(mesh.positions[3 * mid + d] == (before.positions[3 * a + d] + before.positions[3 * b + d]) / 2);
+    Built q = gpp_of(mesh);
+    assert_int_equal(q.conn.boundary_edges, 0);
+    // Valence 3: the bottom ring and the triangle centroids; 5: the apex and the pentagon's centroid.
+    assert_int_equal(q.gpp.stats.plus_quarter, 10);
+    assert_int_equal(q.gpp.stats.minus_quarter, 2);
+    assert_welded_exactly(q);
+    model_free(&m);
+
+    model_mesh cube;
+    assert_int_equal(model_cube_sphere(2, &cube), 0);
+    Mesh quads = mesh_of(cube);
+    const size_t vertices = quads.vertex_count();
+    assert_false(split_into_quads(quads));
+    assert_int_equal(quads.vertex_count(), vertices);
+    model_free(&cube);
+}
+
 static void torus_transitions_are_integer_shifts(void** state) {
     (void)state;
     model_mesh m;
@@ -157,6 +194,7 @@ static void non_finite_uv_is_rejected_with_its_facet(void** state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cube_sphere_has_eight_plus_quarter_singularities),
+        cmocka_unit_test(polygon_mesh_without_uvs_is_split_into_quads),
         cmocka_unit_test(torus_transitions_are_integer_shifts),
         cmocka_unit_test(rerandomised_gpp_keeps_its_singularities),
         cmocka_unit_test(welding_removes_rounding_noise_and_snaps_singular_vertices),

@@ -243,6 +243,33 @@ int model_tetrahedron(model_mesh* out) {
     return models_convex_triangles(p, 4, t, 4, out);
 }
 
+int model_mixed_polygons(model_mesh* out) {
+    /* Vertices 0-4: bottom ring (z = -0.5), 5-9: top ring (z = 0.5), 10: apex. */
+    uint32_t k, f = 0, c = 0;
+    if (!out || models_alloc(out, 11, 11, 5 + 4 * 5 + 3 * 5, 0)) return -1;
+    for (k = 0; k < 5; ++k) {
+        const double a = 2.0 * 3.14159265358979323846 * k / 5;
+        out->positions[3 * k] = out->positions[3 * (k + 5)] = cos(a);
+        out->positions[3 * k + 1] = out->positions[3 * (k + 5) + 1] = sin(a);
+        out->positions[3 * k + 2] = -0.5;
+        out->positions[3 * (k + 5) + 2] = 0.5;
+    }
+    out->positions[30] = out->positions[31] = 0, out->positions[32] = 1.0;
+    /* Outward orientation: the bottom seen from below, the sides from outside. */
+    out->facet_sizes[f++] = 5;
+    for (k = 0; k < 5; ++k) out->corners[c++] = 4 - k;
+    for (k = 0; k < 5; ++k) {
+        out->facet_sizes[f++] = 4;
+        out->corners[c++] = k, out->corners[c++] = (k + 1) % 5;
+        out->corners[c++] = 5 + (k + 1) % 5, out->corners[c++] = 5 + k;
+    }
+    for (k = 0; k < 5; ++k) {
+        out->facet_sizes[f++] = 3;
+        out->corners[c++] = 5 + k, out->corners[c++] = 5 + (k + 1) % 5, out->corners[c++] = 10;
+    }
+    return 0;
+}
+
 int model_octahedron(model_mesh* out) {
     /* 0: +x, 1: -x, 2: +y, 3: -y, 4: +z, 5: -z; one triangle per octant. */
     static const double p[18] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1};

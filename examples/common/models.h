@@ -70,6 +70,13 @@ int model_grid(uint32_t n, uint32_t m, model_mesh* out);
 int model_tetrahedron(model_mesh* out);
 int model_octahedron(model_mesh* out);
 
+/* A closed quad-dominant-like polygon mesh without UVs: a pentagonal prism
+ * (bottom cap one pentagon, five quads around) whose top is a fan of five
+ * triangles about a raised apex. Triangles, quads and a pentagon, as a
+ * quad-dominant remesher gives them; the library splits it into quads. 11
+ * facets, 11 vertices. */
+int model_mixed_polygons(model_mesh* out);
+
 /* The connectivity of one Catmull-Clark step of a closed or open polygon mesh:
  * a k-gon gives k quads (vertex, edge point, face point, edge point), edge
  * points at edge midpoints and face points at centroids, all projected onto the

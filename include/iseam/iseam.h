@@ -122,8 +122,11 @@ ISEAM_API iseam_status iseam_filter_parse(const char* name, iseam_filter* filter
  *   facet_sizes    #F corner counts (>= 3); NULL means every facet is a triangle
  *   corners        sum(facet_sizes) vertex indices (0-based), facets one after another,
  *                  counter-clockwise seen from outside
- *   uvs            2 doubles per corner (GPP coordinates, grid unit 1), or NULL for a
- *                  pure quad mesh: every quad is then one grid cell.
+ *   uvs            2 doubles per corner (GPP coordinates, grid unit 1), or NULL: a
+ *                  pure quad mesh has every quad one grid cell; any other polygon
+ *                  mesh is first split into quads (each n-gon into n quads through
+ *                  its centroid and edge midpoints), and the atlas's mesh is the
+ *                  split one (report: "quad_split": true).
  * Fill with iseam_mesh_desc_init() and set the fields. */
 typedef struct iseam_mesh_desc {
     size_t struct_size;          /* sizeof(iseam_mesh_desc) */

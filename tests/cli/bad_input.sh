@@ -33,8 +33,15 @@ truncated_mesh)
     expect_build_failure "no faces" cut_faces.obj
     ;;
 no_uvs)
+    # A UV-less mesh that is not all quads is split into quads and builds; the
+    # commands that need UVs on their input still refuse it.
     printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n' >tri.obj
-    expect_build_failure "no UVs" tri.obj
+    run build tri.obj -o tri_atlas
+    [ "$RC" -eq 0 ] || fail "build of a UV-less triangle mesh: $(cat err.txt)"
+    grep -q "6 facets (the input split into quads" out.txt || fail "no quad split in the summary: $(cat out.txt)"
+    grep -q '"quad_split": true' tri_atlas/report.json || fail "report.json lacks quad_split: true"
+    printf 'P6\n1 1\n255\n\001\002\003' >in.ppm
+    expect_failure "no UVs" render tri.obj in.ppm -o render.png
     ;;
 nan_position)
     printf 'v 0 0 0\nv 1 0 0\nv 0 nan 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' >nan.obj

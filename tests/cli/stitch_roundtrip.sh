@@ -14,7 +14,7 @@ write_grid_obj grid.obj
 for case in bilinear:2e-6 nearest:0; do
     filter=${case%%:*}
     allowed=${case#*:}
-    run build grid.obj -o "$filter" --filter "$filter" --scale 2 --no-coalesce --quiet
+    run build grid.obj -o "$filter" --filter "$filter" --scale 2 --no-coalesce
     [ "$RC" -eq 0 ] || fail "build --filter $filter: $(cat err.txt)"
     grep -q "9 charts" out.txt || fail "--no-coalesce should give 9 charts: $(cat out.txt)"
     w=$(json_int width "$filter/report.json")
@@ -41,4 +41,7 @@ for case in bilinear:2e-6 nearest:0; do
     [ "$RC" -eq 0 ] || fail "second stitch: $(cat err.txt)"
     cmp -s "$filter/stitched.png" "$filter/twice.png" || fail "$filter: a second stitch changed the image"
 done
+# --quiet: nothing but errors, on either stream.
+run build grid.obj -o quiet --quiet
+[ "$RC" -eq 0 ] && [ ! -s out.txt ] && [ ! -s err.txt ] || fail "build --quiet printed: $(cat out.txt err.txt)"
 echo "PASS: stitch_roundtrip"

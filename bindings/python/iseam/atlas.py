@@ -95,7 +95,8 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
 
     mesh: a path (OBJ, PLY, OFF, OM), an iseam.Mesh, or (positions, facets, uvs);
     or leave it out and give positions=, facets=, uvs= (see iseam.mesh for shapes;
-    uvs=None: a pure quad mesh, each quad one grid cell). The arrays are copied.
+    uvs=None: each quad one grid cell, after splitting every n-gon into quads
+    unless all facets are quads). The arrays are copied.
 
     Options left as None take the C defaults (default_build_options()):
       filter         "nearest", "bilinear", "biquadratic" or "bicubic" (or iseam.Filter)

@@ -6,7 +6,8 @@ Shapes (iseam.h "meshes"):
               facets of one size), or a list of #F polygons of any sizes;
               counter-clockwise seen from outside
   uvs         #corners by 2 floats, per corner in facet order (GPP coordinates,
-              grid unit 1), or None for a pure quad mesh (each quad one grid cell)
+              grid unit 1), or None: each quad one grid cell (a mesh that is not
+              all quads is split into quads by the build)
 """
 
 import ctypes
