@@ -73,5 +73,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/iseam DESTINATION ${CMAKE_INSTAL
 install(EXPORT iseamTargets NAMESPACE iseam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/iseam)
 file(WRITE ${CMAKE_BINARY_DIR}/iseamConfig.cmake "include(\${CMAKE_CURRENT_LIST_DIR}/iseamTargets.cmake)\n")
 install(FILES ${CMAKE_BINARY_DIR}/iseamConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/iseam)
+# iseam.pc finds the prefix from its own folder (${pcfiledir}), so an install
+# moved or made with `cmake --install --prefix P` stays correct.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  message(FATAL_ERROR "iseam.pc needs CMAKE_INSTALL_LIBDIR and CMAKE_INSTALL_INCLUDEDIR relative to the prefix")
+endif()
+file(RELATIVE_PATH ISEAM_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+string(REGEX REPLACE "/$" "" ISEAM_PC_TO_PREFIX "${ISEAM_PC_TO_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/iseam.pc.in ${CMAKE_BINARY_DIR}/iseam.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/iseam.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -199,3 +199,8 @@ target_compile_options(test_pack PRIVATE ${ISEAM_WARNING_FLAGS})
 add_test(NAME pack COMMAND test_pack)
 set_tests_properties(pack PROPERTIES TIMEOUT 60)
 # --- end pack tests (packer)
+
+# An install into a temporary prefix, moved, then used by consumers through
+# find_package(iseam) and pkg-config.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install PROPERTIES LABELS "install")

@@ -328,7 +328,7 @@ static void openmesh_non_manifold_is_rejected_with_counts(void** state) {
 
 /* ------------------------------------------------------------ write OBJ */
 
-static void atlas_obj_round_trips_positions_and_float_uvs(void** state) {
+static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
     (void)state;
     /* A 2x1 strip of quads (a valid GPP: both quads in one grid frame). */
     const double positions[] = {0, 0, 0.1, 1, 0, 0.2, 2, 0, 0.3, 0, 1, 1.0 / 3, 1, 1, 0.5, 2, 1, 0.7};
@@ -358,11 +358,10 @@ static void atlas_obj_round_trips_positions_and_float_uvs(void** state) {
     assert_int_equal(back.facet_count, 2);
     assert_int_equal(back.facet_sizes[0], 4); /* polygons stay polygons */
     assert_int_equal(back.facet_sizes[1], 4);
-    assert_memory_equal(back.positions, positions, sizeof positions); /* %.17g is exact */
+    assert_memory_equal(back.positions, positions, sizeof positions); /* shortest round-trip decimals */
     assert_memory_equal(back.corners, corners, sizeof corners);
-    const double* final_uvs = iseam_atlas_uvs(atlas);
-    /* vt holds the float32 value; read back as float it is exactly that value. */
-    for (int k = 0; k < 16; ++k) assert_true((float)back.uvs[k] == (float)final_uvs[k]);
+    /* vt holds the double itself, not a rounding of it. */
+    assert_memory_equal(back.uvs, iseam_atlas_uvs(atlas), 16 * sizeof(double));
     iseam_mesh_destroy(mesh);
 
     /* A failed write leaves nothing behind. */
@@ -486,7 +485,7 @@ int main(void) {
         cmocka_unit_test(off_reads_polygons),
         cmocka_unit_test(om_reads_halfedge_uvs),
         cmocka_unit_test(openmesh_non_manifold_is_rejected_with_counts),
-        cmocka_unit_test(atlas_obj_round_trips_positions_and_float_uvs),
+        cmocka_unit_test(atlas_obj_round_trips_positions_and_uvs_exactly),
         cmocka_unit_test(images_round_trip_bit_exactly),
         cmocka_unit_test(image_write_refuses_what_the_format_cannot_hold),
         cmocka_unit_test(image_read_errors),

@@ -629,8 +629,7 @@ Mesh read_openmesh(const std::string& path, const std::string& ext) {
 class Out {
 public:
     explicit Out(std::FILE* f) : f_(f) { buf_.reserve(1 << 17); }
-    // Every line we write is far shorter than the scratch buffer (a "v" line
-    // with three %.17g numbers is under 90 bytes).
+    // Every piece we write is far shorter than the scratch buffer.
     void put(const char* fmt, ...) __attribute__((format(printf, 2, 3))) {
         char tmp[256];
         va_list args;
@@ -640,6 +639,14 @@ public:
         ISEAM_CHECK(n >= 0 && size_t(n) < sizeof tmp, ISEAM_STATUS_INTERNAL_ERROR, "write_obj: line too long");
         buf_.append(tmp, size_t(n));
         if (buf_.size() >= (1 << 16)) flush();
+    }
+    // A space, then the shortest decimal that reads back as exactly v.
+    void number(double v) {
+        char tmp[32];
+        tmp[0] = ' ';
+        const std::to_chars_result r = std::to_chars(tmp + 1, tmp + sizeof tmp, v);
+        ISEAM_CHECK(r.ec == std::errc(), ISEAM_STATUS_INTERNAL_ERROR, "write_obj: cannot format %g", v);
+        buf_.append(tmp, size_t(r.ptr - tmp));
     }
     void flush() {
         if (!buf_.empty() && error_ == 0 && std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
@@ -694,14 +701,22 @@ void write_obj(const std::string& path, const Mesh& mesh) {
     try {
         Out out(f);
         out.put("# written by iseam %s\n", iseam_version_string());
-        for (size_t v = 0; v < mesh.vertex_count(); ++v)
-            out.put("v %.17g %.17g %.17g\n", mesh.positions[3 * v], mesh.positions[3 * v + 1],
-                    mesh.positions[3 * v + 2]);
+        // Every number as the shortest decimal that reads back as the same
+        // double: UVs stay exact (a texel centre on a chart border stays on
+        // it for a baker that reads doubles and tests inside strictly).
+        for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+            out.put("v");
+            for (int d = 0; d < 3; ++d) out.number(mesh.positions[3 * v + d]);
+            out.put("\n");
+        }
         const bool uv = mesh.has_uvs();
-        // vt rounded to float32 first (what a GPU holds), printed so that it round-trips.
         if (uv)
-            for (size_t c = 0; c < mesh.corner_count(); ++c)
-                out.put("vt %.9g %.9g\n", double(float(mesh.uvs[2 * c])), double(float(mesh.uvs[2 * c + 1])));
+            for (size_t c = 0; c < mesh.corner_count(); ++c) {
+                out.put("vt");
+                out.number(mesh.uvs[2 * c]);
+                out.number(mesh.uvs[2 * c + 1]);
+                out.put("\n");
+            }
         for (size_t fi = 0; fi < mesh.facet_count(); ++fi) {
             out.put("f");
             for (uint32_t c = mesh.facet_offsets[fi]; c < mesh.facet_offsets[fi + 1]; ++c) {
