@@ -58,13 +58,20 @@ target_link_libraries(iseam_objects PUBLIC OpenCL::OpenCL)
 add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)
 add_library(iseam::iseam ALIAS iseam)
 target_include_directories(iseam PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-set_target_properties(iseam PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR})
+if(NOT SKBUILD)  # a wheel holds one file, not a chain of symlinks
+  set_target_properties(iseam PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 # The objects carry no link dependencies into the shared library: name them.
 target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB OpenCL::OpenCL Threads::Threads)
 
 include(GNUInstallDirs)
+if(SKBUILD)
+  # Into the wheel's iseam/ package, where the bindings look first.
+  install(TARGETS iseam LIBRARY DESTINATION iseam RUNTIME DESTINATION iseam)
+  return()
+endif()
 install(TARGETS iseam EXPORT iseamTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

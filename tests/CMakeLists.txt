@@ -204,3 +204,7 @@ set_tests_properties(pack PROPERTIES TIMEOUT 60)
 # find_package(iseam) and pkg-config.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install PROPERTIES LABELS "install")
+# pip install and pip wheel of bindings/python from a fresh copy of the tree
+# (builds the library again: about a minute; skipped without a package index).
+add_test(NAME pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_pip.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(pip PROPERTIES LABELS "install" SKIP_RETURN_CODE 77 TIMEOUT 900)

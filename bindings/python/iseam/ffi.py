@@ -9,7 +9,6 @@ on top and never declare a C type themselves.
 
 import ctypes
 import ctypes.util
-import json
 import os
 import sys
 import threading
@@ -366,23 +365,10 @@ def _library_names():
 
 
 def _source_roots():
-    """Repository roots this package may belong to: the tree it runs from, or
-    the one `pip install ./bindings/python` was run in (PEP 610 direct_url.json)."""
-    roots = []
-    here = Path(__file__).resolve().parent  # <repo>/bindings/python/iseam when run from the tree
-    if len(here.parents) >= 3:
-        roots.append(here.parents[2])
-    try:
-        from importlib import metadata
-        from urllib.parse import unquote, urlparse
-
-        text = metadata.distribution("iseam").read_text("direct_url.json")
-        if text:
-            url = urlparse(json.loads(text).get("url", ""))
-            if url.scheme == "file":
-                roots.append(Path(unquote(url.path)).resolve().parents[1])
-    except Exception:  # not installed, or installed from an index: no source tree to find
-        pass
+    """The repository root this package runs from, if it runs from a checkout
+    (<repo>/bindings/python/iseam): pip installs bundle the library instead."""
+    here = Path(__file__).resolve().parent
+    roots = [here.parents[2]] if len(here.parents) >= 3 else []
     return [r for r in roots if (r / "include" / "iseam" / "iseam.h").is_file()]
 
 

@@ -134,34 +134,3 @@ def test_functions_are_bound_as_plain_attributes(library):
     assert "iseam_stitch_map_apply" in vars(ffi.lib)
     with pytest.raises(AttributeError):
         ffi.lib.iseam_not_a_function
-
-
-def test_pip_install_finds_the_build_tree_it_was_installed_from(library, tmp_path):
-    # A copy of the repository layout: bindings/python, the header, and
-    # build/lib/libiseam.so (a link to the library under test).
-    pytest.importorskip("setuptools")  # --no-build-isolation: nothing downloaded
-    pytest.importorskip("wheel")
-    import shutil
-
-    repo = tmp_path / "repo"
-    shutil.copytree(PACKAGE_ROOT, repo / "bindings" / "python",
-                    ignore=shutil.ignore_patterns("__pycache__", "build", "*.egg-info", "tests"))
-    (repo / "include" / "iseam").mkdir(parents=True)
-    shutil.copy(Path(__file__).resolve().parents[3] / "include" / "iseam" / "iseam.h", repo / "include" / "iseam")
-    (repo / "build" / "lib").mkdir(parents=True)
-    (repo / "build" / "lib" / "libiseam.so").symlink_to(Path(library).resolve())
-    site = tmp_path / "site"
-    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-build-isolation", "--no-deps",
-                        "--target", str(site), str(repo / "bindings" / "python")],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stdout + r.stderr
-    env = {k: v for k, v in os.environ.items() if k != "ISEAM_LIBRARY"}
-    env["PYTHONPATH"] = str(site)
-    r = subprocess.run([sys.executable, "-c", "import iseam; print(iseam.__file__); print(iseam.load_library()); "
-                        "print(iseam.version())"], env=env, capture_output=True, text=True, timeout=60,
-                       cwd=str(tmp_path))
-    assert r.returncode == 0, r.stderr
-    module, loaded, version = r.stdout.split("\n")[:3]
-    assert module.startswith(str(site))
-    assert loaded == str(repo / "build" / "lib" / "libiseam.so")
-    assert version == iseam.version()
