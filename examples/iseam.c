@@ -258,17 +258,17 @@ static void on_sigint(int sig) {
 
 typedef struct progress_state {
     int quiet;
-    int tty;          /* one updating line per stage; else one line per stage */
-    int line_open;    /* a tty line without its newline yet */
+    int tty;          /* one line, redrawn with the stage and its percentage; else a line per stage */
+    int line_open;    /* the tty line is on screen */
     char stage[64];
     int percent;
 } progress_state;
 
-/* Ends the open tty line; `completed` shows its stage at 100%. */
-static void progress_done(progress_state* p, int completed) {
+/* Clears the tty line (the summary or the error comes next). */
+static void progress_done(progress_state* p) {
     if (!p->line_open) return;
-    if (completed && p->percent != 100) fprintf(stderr, "\r  %-12s 100%%", p->stage);
-    fputc('\n', stderr);
+    fprintf(stderr, "\r%-40s\r", "");
+    fflush(stderr);
     p->line_open = 0;
 }
 
@@ -281,21 +281,19 @@ static int on_progress(void* user, const char* stage, double fraction) {
     if (fraction > 1) fraction = 1;
     percent = (int)(fraction * 100.0 + 0.5);
     if (strncmp(p->stage, stage, sizeof p->stage - 1) != 0) {
-        progress_done(p, 1); /* a new stage means the previous one finished */
         strncpy(p->stage, stage, sizeof p->stage - 1);
         p->stage[sizeof p->stage - 1] = '\0';
         p->percent = -1;
         if (!p->tty) fprintf(stderr, "iseam: %s\n", p->stage);
     }
     if (p->tty && percent != p->percent) {
-        fprintf(stderr, "\r  %-12s %3d%%", p->stage, percent);
+        fprintf(stderr, "\r  building: %-12s %3d%%", p->stage, percent);
         fflush(stderr);
         p->line_open = 1;
         p->percent = percent;
     }
     return 0;
 }
-
 
 static void help_build(FILE* out) {
     fprintf(out,
@@ -441,7 +439,7 @@ static int cmd_build(int argc, char** argv) {
 
     old_handler = signal(SIGINT, on_sigint);
     status = iseam_atlas_build_from_file(mesh_path, &options, &atlas);
-    progress_done(&progress, status == ISEAM_STATUS_OK);
+    progress_done(&progress);
     if (status != ISEAM_STATUS_OK) {
         signal(SIGINT, old_handler);
         return library_error();
