@@ -179,6 +179,7 @@ std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint3
     std::vector<uint32_t> owner(n, UINT32_MAX);
     std::vector<double> point(3 * n);
     const double tolerance = 1e-9 * std::max(width, height);
+    const bool closed = filter == ISEAM_FILTER_NEAREST;  // as the build's FilterGeometry
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
         const uint32_t c0 = mesh.facet_offsets[f];
         for (uint32_t k = 1; k + 1 < mesh.facet_size(f); ++k) {
@@ -198,8 +199,10 @@ std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint3
                 for (int i = i0; i <= i1; ++i) {
                     const double c[2] = {double(i), double(j)};
                     const double s = linf_distance(c, t);
-                    // Open influence square meets the closed triangle: s < h.
-                    if (!(s < h - tolerance)) continue;
+                    // The influence square meets the closed triangle: s < h for
+                    // the open squares; nearest's is closed (its ring of texels
+                    // just outside an edge on a cell boundary is read too).
+                    if (closed ? !(s <= h + tolerance) : !(s < h - tolerance)) continue;
                     const size_t index = (size_t(height) - 1 - size_t(j)) * width + size_t(i);
                     if (!(s < best[index])) continue;
                     best[index] = s;

@@ -97,6 +97,33 @@ static void procedural_bake_then_stitch_has_no_seam_error(void** state) {
     }
 }
 
+/* Nearest reads the ring of texels just outside an edge that runs along a
+ * cell boundary (its influence cells are closed): the bake fills it, so a
+ * smooth pattern is already close to seamless before stitching (an unfilled
+ * ring read as 0 gave errors near the pattern's whole range). */
+static void nearest_bake_fills_the_ring_outside_cell_boundary_edges(void** state) {
+    iseam_atlas* atlas;
+    iseam_mesh_desc mesh;
+    iseam_bake_options opt;
+    iseam_seam_error_result before;
+    iseam_image im;
+    (void)state;
+    atlas = build(ISEAM_FILTER_NEAREST, 8);
+    im = new_image(iseam_atlas_width(atlas), iseam_atlas_height(atlas), 4, -1.0f);
+    iseam_mesh_desc_init(&mesh);
+    assert_int_equal(iseam_atlas_get_mesh(atlas, &mesh), ISEAM_STATUS_OK);
+    iseam_bake_options_init(&opt);
+    opt.frequency = 0.5;
+    assert_int_equal(iseam_atlas_bake_procedural(atlas, "noise", &opt, &im), ISEAM_STATUS_OK);
+    assert_int_equal(iseam_seam_error(&mesh, &im, ISEAM_FILTER_NEAREST, NULL, &before), ISEAM_STATUS_OK);
+    print_message("nearest, smooth noise: seam error before stitching %.3g (%zu seam edges)\n", before.max_error,
+                  before.seam_edges);
+    assert_true(before.seam_edges > 0);
+    assert_true(before.max_error < 0.2);
+    free(im.data);
+    iseam_atlas_destroy(atlas);
+}
+
 /* Every texel whose centre lies in a facet holds the pattern at its surface
  * point; texels no facet needs stay 0 (the -1 fill is overwritten). */
 static void procedural_bake_holds_the_pattern_inside_facets(void** state) {
@@ -346,6 +373,7 @@ static void bad_inputs_give_errors_and_leave_the_image(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(nearest_bake_fills_the_ring_outside_cell_boundary_edges),
         cmocka_unit_test(procedural_bake_then_stitch_has_no_seam_error),
         cmocka_unit_test(procedural_bake_holds_the_pattern_inside_facets),
         cmocka_unit_test(rebake_from_textured_source_reproduces_the_pattern),
