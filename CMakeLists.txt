@@ -41,6 +41,8 @@ find_package(OpenMesh REQUIRED)
 find_package(ZLIB REQUIRED)
 # DESIGN §9: OpenImageIO's CMake package needs OpenCV's headers; pkg-config does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# glTF: Debian's TinyGLTF, a shared library (its header alone declares the classes).
+pkg_check_modules(TINYGLTF REQUIRED IMPORTED_TARGET tinygltf)
 
 add_subdirectory(lib)
 if(ISEAM_BUILD_EXAMPLES)

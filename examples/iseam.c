@@ -300,10 +300,11 @@ static void help_build(FILE* out) {
             "usage: iseam build MESH -o DIR [options]\n"
             "\n"
             "Builds a texture atlas and its stitch map from MESH, a mesh with a grid-preserving\n"
-            "parameterization (OBJ with per-corner vt, .obj.gz, PLY, OFF or OM; a polygon mesh\n"
-            "without UVs is accepted too: each quad is one grid cell, after splitting every facet\n"
-            "into quads unless all are quads already). The build completes before\n"
-            "anything is written; on failure no file is left in DIR. Writes:\n"
+            "parameterization: OBJ with per-corner vt (.obj.gz too), PLY, OFF, OM, or glTF\n"
+            "(.gltf, .glb) with TEXCOORD_0. A polygon mesh without UVs is accepted too: each quad\n"
+            "is one grid cell, after splitting every facet into quads unless all are quads\n"
+            "already. The build completes before anything is written; on failure no file is\n"
+            "left in DIR. Writes:\n"
             "  DIR/atlas.obj    the mesh with its atlas UVs\n"
             "  DIR/atlas.ism    the stitch map, for 'iseam stitch'\n"
             "  DIR/report.json  the build report\n"
@@ -1184,6 +1185,76 @@ static int cmd_info(int argc, char** argv) {
     return EXIT_SUCCESS;
 }
 
+/* --------------------------------------------------------------- export */
+
+static void help_export(FILE* out) {
+    fprintf(out,
+            "usage: iseam export DIR IMAGE -o OUT.glb\n"
+            "\n"
+            "Writes the atlas of 'iseam build' (DIR/atlas.obj, with the filter of DIR/atlas.ism) as\n"
+            "glTF 2.0 with IMAGE, the stitched atlas texture (PNG or JPEG), embedded as its base\n"
+            "colour texture. The sampler matches the filter: NEAREST for nearest, LINEAR for\n"
+            "bilinear; biquadratic and bicubic need the B-spline shaders of examples/glsl (the\n"
+            "sampler's extras say so). OUT ends in .glb (one binary file) or .gltf (JSON with the\n"
+            "buffers embedded). On failure nothing is written.\n"
+            "\n"
+            "options:\n"
+            "  -o, --output OUT   the glTF file to write (required)\n"
+            "  -h, --help         this help\n");
+}
+
+static int cmd_export(int argc, char** argv) {
+    const char *dir = NULL, *image = NULL, *out = NULL, *v;
+    char *mesh_path = NULL, *map_path = NULL;
+    iseam_mesh* mesh = NULL;
+    iseam_mesh_desc desc;
+    iseam_stitch_map_info info;
+    int i, ok = 0;
+    if (wants_help(argc, argv)) {
+        help_export(stdout);
+        return EXIT_SUCCESS;
+    }
+    for (i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        if (is_option(a, "-o", &v) || is_option(a, "--output", &v)) {
+            if (!(out = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
+        } else if (a[0] == '-' && a[1]) {
+            usage_error("unknown option '%s'", a);
+            return EXIT_USAGE;
+        } else if (!dir) {
+            dir = a;
+        } else if (!image) {
+            image = a;
+        } else {
+            usage_error("unexpected argument '%s'", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!dir || !image || !out) {
+        usage_error("needs DIR, IMAGE and -o OUT");
+        return EXIT_USAGE;
+    }
+    mesh_path = (char*)malloc(strlen(dir) + sizeof "/atlas.obj");
+    map_path = (char*)malloc(strlen(dir) + sizeof "/atlas.ism");
+    if (!mesh_path || !map_path) {
+        free(mesh_path), free(map_path);
+        return error("out of memory");
+    }
+    sprintf(mesh_path, "%s/atlas.obj", dir);
+    sprintf(map_path, "%s/atlas.ism", dir);
+    if (atlas_map_info(mesh_path, map_path, 0, &info)) {
+        if (iseam_mesh_read(mesh_path, &mesh) != ISEAM_STATUS_OK || iseam_mesh_get_desc(mesh, &desc) != ISEAM_STATUS_OK ||
+            iseam_mesh_write_gltf(out, &desc, info.filter, image) != ISEAM_STATUS_OK)
+            library_error();
+        else
+            ok = 1;
+    }
+    if (ok) printf("wrote %s (filter %s)\n", out, iseam_filter_name(info.filter));
+    iseam_mesh_destroy(mesh);
+    free(mesh_path), free(map_path);
+    return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
 /* ------------------------------------------------------------- dispatch */
 
 typedef struct command {
@@ -1200,6 +1271,7 @@ static const command kCommands[] = {
     {"bake", cmd_bake, help_bake, "fill an atlas image from a pattern, a textured mesh or vertex colours"},
     {"render", cmd_render, help_render, "draw a textured mesh in software with the library's samplers"},
     {"check", cmd_check, help_check, "measure the seam error of a textured mesh and image"},
+    {"export", cmd_export, help_export, "write an atlas and its stitched texture as glTF (.glb)"},
     {"info", cmd_info, help_info, "print the version and, with --devices, the OpenCL devices"},
 };
 #define COMMAND_COUNT (sizeof kCommands / sizeof kCommands[0])

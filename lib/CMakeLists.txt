@@ -25,6 +25,7 @@ add_library(iseam_objects OBJECT
   runtime/reference.cpp
   io/mesh_io.cpp
   io/image_io.cpp
+  io/gltf_io.cpp
   bake.cpp
   render.cpp
   bake_api.cpp
@@ -38,7 +39,7 @@ set_target_properties(iseam_objects PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 find_package(Threads REQUIRED)
-target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB Threads::Threads)
+target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB Threads::Threads)
 
 # runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
 # DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
@@ -64,7 +65,8 @@ if(NOT SKBUILD)  # a wheel holds one file, not a chain of symlinks
     SOVERSION ${PROJECT_VERSION_MAJOR})
 endif()
 # The objects carry no link dependencies into the shared library: name them.
-target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO ZLIB::ZLIB OpenCL::OpenCL Threads::Threads)
+target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB OpenCL::OpenCL
+                      Threads::Threads)
 
 include(GNUInstallDirs)
 if(SKBUILD)

@@ -7,6 +7,7 @@
 #include "handles.hpp"
 #include "input.hpp"
 #include "io/image_io.hpp"
+#include "io/gltf_io.hpp"
 #include "io/mesh_io.hpp"
 #include "runtime/reference.hpp"
 #include "sampler.hpp"
@@ -301,6 +302,16 @@ iseam_status iseam_atlas_write_obj(const iseam_atlas* atlas, const char* path) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(atlas != nullptr && path != nullptr);
         io::write_obj(path, atlas->atlas.mesh);
+    });
+}
+
+iseam_status iseam_mesh_write_gltf(const char* path, const iseam_mesh_desc* mesh, iseam_filter filter,
+                                   const char* texture_path) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(path != nullptr && mesh != nullptr);
+        ISEAM_CHECK(filter >= ISEAM_FILTER_NEAREST && filter <= ISEAM_FILTER_BICUBIC, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "unknown filter %d", int(filter));
+        io::write_gltf(path, mesh_from_desc(*mesh), filter, texture_path ? texture_path : "");
     });
 }
 

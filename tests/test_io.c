@@ -374,6 +374,82 @@ static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
     iseam_atlas_destroy(atlas);
 }
 
+/* glTF: a quad strip with its atlas UVs and a PNG texture, written as .glb
+ * and .gltf and read back: triangles, vertices welded again at equal
+ * positions, UVs with v flipped both ways (equal in float32), the texture
+ * embedded byte for byte, the sampler set for the filter. */
+static void gltf_round_trips_a_mesh_and_embeds_the_texture(void** state) {
+    const double positions[] = {0, 0, 0.1, 1, 0, 0.2, 2, 0, 0.3, 0, 1, 1.0 / 3, 1, 1, 0.5, 2, 1, 0.7};
+    const uint32_t sizes[] = {4, 4};
+    const uint32_t corners[] = {0, 1, 4, 3, 1, 2, 5, 4};
+    const double uvs[] = {0.1, 0.2, 0.4, 0.2, 0.4, 0.7, 0.1, 0.7, 0.5, 0.2, 0.9, 0.2, 0.9, 0.7, 0.5, 0.7};
+    uint8_t pixels[4 * 3 * 2];
+    iseam_image png = {pixels, 4, 2, 3, ISEAM_FORMAT_UINT8, 0};
+    const char* names[2] = {"strip.glb", "strip.gltf"};
+    iseam_mesh_desc desc, back;
+    int k, n;
+    (void)state;
+    for (k = 0; k < (int)sizeof pixels; ++k) pixels[k] = (uint8_t)(37 * k);
+    assert_int_equal(iseam_image_write(path("texture.png"), &png), ISEAM_STATUS_OK);
+    iseam_mesh_desc_init(&desc);
+    desc.positions = positions;
+    desc.vertex_count = 6;
+    desc.facet_sizes = sizes;
+    desc.corners = corners;
+    desc.facet_count = 2;
+    desc.uvs = uvs;
+    for (n = 0; n < 2; ++n) {
+        iseam_mesh* mesh;
+        assert_int_equal(iseam_mesh_write_gltf(path(names[n]), &desc, n ? ISEAM_FILTER_NEAREST : ISEAM_FILTER_BILINEAR,
+                                               path("texture.png")),
+                         ISEAM_STATUS_OK);
+        mesh = read_ok(names[n], &back);
+        assert_int_equal(back.vertex_count, 6);
+        assert_int_equal(back.facet_count, 4); /* two triangles a quad */
+        /* Corner order is kept (fans from corner 0): triangle t of quad q is
+         * (0, t+1, t+2); vertices are renumbered in order of first use. */
+        for (k = 0; k < 12; ++k) {
+            static const int corner_of[12] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+            const int c = corner_of[k];
+            int d;
+            for (d = 0; d < 3; ++d)
+                assert_true(back.positions[3 * back.corners[k] + d] == (double)(float)positions[3 * corners[c] + d]);
+            assert_true((float)back.uvs[2 * k] == (float)uvs[2 * c]);
+            assert_true((float)back.uvs[2 * k + 1] == (float)(1.0 - (double)(float)(1.0 - uvs[2 * c + 1])));
+        }
+        iseam_mesh_destroy(mesh);
+    }
+    {
+        /* The .glb's JSON chunk names the sampler; its binary chunk holds the PNG. */
+        FILE* f = fopen(path("strip.glb"), "rb");
+        FILE* t = fopen(path("texture.png"), "rb");
+        static char glb[1 << 16], tex[4096];
+        size_t glb_n, tex_n, i;
+        int found = 0;
+        assert_non_null(f);
+        assert_non_null(t);
+        glb_n = fread(glb, 1, sizeof glb, f);
+        tex_n = fread(tex, 1, sizeof tex, t);
+        fclose(f), fclose(t);
+        assert_true(glb_n > 20 && memcmp(glb, "glTF", 4) == 0);
+        glb[glb_n < sizeof glb ? glb_n : sizeof glb - 1] = 0;
+        assert_non_null(strstr(glb + 20, "\"magFilter\":9729"));
+        assert_non_null(strstr(glb + 20, "\"iseam_filter\":\"bilinear\""));
+        assert_non_null(strstr(glb + 20, "\"mimeType\":\"image/png\""));
+        for (i = 0; i + tex_n <= glb_n && !found; ++i) found = memcmp(glb + i, tex, tex_n) == 0;
+        assert_true(found);
+    }
+    /* A texture that is neither PNG nor JPEG, and a mesh without UVs: errors, no file. */
+    assert_int_equal(iseam_mesh_write_gltf(path("bad.glb"), &desc, ISEAM_FILTER_BILINEAR, path("strip.gltf")),
+                     ISEAM_STATUS_INVALID_ARGUMENT);
+    desc.uvs = NULL;
+    assert_int_equal(iseam_mesh_write_gltf(path("bad.glb"), &desc, ISEAM_FILTER_BILINEAR, NULL),
+                     ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_false(file_exists("bad.glb"));
+    write_text("broken.glb", "glTF this is not");
+    expect_read_error("broken.glb", ISEAM_STATUS_INVALID_MESH, "broken.glb");
+}
+
 /* --------------------------------------------------------------- images */
 
 static void fill_pattern(void* data, size_t bytes, iseam_format format, uint32_t seed) {
@@ -486,6 +562,7 @@ int main(void) {
         cmocka_unit_test(om_reads_halfedge_uvs),
         cmocka_unit_test(openmesh_non_manifold_is_rejected_with_counts),
         cmocka_unit_test(atlas_obj_round_trips_positions_and_uvs_exactly),
+        cmocka_unit_test(gltf_round_trips_a_mesh_and_embeds_the_texture),
         cmocka_unit_test(images_round_trip_bit_exactly),
         cmocka_unit_test(image_write_refuses_what_the_format_cannot_hold),
         cmocka_unit_test(image_read_errors),

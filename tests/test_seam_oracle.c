@@ -1188,6 +1188,22 @@ static void oracle_generated_models(void** state) {
     g_total_failures = 0;
     n = generated_inputs(list, quick);
     for (k = 0; k < n; ++k) {
+        /* The triangulated cube-sphere also goes through a glTF
+         * file (float32 positions and UVs, vertices split at every UV seam and
+         * welded back by the reader). */
+        if (strcmp(list[k].name, "tri_cube_sphere_3") == 0) {
+            oracle_input gltf;
+            const iseam_mesh_desc d = model_desc(&list[k].model);
+            char dir[] = "/tmp/iseam_oracle_gltf_XXXXXX";
+            assert_non_null(mkdtemp(dir));
+            memset(&gltf, 0, sizeof gltf);
+            snprintf(gltf.name, sizeof gltf.name, "%.80s.glb", list[k].name);
+            snprintf(gltf.path, sizeof gltf.path, "%s/model.glb", dir);
+            assert_int_equal(iseam_mesh_write_gltf(gltf.path, &d, ISEAM_FILTER_BILINEAR, NULL), ISEAM_STATUS_OK);
+            run_input(&gltf, 0, 0);
+            remove(gltf.path);
+            rmdir(dir);
+        }
         run_input(&list[k], !quick, strstr(list[k].name, "~r1") != NULL);
         model_free(&list[k].model);
     }

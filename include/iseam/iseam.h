@@ -143,9 +143,12 @@ ISEAM_API void iseam_mesh_desc_init(iseam_mesh_desc* desc);
 /* A mesh read from a file. */
 typedef struct iseam_mesh iseam_mesh;
 
-/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY, OFF or OM (by
- * extension). Faces without vt leave the mesh without UVs. Errors name the
- * file and line. */
+/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY, OFF, OM or glTF
+ * 2.0 (.gltf, .glb: every triangle primitive, TEXCOORD_0 as the UVs with v
+ * flipped to the bottom-left origin, vertices at bit-identical positions
+ * welded back into one; node transforms not applied), by extension. Faces
+ * without vt leave the mesh without UVs. Errors name the file and line (or
+ * mesh and primitive). */
 ISEAM_API iseam_status iseam_mesh_read(const char* path, iseam_mesh** out_mesh);
 ISEAM_API void iseam_mesh_destroy(iseam_mesh* mesh);
 /* The mesh as arrays, owned by the mesh (uvs NULL when the file had none). */
@@ -154,7 +157,7 @@ ISEAM_API iseam_status iseam_mesh_get_desc(const iseam_mesh* mesh, iseam_mesh_de
 /* ------------------------------------------------------------------- build */
 
 /* Progress: stage is a static name ("input", "transitions", "segment", "texels", "classes",
- * "coalesce", "pack", "stitch map"), fraction in [0,1]. Return nonzero to cancel
+ * "coalesce", "footprints", "seams", "pack", "stitch map"), fraction in [0,1]. Return nonzero to cancel
  * (the build then returns ISEAM_STATUS_CANCELLED). Called on the building thread. */
 typedef int (*iseam_progress_fn)(void* user_data, const char* stage, double fraction);
 
@@ -218,10 +221,21 @@ ISEAM_API const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* atlas);
 ISEAM_API iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out_desc);
 /* The build report as a JSON object (see README: fields). Free with iseam_free(). */
 ISEAM_API char* iseam_atlas_report_json(const iseam_atlas* atlas);
-/* Writes the mesh with its final UVs as OBJ (vt written with 9 significant
- * digits, enough to round-trip float32). Written to a temporary file and
- * renamed, so a failure leaves no file behind. */
+/* Writes the mesh with its final UVs as OBJ (every number the shortest decimal
+ * that reads back as the same double: the UVs are exact). Written to a
+ * temporary file and renamed, so a failure leaves no file behind. */
 ISEAM_API iseam_status iseam_atlas_write_obj(const iseam_atlas* atlas, const char* path);
+
+/* Writes mesh (per-corner UVs required, e.g. an atlas mesh) as glTF 2.0:
+ * path ending in .glb (one binary file) or .gltf (JSON, buffers embedded).
+ * Polygons become triangle fans; UVs are float32 with v flipped to glTF's
+ * top-left origin. texture_path: NULL, or a PNG or JPEG file (the stitched
+ * atlas) embedded unchanged as the base colour texture, its sampler NEAREST
+ * for ISEAM_FILTER_NEAREST and LINEAR otherwise, clamped; the B-spline
+ * filters need the shaders of examples/glsl, which the sampler's extras say.
+ * A failure leaves no file behind. */
+ISEAM_API iseam_status iseam_mesh_write_gltf(const char* path, const iseam_mesh_desc* mesh, iseam_filter filter,
+                                             const char* texture_path);
 
 /* ------------------------------------------------------------ stitch maps */
 

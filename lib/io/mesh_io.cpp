@@ -6,6 +6,7 @@
 #include "io/mesh_io.hpp"
 
 #include "error.hpp"
+#include "io/gltf_io.hpp"
 
 // OpenMesh's VectorT default constructor leaves its elements uninitialised on
 // purpose; GCC then warns inside OpenMesh's property containers at -O2.
@@ -676,6 +677,7 @@ private:
 Mesh read_mesh(const std::string& path) {
     const std::string name = lower(path);
     if (ends_with(name, ".obj") || ends_with(name, ".obj.gz")) return ObjParser(path).parse();
+    if (ends_with(name, ".gltf") || ends_with(name, ".glb")) return read_gltf(path);
     for (const char* ext : {".ply", ".off", ".om"})
         if (ends_with(name, ext)) return read_openmesh(path, ext);
     const size_t slash = path.find_last_of('/');
@@ -684,7 +686,8 @@ Mesh read_mesh(const std::string& path) {
                                 ? std::string("(none)")
                                 : path.substr(dot);
     fail(ISEAM_STATUS_INVALID_ARGUMENT,
-         format("%s: unknown mesh format, extension %s (expected .obj, .obj.gz, .ply, .off or .om)", path.c_str(),
+         format("%s: unknown mesh format, extension %s (expected .obj, .obj.gz, .ply, .off, .om, .gltf or .glb)",
+                path.c_str(),
                 ext.c_str()));
 }
 

@@ -37,6 +37,15 @@ for case in bilinear:2e-6 nearest:0; do
         grep -Eq '^max error +0 ' out.txt || fail "$filter: max error is not 0: $(cat out.txt)"
     fi
 
+    # glTF export: the mesh with the stitched texture embedded; a texture that is
+    # not PNG or JPEG is refused and leaves no file.
+    run export "$filter" "$filter/stitched.png" -o "$filter/atlas.glb"
+    [ "$RC" -eq 0 ] || fail "export: $(cat err.txt)"
+    [ "$(head -c 4 "$filter/atlas.glb")" = glTF ] || fail "$filter/atlas.glb is not a binary glTF"
+    run export "$filter" "$filter/atlas.ism" -o "$filter/bad.glb"
+    [ "$RC" -ne 0 ] && [ ! -e "$filter/bad.glb" ] || fail "export of a non-image texture: rc $RC"
+    grep -q "PNG or JPEG" err.txt || fail "export error does not say what is wrong: $(cat err.txt)"
+
     run stitch "$filter/atlas.ism" "$filter/stitched.png" -o "$filter/twice.png"
     [ "$RC" -eq 0 ] || fail "second stitch: $(cat err.txt)"
     cmp -s "$filter/stitched.png" "$filter/twice.png" || fail "$filter: a second stitch changed the image"

@@ -3,7 +3,7 @@
 
 run --help
 [ "$RC" -eq 0 ] || fail "iseam --help exits $RC"
-for cmd in build stitch check; do grep -q "^  $cmd " out.txt || fail "iseam --help does not list $cmd"; done
+for cmd in build stitch check export; do grep -q "^  $cmd " out.txt || fail "iseam --help does not list $cmd"; done
 
 expect_flags() {
     local cmd=$1
@@ -15,6 +15,7 @@ expect_flags() {
 expect_flags build -o --filter --scale --max-size --no-coalesce --quiet
 expect_flags stitch -o --srgb
 expect_flags check --filter --samples --seed --max-error
+expect_flags export -o --output
 
 run
 [ "$RC" -eq 2 ] || fail "iseam without arguments exits $RC, expected 2"

@@ -242,6 +242,15 @@ class Atlas(ObjectRef):
         """Writes the mesh with its final UVs as OBJ (temporary file + rename)."""
         lib.iseam_atlas_write_obj(self._ptr, fsencode(path))
 
+    def write_gltf(self, path, texture=None):
+        """Writes the mesh with its final UVs as glTF 2.0 (.glb or .gltf), with
+        texture (a PNG or JPEG path: the stitched atlas) embedded, its sampler
+        set for the atlas's filter (iseam_mesh_write_gltf)."""
+        desc = init_struct("iseam_mesh_desc_init")
+        lib.iseam_atlas_get_mesh(self._ptr, ctypes.byref(desc))
+        lib.iseam_mesh_write_gltf(fsencode(path), ctypes.byref(desc), int(self.filter),
+                                  fsencode(texture) if texture is not None else None)
+
     def __repr__(self):
         if self.closed:
             return "<iseam.Atlas closed>"

@@ -252,6 +252,7 @@ FUNCTIONS = {
     # A void pointer, not c_char_p: the blob must go back to iseam_free().
     "iseam_atlas_report_json": (c_void_p, [AtlasRef]),
     "iseam_atlas_write_obj": (_STATUS, [AtlasRef, c_char_p]),
+    "iseam_mesh_write_gltf": (_STATUS, [c_char_p, POINTER(MeshDesc), c_enum, c_char_p]),
     # stitch maps
     "iseam_atlas_stitch_map": (StitchMapRef, [AtlasRef]),
     "iseam_stitch_map_load": (_STATUS, [c_char_p, POINTER(StitchMapRef)]),

@@ -204,10 +204,23 @@ def test_write_obj_round_trips_final_uvs(torus_atlas, tmp_path):
     torus_atlas.write_obj(tmp_path / "atlas.obj")
     back = iseam.read_mesh(tmp_path / "atlas.obj")
     assert np.array_equal(back.facets, torus_atlas.mesh.facets)
-    # vt has 9 significant digits: float32-exact
-    assert np.array_equal(back.uvs.astype(np.float32), torus_atlas.uvs.astype(np.float32))
+    # vt holds the shortest decimal of each double: exact
+    assert np.array_equal(back.uvs, torus_atlas.uvs)
     with pytest.raises(iseam.IoError):
         torus_atlas.write_obj(tmp_path / "no" / "dir" / "atlas.obj")
+
+
+def test_write_gltf_embeds_the_texture_and_reads_back(torus_atlas, tmp_path):
+    image = np.zeros((torus_atlas.height, torus_atlas.width, 3), dtype=np.uint8)
+    iseam.write_image(tmp_path / "texture.png", image)
+    torus_atlas.write_gltf(tmp_path / "atlas.glb", texture=tmp_path / "texture.png")
+    data = (tmp_path / "atlas.glb").read_bytes()
+    assert data[:4] == b"glTF" and (tmp_path / "texture.png").read_bytes() in data
+    back = iseam.read_mesh(tmp_path / "atlas.glb")  # the torus is triangles: same corners, float32 UVs
+    assert len(back.facets) == len(torus_atlas.mesh.facets)
+    assert np.allclose(back.uvs, torus_atlas.uvs, rtol=0, atol=2e-7)  # float32 of u and of 1 - v
+    with pytest.raises(iseam.Error):
+        torus_atlas.write_gltf(tmp_path / "atlas.glb", texture=tmp_path / "atlas.glb")
 
 
 def test_progress_reports_stages_in_order(library, torus_arrays):
