@@ -328,21 +328,29 @@ static void openmesh_non_manifold_is_rejected_with_counts(void** state) {
 
 /* ------------------------------------------------------------ write OBJ */
 
-static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
-    (void)state;
-    /* A 2x1 strip of quads (a valid GPP: both quads in one grid frame). */
-    const double positions[] = {0, 0, 0.1, 1, 0, 0.2, 2, 0, 0.3, 0, 1, 1.0 / 3, 1, 1, 0.5, 2, 1, 0.7};
-    const uint32_t sizes[] = {4, 4};
-    const uint32_t corners[] = {0, 1, 4, 3, 1, 2, 5, 4};
-    const double uvs[] = {0, 0, 1, 0, 1, 1, 0, 1, 1, 0, 2, 0, 2, 1, 1, 1};
+/* A 2x1 strip of quads (a valid GPP with uvs in one grid frame), uvs as given. */
+static const double kStripPositions[] = {0, 0, 0.1, 1, 0, 0.2, 2, 0, 0.3, 0, 1, 1.0 / 3, 1, 1, 0.5, 2, 1, 0.7};
+static const uint32_t kStripSizes[] = {4, 4};
+static const uint32_t kStripCorners[] = {0, 1, 4, 3, 1, 2, 5, 4};
+
+static iseam_mesh_desc strip_desc(const double* uvs) {
     iseam_mesh_desc desc;
     iseam_mesh_desc_init(&desc);
-    desc.positions = positions;
+    desc.positions = kStripPositions;
     desc.vertex_count = 6;
-    desc.facet_sizes = sizes;
-    desc.corners = corners;
+    desc.facet_sizes = kStripSizes;
+    desc.corners = kStripCorners;
     desc.facet_count = 2;
     desc.uvs = uvs;
+    return desc;
+}
+
+static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
+    (void)state;
+    const double uvs[] = {0, 0, 1, 0, 1, 1, 0, 1, 1, 0, 2, 0, 2, 1, 1, 1};
+    const double* positions = kStripPositions;
+    const uint32_t* corners = kStripCorners;
+    iseam_mesh_desc desc = strip_desc(uvs);
     iseam_atlas* atlas = NULL;
     if (iseam_atlas_build(&desc, NULL, &atlas) != ISEAM_STATUS_OK) {
         /* The build pipeline is not this file's subject. */
@@ -358,8 +366,8 @@ static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
     assert_int_equal(back.facet_count, 2);
     assert_int_equal(back.facet_sizes[0], 4); /* polygons stay polygons */
     assert_int_equal(back.facet_sizes[1], 4);
-    assert_memory_equal(back.positions, positions, sizeof positions); /* shortest round-trip decimals */
-    assert_memory_equal(back.corners, corners, sizeof corners);
+    assert_memory_equal(back.positions, positions, sizeof kStripPositions); /* shortest round-trip decimals */
+    assert_memory_equal(back.corners, corners, sizeof kStripCorners);
     /* vt holds the double itself, not a rounding of it. */
     assert_memory_equal(back.uvs, iseam_atlas_uvs(atlas), 16 * sizeof(double));
     iseam_mesh_destroy(mesh);
@@ -379,9 +387,8 @@ static void atlas_obj_round_trips_positions_and_uvs_exactly(void** state) {
  * positions, UVs with v flipped both ways (equal in float32), the texture
  * embedded byte for byte, the sampler set for the filter. */
 static void gltf_round_trips_a_mesh_and_embeds_the_texture(void** state) {
-    const double positions[] = {0, 0, 0.1, 1, 0, 0.2, 2, 0, 0.3, 0, 1, 1.0 / 3, 1, 1, 0.5, 2, 1, 0.7};
-    const uint32_t sizes[] = {4, 4};
-    const uint32_t corners[] = {0, 1, 4, 3, 1, 2, 5, 4};
+    const double* positions = kStripPositions;
+    const uint32_t* corners = kStripCorners;
     const double uvs[] = {0.1, 0.2, 0.4, 0.2, 0.4, 0.7, 0.1, 0.7, 0.5, 0.2, 0.9, 0.2, 0.9, 0.7, 0.5, 0.7};
     uint8_t pixels[4 * 3 * 2];
     iseam_image png = {pixels, 4, 2, 3, ISEAM_FORMAT_UINT8, 0};
@@ -391,13 +398,7 @@ static void gltf_round_trips_a_mesh_and_embeds_the_texture(void** state) {
     (void)state;
     for (k = 0; k < (int)sizeof pixels; ++k) pixels[k] = (uint8_t)(37 * k);
     assert_int_equal(iseam_image_write(path("texture.png"), &png), ISEAM_STATUS_OK);
-    iseam_mesh_desc_init(&desc);
-    desc.positions = positions;
-    desc.vertex_count = 6;
-    desc.facet_sizes = sizes;
-    desc.corners = corners;
-    desc.facet_count = 2;
-    desc.uvs = uvs;
+    desc = strip_desc(uvs);
     for (n = 0; n < 2; ++n) {
         iseam_mesh* mesh;
         assert_int_equal(iseam_mesh_write_gltf(path(names[n]), &desc, n ? ISEAM_FILTER_NEAREST : ISEAM_FILTER_BILINEAR,
