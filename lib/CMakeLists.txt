@@ -26,6 +26,7 @@ add_library(iseam_objects OBJECT
   io/mesh_io.cpp
   io/image_io.cpp
   io/gltf_io.cpp
+  io/ply_io.cpp
   bake.cpp
   render.cpp
   bake_api.cpp

@@ -268,6 +268,88 @@ static void ply_reads_vertex_uvs_per_corner(void** state) {
     iseam_mesh_destroy(mesh);
 }
 
+/* Appends a value of `size` bytes to buf in little- or big-endian order. */
+static void put_value(char* buf, size_t* n, const void* p, int size, int big) {
+    unsigned char b[8];
+    int k;
+    memcpy(b, p, (size_t)size);
+    for (k = 0; k < size; ++k) buf[(*n)++] = (char)b[big ? size - 1 - k : k];
+}
+
+/* Per-corner UVs as a face `texcoord` list (MeshLab's convention): the same
+ * square as two triangles whose shared corners carry different UVs, in ascii
+ * and in both binary byte orders, with an extra vertex property and an extra
+ * element to skip; a list of the wrong length is an error naming the face. */
+static void ply_reads_face_texcoord_lists(void** state) {
+    static const char* header_fmt =
+        "ply\nformat %s 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "property uchar red\nelement face 2\nproperty list uchar int vertex_indices\n"
+        "property list uchar float texcoord\nelement edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    static const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    static const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    static const float tex[2][6] = {{0, 0, 1, 0, 1, 1}, {5, 5, 6, 6, 5, 6}};
+    const char* formats[3] = {"ascii", "binary_little_endian", "binary_big_endian"};
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        char buf[2048];
+        size_t n = (size_t)snprintf(buf, sizeof buf, header_fmt, formats[k]);
+        int v, f, c;
+        iseam_mesh_desc d;
+        iseam_mesh* mesh;
+#define PUT(ptr, size) put_value(buf, &n, (ptr), (size), k == 2)
+        for (v = 0; v < 4; ++v) {
+            const unsigned char red = 200;
+            if (k == 0) n += (size_t)snprintf(buf + n, sizeof buf - n, "%g %g %g 200\n", xyz[v][0], xyz[v][1], xyz[v][2]);
+            else {
+                PUT(&xyz[v][0], 4);
+                PUT(&xyz[v][1], 4);
+                PUT(&xyz[v][2], 4);
+                PUT(&red, 1);
+            }
+        }
+        for (f = 0; f < 2; ++f) {
+            const unsigned char three = 3, six = 6;
+            if (k == 0) {
+                n += (size_t)snprintf(buf + n, sizeof buf - n, "3 %d %d %d 6", faces[f][0], faces[f][1], faces[f][2]);
+                for (c = 0; c < 6; ++c) n += (size_t)snprintf(buf + n, sizeof buf - n, " %g", tex[f][c]);
+                n += (size_t)snprintf(buf + n, sizeof buf - n, "\n");
+            } else {
+                PUT(&three, 1);
+                for (c = 0; c < 3; ++c) PUT(&faces[f][c], 4);
+                PUT(&six, 1);
+                for (c = 0; c < 6; ++c) PUT(&tex[f][c], 4);
+            }
+        }
+        {
+            const int e0 = 0, e1 = 2;
+            if (k == 0) n += (size_t)snprintf(buf + n, sizeof buf - n, "0 2\n");
+            else {
+                PUT(&e0, 4);
+                PUT(&e1, 4);
+            }
+        }
+#undef PUT
+        write_bytes("tex.ply", buf, n);
+        mesh = read_ok("tex.ply", &d);
+        assert_int_equal(d.vertex_count, 4);
+        assert_int_equal(d.facet_count, 2);
+        assert_non_null(d.uvs);
+        for (f = 0; f < 2; ++f)
+            for (c = 0; c < 3; ++c) {
+                assert_int_equal(d.corners[3 * f + c], faces[f][c]);
+                assert_true(d.uvs[6 * f + 2 * c] == tex[f][2 * c] && d.uvs[6 * f + 2 * c + 1] == tex[f][2 * c + 1]);
+            }
+        for (c = 0; c < 12; ++c) assert_true(d.positions[c] == xyz[c / 3][c % 3]);
+        iseam_mesh_destroy(mesh);
+    }
+    write_text("short.ply",
+               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+               "element face 1\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\n"
+               "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n");
+    expect_read_error("short.ply", ISEAM_STATUS_INVALID_MESH, "face 0: texcoord has 4 values for 3 corners");
+}
+
 static void off_reads_polygons(void** state) {
     (void)state;
     write_text("two.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 0\n4 0 1 2 3\n3 1 4 2\n");
@@ -559,6 +641,7 @@ int main(void) {
         cmocka_unit_test(missing_and_unreadable_files_are_io_errors),
         cmocka_unit_test(obj_reads_100k_facets_fast),
         cmocka_unit_test(ply_reads_vertex_uvs_per_corner),
+        cmocka_unit_test(ply_reads_face_texcoord_lists),
         cmocka_unit_test(off_reads_polygons),
         cmocka_unit_test(om_reads_halfedge_uvs),
         cmocka_unit_test(openmesh_non_manifold_is_rejected_with_counts),

@@ -143,7 +143,8 @@ ISEAM_API void iseam_mesh_desc_init(iseam_mesh_desc* desc);
 /* A mesh read from a file. */
 typedef struct iseam_mesh iseam_mesh;
 
-/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY, OFF, OM or glTF
+/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY (vertex u v, or a
+ * face texcoord list: per-corner UVs), OFF, OM or glTF
  * 2.0 (.gltf, .glb: every triangle primitive, TEXCOORD_0 as the UVs with v
  * flipped to the bottom-left origin, vertices at bit-identical positions
  * welded back into one; node transforms not applied), by extension. Faces

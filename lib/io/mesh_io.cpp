@@ -7,6 +7,7 @@
 
 #include "error.hpp"
 #include "io/gltf_io.hpp"
+#include "io/ply_io.hpp"
 
 // OpenMesh's VectorT default constructor leaves its elements uninitialised on
 // purpose; GCC then warns inside OpenMesh's property containers at -O2.
@@ -678,6 +679,7 @@ Mesh read_mesh(const std::string& path) {
     const std::string name = lower(path);
     if (ends_with(name, ".obj") || ends_with(name, ".obj.gz")) return ObjParser(path).parse();
     if (ends_with(name, ".gltf") || ends_with(name, ".glb")) return read_gltf(path);
+    if (ends_with(name, ".ply") && ply_has_corner_texcoords(path)) return read_ply_corner_uvs(path);
     for (const char* ext : {".ply", ".off", ".om"})
         if (ends_with(name, ext)) return read_openmesh(path, ext);
     const size_t slash = path.find_last_of('/');

@@ -1,0 +1,223 @@
+// PLY with per-corner UVs (face texcoord lists).
+#include "io/ply_io.hpp"
+
+#include "error.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace iseam::io {
+
+namespace {
+
+struct Property {
+    std::string name, type;       // scalar type, or the item type of a list
+    std::string count_type;       // empty: not a list
+};
+
+struct Element {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<Property> properties;
+};
+
+struct Header {
+    enum Format { Ascii, Little, Big } format = Ascii;
+    std::vector<Element> elements;
+    size_t data_start = 0;  // byte offset of the first element
+};
+
+int type_size(const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+}
+
+Header parse_header(const std::string& path, const std::string& data) {
+    Header h;
+    size_t pos = 0, line_no = 0;
+    auto next_line = [&](std::string& line) {
+        if (pos >= data.size()) return false;
+        const size_t end = data.find('\n', pos);
+        line = data.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        pos = end == std::string::npos ? data.size() : end + 1;
+        ++line_no;
+        return true;
+    };
+    std::string line;
+    ISEAM_CHECK(next_line(line) && line == "ply", ISEAM_STATUS_INVALID_MESH, "%s:1: not a PLY file (no 'ply' magic)",
+                path.c_str());
+    while (next_line(line)) {
+        std::istringstream in(line);
+        std::string word;
+        in >> word;
+        if (word == "end_header") {
+            h.data_start = pos;
+            return h;
+        }
+        if (word == "format") {
+            std::string f;
+            in >> f;
+            ISEAM_CHECK(f == "ascii" || f == "binary_little_endian" || f == "binary_big_endian",
+                        ISEAM_STATUS_INVALID_MESH, "%s:%zu: unknown PLY format '%s'", path.c_str(), line_no, f.c_str());
+            h.format = f == "ascii" ? Header::Ascii : f == "binary_little_endian" ? Header::Little : Header::Big;
+        } else if (word == "element") {
+            Element e;
+            in >> e.name >> e.count;
+            ISEAM_CHECK(!in.fail(), ISEAM_STATUS_INVALID_MESH, "%s:%zu: malformed element line", path.c_str(), line_no);
+            h.elements.push_back(e);
+        } else if (word == "property") {
+            ISEAM_CHECK(!h.elements.empty(), ISEAM_STATUS_INVALID_MESH, "%s:%zu: property before any element",
+                        path.c_str(), line_no);
+            Property p;
+            std::string t;
+            in >> t;
+            if (t == "list") in >> p.count_type >> p.type >> p.name;
+            else p.type = t, in >> p.name;
+            ISEAM_CHECK(!in.fail() && type_size(p.type) > 0 && (p.count_type.empty() || type_size(p.count_type) > 0),
+                        ISEAM_STATUS_INVALID_MESH, "%s:%zu: malformed or unknown property '%s'", path.c_str(), line_no,
+                        line.c_str());
+            h.elements.back().properties.push_back(p);
+        }
+    }
+    fail(ISEAM_STATUS_INVALID_MESH, format("%s: PLY header has no 'end_header'", path.c_str()));
+}
+
+// Values in file order, whatever the format.
+class Values {
+public:
+    Values(const std::string& path, const std::string& data, const Header& h)
+        : path_(path), data_(data), format_(h.format), pos_(h.data_start), text_(data.substr(h.data_start)) {}
+    double next(const std::string& type, const char* what) {
+        if (format_ == Header::Ascii) {
+            double v;
+            text_ >> v;
+            ISEAM_CHECK(!text_.fail(), ISEAM_STATUS_INVALID_MESH, "%s: %s: missing or malformed number", path_.c_str(),
+                        what);
+            return v;
+        }
+        const int n = type_size(type);
+        ISEAM_CHECK(pos_ + size_t(n) <= data_.size(), ISEAM_STATUS_INVALID_MESH, "%s: %s: file ends early",
+                    path_.c_str(), what);
+        unsigned char b[8];
+        std::memcpy(b, data_.data() + pos_, size_t(n));
+        pos_ += size_t(n);
+        const bool little = format_ == Header::Little;
+        uint64_t u = 0;
+        for (int k = 0; k < n; ++k) u |= uint64_t(b[little ? k : n - 1 - k]) << (8 * k);
+        if (type == "float" || type == "float32") {
+            float f;
+            const uint32_t w = uint32_t(u);
+            std::memcpy(&f, &w, 4);
+            return f;
+        }
+        if (type == "double" || type == "float64") {
+            double d;
+            std::memcpy(&d, &u, 8);
+            return d;
+        }
+        const bool is_signed = type == "char" || type == "int8" || type == "short" || type == "int16" ||
+                               type == "int" || type == "int32";
+        if (is_signed && n < 8 && (u >> (8 * n - 1)) & 1) return double(int64_t(u) - (int64_t(1) << (8 * n)));
+        return double(u);
+    }
+
+private:
+    const std::string& path_;
+    const std::string& data_;
+    Header::Format format_;
+    size_t pos_;
+    std::istringstream text_;
+};
+
+std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    ISEAM_CHECK(in.good(), ISEAM_STATUS_IO_ERROR, "%s: cannot open: %s", path.c_str(), std::strerror(errno));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
+bool ply_has_corner_texcoords(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(1 << 16, '\0');
+    in.read(&head[0], std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
+    const size_t end = head.find("end_header");
+    if (head.compare(0, 3, "ply") != 0 || end == std::string::npos) return false;
+    std::istringstream lines(head.substr(0, end));
+    std::string line, element;
+    while (std::getline(lines, line)) {
+        std::istringstream in_line(line);
+        std::string w, a, b, c, name;
+        in_line >> w;
+        if (w == "element") in_line >> element;
+        if (w == "property" && element == "face" && (in_line >> a >> b >> c >> name) && a == "list" &&
+            name == "texcoord")
+            return true;
+    }
+    return false;
+}
+
+Mesh read_ply_corner_uvs(const std::string& path) {
+    const std::string data = read_all(path);
+    const Header h = parse_header(path, data);
+    Values values(path, data, h);
+    Mesh m;
+    std::vector<uint32_t> sizes;
+    for (const Element& e : h.elements) {
+        const bool vertex = e.name == "vertex", face = e.name == "face";
+        for (uint64_t i = 0; i < e.count; ++i) {
+            double xyz[3] = {0, 0, 0};
+            int have = 0;
+            std::vector<double> indices, texcoords;
+            const std::string what = format("%s %llu", e.name.c_str(), (unsigned long long)i);
+            for (const Property& p : e.properties) {
+                if (!p.count_type.empty()) {
+                    const double n = values.next(p.count_type, what.c_str());
+                    ISEAM_CHECK(n >= 0 && n <= 1e6, ISEAM_STATUS_INVALID_MESH, "%s: %s: list of %g items",
+                                path.c_str(), what.c_str(), n);
+                    std::vector<double> items(static_cast<size_t>(n));
+                    for (double& v : items) v = values.next(p.type, what.c_str());
+                    if (face && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = std::move(items);
+                    else if (face && p.name == "texcoord") texcoords = std::move(items);
+                    continue;
+                }
+                const double v = values.next(p.type, what.c_str());
+                if (vertex && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z')
+                    xyz[p.name[0] - 'x'] = v, have |= 1 << (p.name[0] - 'x');
+            }
+            if (vertex) {
+                ISEAM_CHECK(have == 7, ISEAM_STATUS_INVALID_MESH, "%s: %s has no x, y and z", path.c_str(),
+                            what.c_str());
+                m.positions.insert(m.positions.end(), xyz, xyz + 3);
+            } else if (face) {
+                ISEAM_CHECK(indices.size() >= 3, ISEAM_STATUS_INVALID_MESH, "%s: %s has %zu corners", path.c_str(),
+                            what.c_str(), indices.size());
+                ISEAM_CHECK(texcoords.size() == 2 * indices.size(), ISEAM_STATUS_INVALID_MESH,
+                            "%s: %s: texcoord has %zu values for %zu corners (2 per corner)", path.c_str(),
+                            what.c_str(), texcoords.size(), indices.size());
+                for (double v : indices) {
+                    ISEAM_CHECK(v >= 0 && v < double(UINT32_MAX), ISEAM_STATUS_INVALID_MESH,
+                                "%s: %s: vertex index %g out of range", path.c_str(), what.c_str(), v);
+                    m.corners.push_back(uint32_t(v));
+                }
+                m.uvs.insert(m.uvs.end(), texcoords.begin(), texcoords.end());
+                sizes.push_back(uint32_t(indices.size()));
+            }
+        }
+    }
+    ISEAM_CHECK(!sizes.empty(), ISEAM_STATUS_INVALID_MESH, "%s: no faces", path.c_str());
+    m.set_facet_sizes(std::move(sizes));
+    return m;
+}
+
+}  // namespace iseam::io
