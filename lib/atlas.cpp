@@ -162,6 +162,31 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     r.gpp_stats = gpp.stats;
     const double area = gpp_area(mesh, gpp);
     uint32_t k = o.scale ? o.scale : automatic_scale(area, std::min(1024u, o.max_size));
+    // Fail fast: the footprints cover at least the facets' area (every point of
+    // a facet lies in the cell of a texel it requires), so a scale whose
+    // texel area exceeds the largest atlas cannot pack. An automatic scale is
+    // halved as the retry below would; an explicit one is an error naming
+    // the size it needs, before any per-texel work.
+    {
+        const bool fixed = o.fixed_width && o.fixed_height;
+        uint32_t side = o.max_size;
+        if (o.power_of_two)
+            while (side & (side - 1)) side &= side - 1;
+        const double limit = fixed ? double(o.fixed_width) * o.fixed_height : double(side) * side;
+        auto needed = [&](uint32_t scale) { return area * double(scale) * double(scale); };
+        if (o.scale == 0)
+            while (k > 1 && needed(k) > limit) k = k > 2 ? std::max(2u, (k / 2) & ~1u) : 1;
+        const double side_needed = std::ceil(std::sqrt(needed(k)));
+        if (fixed)
+            ISEAM_CHECK(needed(k) <= limit, ISEAM_STATUS_LIMIT_EXCEEDED,
+                        "scale %u needs at least %.0f atlas texels (%.0f x %.0f if square), more than the fixed size "
+                        "%u x %u holds; lower the scale or enlarge the atlas",
+                        k, needed(k), side_needed, side_needed, o.fixed_width, o.fixed_height);
+        ISEAM_CHECK(needed(k) <= limit, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "scale %u needs at least %.0f atlas texels (%.0f x %.0f if square), more than the maximum size "
+                    "%u (%u x %u) holds; lower the scale or raise the maximum size",
+                    k, needed(k), side_needed, side_needed, side, side, side);
+    }
     clock.lap("transitions");
 
     progress("segment", 0);

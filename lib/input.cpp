@@ -51,6 +51,10 @@ void validate_mesh(const Mesh& m) {
                         v, m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
     for (size_t f = 0; f < m.facet_count(); ++f) {
         const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        // Several stages visit a facet's corners once per texel or per corner.
+        ISEAM_CHECK(e - b <= ISEAM_MAX_FACET_CORNERS, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "facet %zu has %u corners; at most %u are accepted (split the polygon)", f, e - b,
+                    unsigned(ISEAM_MAX_FACET_CORNERS));
         for (uint32_t c = b; c < e; ++c) {
             ISEAM_CHECK(m.corners[c] < m.vertex_count(), bad, "facet %zu corner %u: vertex index %u out of range (%zu vertices)",
                         f, c - b, m.corners[c], m.vertex_count());

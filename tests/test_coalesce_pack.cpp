@@ -222,6 +222,27 @@ static void seam_classes_do_not_depend_on_key_width_or_threads(void** state) {
     model_free(&m), model_free(&r);
 }
 
+// A scale whose texel area cannot fit the largest atlas fails before any
+// per-texel work, naming the size it needs; an automatic scale is lowered.
+static void a_scale_too_large_for_the_maximum_size_fails_up_front(void** state) {
+    (void)state;
+    model_mesh m;
+    assert_int_equal(model_cube_sphere(4, &m), 0);
+    BuildOptions o;
+    o.scale = 4096;
+    o.max_size = 64;
+    Error e = expect_error([&] { build_atlas(mesh_of(m), o); });
+    assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
+    assert_true(contains(e.what(), "scale 4096 needs at least") && contains(e.what(), "maximum size 64 (64 x 64)"));
+    o.fixed_width = 32, o.fixed_height = 16;
+    e = expect_error([&] { build_atlas(mesh_of(m), o); });
+    assert_true(contains(e.what(), "fixed size 32 x 16"));
+    o.scale = 0, o.fixed_width = o.fixed_height = 0;
+    const Atlas a = build_atlas(mesh_of(m), o);
+    assert_true(a.width <= 64 && a.height <= 64);
+    model_free(&m);
+}
+
 static void progress_callback_can_cancel(void** state) {
     (void)state;
     model_mesh m;
@@ -246,6 +267,7 @@ int main(void) {
         cmocka_unit_test(atlas_facets_do_not_overlap),
         cmocka_unit_test(builds_are_byte_identical),
         cmocka_unit_test(progress_callback_can_cancel),
+        cmocka_unit_test(a_scale_too_large_for_the_maximum_size_fails_up_front),
         cmocka_unit_test(seam_classes_do_not_depend_on_key_width_or_threads),
         cmocka_unit_test(charts_never_cross_a_firewall),
         cmocka_unit_test(fixed_size_too_small_is_an_error),

@@ -81,6 +81,29 @@ static void polygon_mesh_without_uvs_is_split_into_quads(void** state) {
     model_free(&cube);
 }
 
+// A facet of more than ISEAM_MAX_FACET_CORNERS corners is refused up front,
+// naming it; one of exactly that many is accepted.
+static void facets_beyond_the_corner_limit_are_refused(void** state) {
+    (void)state;
+    for (uint32_t n : {uint32_t(ISEAM_MAX_FACET_CORNERS), uint32_t(ISEAM_MAX_FACET_CORNERS + 1)}) {
+        Mesh m;
+        for (uint32_t k = 0; k < n; ++k) {
+            const double a = 2 * M_PI * k / n;
+            m.positions.insert(m.positions.end(), {std::cos(a), std::sin(a), 0.0});
+            m.uvs.insert(m.uvs.end(), {3 * std::cos(a), 3 * std::sin(a)});
+            m.corners.push_back(k);
+        }
+        m.set_facet_sizes({n});
+        if (n == ISEAM_MAX_FACET_CORNERS) {
+            validate_mesh(m);
+            continue;
+        }
+        Error e = expect_error([&] { validate_mesh(m); });
+        assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
+        assert_true(contains(e.what(), "facet 0 has 1025 corners"));
+    }
+}
+
 static void torus_transitions_are_integer_shifts(void** state) {
     (void)state;
     model_mesh m;
@@ -195,6 +218,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cube_sphere_has_eight_plus_quarter_singularities),
         cmocka_unit_test(polygon_mesh_without_uvs_is_split_into_quads),
+        cmocka_unit_test(facets_beyond_the_corner_limit_are_refused),
         cmocka_unit_test(torus_transitions_are_integer_shifts),
         cmocka_unit_test(rerandomised_gpp_keeps_its_singularities),
         cmocka_unit_test(welding_removes_rounding_noise_and_snaps_singular_vertices),

@@ -117,6 +117,10 @@ ISEAM_API iseam_status iseam_filter_parse(const char* name, iseam_filter* filter
 
 /* ------------------------------------------------------------------ meshes */
 
+/* The most corners a facet may have (ISEAM_STATUS_LIMIT_EXCEEDED above):
+ * several build stages visit a facet's corners once per texel. */
+#define ISEAM_MAX_FACET_CORNERS 1024
+
 /* A mesh given as plain arrays; nothing is owned. Shapes:
  *   positions      #V by 3 doubles
  *   facet_sizes    #F corner counts (>= 3); NULL means every facet is a triangle
