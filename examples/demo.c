@@ -93,6 +93,7 @@ static int seam_pictures(const char* out_dir, const iseam_mesh_desc* desc) {
     iseam_bake_options bo;
     iseam_bake_options_init(&bo);
     bo.frequency = frequency;
+    bo.pattern_size = 1; /* per world unit (the pictures were made so) */
     iseam_mesh_desc mesh;
     iseam_atlas_get_mesh(atlas, &mesh);
     iseam_seam_error_result before, after;

@@ -845,7 +845,8 @@ static void help_bake(FILE* out) {
             "  --map MAP            the atlas's stitch map (default: atlas.ism beside ATLAS_MESH)\n"
             "  --size WxH           atlas size, instead of the map's\n"
             "  --filter F           the atlas's filter, instead of the map's\n"
-            "  --frequency F        pattern cells or stripe periods per world unit (default 4)\n"
+            "  --frequency F        pattern cells or stripe periods across the model's longest\n"
+            "                       bounding-box side, whatever its size (default 8)\n"
             "  --max-distance D     largest accepted distance to SOURCE, world units (default: 2%% of\n"
             "                       the atlas mesh's bounding-box diagonal)\n"
             "  -h, --help           this help\n");
@@ -1022,7 +1023,7 @@ static void help_render(FILE* out) {
             "  --zoom-on-seams        look closely at the longest seam edge instead\n"
             "  --diff-procedural NAME colour |IMAGE - pattern NAME at the 3D point| x gain per channel,\n"
             "                         so that seams (and any baking error) stand out\n"
-            "  --frequency F          of the pattern, as in 'iseam bake' (default 4)\n"
+            "  --frequency F          of the pattern, as in 'iseam bake' (default 8)\n"
             "  --gain G               amplification of the difference (default 8)\n"
             "  --no-shading           no Lambert shading (never shaded in diff mode)\n"
             "  -h, --help             this help\n");

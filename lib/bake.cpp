@@ -114,6 +114,19 @@ double linf_distance(const double c[2], const double t[3][2]) {
     return s;
 }
 
+// Longest side of the mesh's bounding box (0 for a mesh without extent).
+double longest_side(const Mesh& mesh) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (size_t v = 0; v < mesh.vertex_count(); ++v)
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], mesh.positions[3 * v + a]);
+            hi[a] = std::max(hi[a], mesh.positions[3 * v + a]);
+        }
+    double side = 0;
+    for (int a = 0; a < 3; ++a) side = std::max(side, hi[a] - lo[a]);
+    return side;
+}
+
 double diagonal(const Mesh& mesh) {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
@@ -128,7 +141,7 @@ double diagonal(const Mesh& mesh) {
 
 }  // namespace
 
-Pattern parse_pattern(const char* name, double frequency) {
+Pattern parse_pattern(const char* name, double frequency, double size, const Mesh* mesh) {
     ISEAM_CHECK(name != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "pattern name is NULL");
     Pattern p;
     if (!std::strcmp(name, "checker")) p.kind = Pattern::Checker;
@@ -137,7 +150,10 @@ Pattern parse_pattern(const char* name, double frequency) {
     else fail(ISEAM_STATUS_INVALID_ARGUMENT, format("unknown pattern '%s' (expected checker, noise or stripes)", name));
     ISEAM_CHECK(std::isfinite(frequency) && frequency > 0, ISEAM_STATUS_INVALID_ARGUMENT,
                 "pattern frequency %g must be finite and > 0", frequency);
-    p.frequency = frequency;
+    ISEAM_CHECK(std::isfinite(size) && size >= 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                "pattern size %g must be finite and >= 0", size);
+    if (size == 0 && mesh) size = longest_side(*mesh);
+    p.frequency = size > 0 ? frequency / size : frequency;
     return p;
 }
 

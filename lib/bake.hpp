@@ -14,12 +14,15 @@ namespace iseam {
 // A built-in 3D pattern, evaluated at world-space points.
 struct Pattern {
     enum Kind { Checker, Noise, Stripes } kind = Noise;
-    double frequency = 4.0;  // cells (checker, noise) or stripe periods per world unit
+    double frequency = 8.0;  // cells (checker, noise) or stripe periods per world unit
 };
 
-// "checker", "noise", "stripes"; throws INVALID_ARGUMENT naming the pattern and
-// the known ones. frequency must be finite and > 0.
-Pattern parse_pattern(const char* name, double frequency);
+// "checker", "noise", "stripes", with `frequency` cells across `size` world
+// units, or across the longest side of mesh's bounding box when size is 0
+// (per world unit without a mesh). Throws INVALID_ARGUMENT naming the pattern
+// and the known ones, or a frequency that is not finite and > 0, or a size
+// that is not finite and >= 0.
+Pattern parse_pattern(const char* name, double frequency, double size, const Mesh* mesh);
 
 // RGB in [0, 1] at p. Deterministic: value noise from a fixed integer hash.
 void eval_pattern(const Pattern& pattern, const double p[3], float rgb[3]);

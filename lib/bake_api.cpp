@@ -36,7 +36,7 @@ void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pat
                           const iseam_image* out) {
     iseam_bake_options defaults;
     const iseam_bake_options& o = bake_options(options, defaults);
-    const Pattern p = parse_pattern(pattern, o.frequency);
+    const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, &mesh);
     check_filter(filter);
     const ImageView v = view_of(out, "bake");
     store_rgba(bake_procedural(mesh, filter, v.width, v.height, p), v);
@@ -50,8 +50,9 @@ void iseam_bake_options_init(iseam_bake_options* o) {
     if (!o) return;
     std::memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
-    o->frequency = 4.0;
+    o->frequency = 8.0;
     o->max_distance = 0.0;
+    o->pattern_size = 0.0;
 }
 
 iseam_status iseam_bake_procedural(const iseam_mesh_desc* mesh, iseam_filter filter, const char* pattern,
@@ -76,7 +77,8 @@ iseam_status iseam_pattern_eval(const char* pattern, const iseam_bake_options* o
     return guarded([&] {
         ISEAM_REQUIRE_ARG(point != nullptr && out_rgb != nullptr);
         iseam_bake_options defaults;
-        const Pattern p = parse_pattern(pattern, bake_options(options, defaults).frequency);
+        const iseam_bake_options& o = bake_options(options, defaults);
+        const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, nullptr);
         eval_pattern(p, point, out_rgb);
     });
 }
@@ -132,7 +134,8 @@ void iseam_render_options_init(iseam_render_options* o) {
     o->elevation = 20;
     o->fov = 40;
     o->diff_gain = 8;
-    o->frequency = 4;
+    o->frequency = 8;
+    o->pattern_size = 0;
     o->shading = 1;
 }
 
@@ -164,7 +167,7 @@ iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* textur
         r.output_uvs = options->output_uvs != 0;
         Pattern diff;
         if (options->diff_pattern) {
-            diff = parse_pattern(options->diff_pattern, options->frequency);
+            diff = parse_pattern(options->diff_pattern, options->frequency, options->pattern_size, &m);
             r.diff = &diff;
         }
         const std::vector<float> rgb = render(m, tex, r, pic.width, pic.height);

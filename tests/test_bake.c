@@ -97,6 +97,41 @@ static void procedural_bake_then_stitch_has_no_seam_error(void** state) {
     }
 }
 
+/* The default frequency counts cells across the model, so the same atlas
+ * baked on the model scaled 256 times gives the same image (a power of two:
+ * exactly); counted per world unit (pattern_size 1) it does not. */
+static void pattern_frequency_follows_the_model_size(void** state) {
+    iseam_atlas* atlas = build(ISEAM_FILTER_BILINEAR, 4);
+    const uint32_t w = iseam_atlas_width(atlas), h = iseam_atlas_height(atlas);
+    iseam_image small = new_image(w, h, 4, 0.0f), large = new_image(w, h, 4, 0.0f);
+    iseam_mesh_desc mesh, scaled;
+    iseam_bake_options per_unit;
+    double* positions;
+    size_t k;
+    (void)state;
+    iseam_mesh_desc_init(&mesh);
+    iseam_atlas_get_mesh(atlas, &mesh);
+    positions = malloc(3 * mesh.vertex_count * sizeof(double));
+    assert_non_null(positions);
+    for (k = 0; k < 3 * mesh.vertex_count; ++k) positions[k] = 256 * mesh.positions[k];
+    scaled = mesh;
+    scaled.positions = positions;
+    assert_int_equal(iseam_bake_procedural(&mesh, ISEAM_FILTER_BILINEAR, "noise", NULL, &small), ISEAM_STATUS_OK);
+    assert_int_equal(iseam_bake_procedural(&scaled, ISEAM_FILTER_BILINEAR, "noise", NULL, &large), ISEAM_STATUS_OK);
+    assert_memory_equal(small.data, large.data, (size_t)w * h * 4 * sizeof(float));
+    iseam_bake_options_init(&per_unit);
+    per_unit.pattern_size = 1;
+    assert_int_equal(iseam_bake_procedural(&scaled, ISEAM_FILTER_BILINEAR, "noise", &per_unit, &large), ISEAM_STATUS_OK);
+    assert_true(memcmp(small.data, large.data, (size_t)w * h * 4 * sizeof(float)) != 0);
+    per_unit.pattern_size = -1;
+    assert_int_equal(iseam_bake_procedural(&mesh, ISEAM_FILTER_BILINEAR, "noise", &per_unit, &large),
+                     ISEAM_STATUS_INVALID_ARGUMENT);
+    free(positions);
+    free(small.data);
+    free(large.data);
+    iseam_atlas_destroy(atlas);
+}
+
 /* Nearest reads the ring of texels just outside an edge that runs along a
  * cell boundary (its influence cells are closed): the bake fills it, so a
  * smooth pattern is already close to seamless before stitching (an unfilled
@@ -133,9 +168,20 @@ static void procedural_bake_holds_the_pattern_inside_facets(void** state) {
     iseam_mesh_desc mesh;
     size_t f, c0 = 0, checked = 0, zeros = 0, i;
     (void)state;
+    iseam_bake_options across; /* the defaults count cells across the model's longest side */
     iseam_mesh_desc_init(&mesh);
     iseam_atlas_get_mesh(atlas, &mesh);
     assert_int_equal(iseam_atlas_bake_procedural(atlas, "checker", NULL, &im), ISEAM_STATUS_OK);
+    iseam_bake_options_init(&across);
+    {
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+        size_t v;
+        int a;
+        for (v = 0; v < mesh.vertex_count; ++v)
+            for (a = 0; a < 3; ++a)
+                lo[a] = fmin(lo[a], mesh.positions[3 * v + a]), hi[a] = fmax(hi[a], mesh.positions[3 * v + a]);
+        for (a = 0; a < 3; ++a) across.pattern_size = fmax(across.pattern_size, hi[a] - lo[a]);
+    }
     for (i = 0; i < (size_t)w * h; ++i) {
         const float* p = (const float*)im.data + 4 * i;
         assert_true(p[3] == 0.0f || p[3] == 1.0f);
@@ -174,7 +220,7 @@ static void procedural_bake_holds_the_pattern_inside_facets(void** state) {
             }
             for (a = 0; a < 3; ++a)
                 for (k = 0; k < 3; ++k) p[k] += l[a] * mesh.positions[3 * c[a] + k];
-            assert_int_equal(iseam_pattern_eval("checker", NULL, p, want), ISEAM_STATUS_OK);
+            assert_int_equal(iseam_pattern_eval("checker", &across, p, want), ISEAM_STATUS_OK);
             for (k = 0; k < 3; ++k) assert_float_equal(texel(&im, (uint32_t)tx, (uint32_t)ty, k), want[k], 1e-6);
             ++checked;
         }
@@ -205,6 +251,7 @@ static void rebake_from_textured_source_reproduces_the_pattern(void** state) {
     (void)state;
     iseam_bake_options_init(&opt);
     opt.frequency = 2;
+    opt.pattern_size = 1; /* per world unit: iseam_pattern_eval below has no mesh */
     iseam_mesh_desc_init(&ma);
     iseam_mesh_desc_init(&mb);
     iseam_atlas_get_mesh(a, &ma);
@@ -373,6 +420,7 @@ static void bad_inputs_give_errors_and_leave_the_image(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(pattern_frequency_follows_the_model_size),
         cmocka_unit_test(nearest_bake_fills_the_ring_outside_cell_boundary_edges),
         cmocka_unit_test(procedural_bake_then_stitch_has_no_seam_error),
         cmocka_unit_test(procedural_bake_holds_the_pattern_inside_facets),

@@ -397,10 +397,15 @@ ISEAM_API iseam_status iseam_seam_error(const iseam_mesh_desc* mesh, const iseam
 
 typedef struct iseam_bake_options {
     size_t struct_size;      /* sizeof(iseam_bake_options) */
-    double frequency;        /* procedural patterns: cells or stripe periods per world unit; default 4 */
+    double frequency;        /* procedural patterns: cells or stripe periods across pattern_size;
+                                default 8 */
     double max_distance;     /* source baking: largest accepted distance from a texel's surface point
                                 to the source surface, world units; 0 = 2% of the atlas mesh's
                                 bounding-box diagonal (default 0) */
+    double pattern_size;     /* the length, in world units, that frequency counts across; 0 = the
+                                longest side of the mesh's bounding box, so a pattern looks the same
+                                on a model of any size (iseam_pattern_eval, which has no mesh, then
+                                counts per world unit); default 0 */
 } iseam_bake_options;
 
 ISEAM_API void iseam_bake_options_init(iseam_bake_options* options);
@@ -456,11 +461,12 @@ typedef struct iseam_render_options {
     const char* diff_pattern;  /* non-NULL: colour |texture - pattern at the 3D point| x diff_gain
                                   per channel instead of the texture (no shading); default NULL */
     double diff_gain;          /* default 8 */
-    double frequency;          /* of diff_pattern, as in iseam_bake_options; default 4 */
+    double frequency;          /* of diff_pattern, as in iseam_bake_options; default 8 */
     int shading;               /* Lambert with a head light; default 1 */
     int output_uvs;            /* write the interpolated (u, v, 1) of each covered pixel instead of a
                                   colour, (0, 0, 0) elsewhere (a float32 picture keeps them exact
                                   to float): for checking what the sampler was given; default 0 */
+    double pattern_size;       /* of diff_pattern, as in iseam_bake_options; default 0 */
 } iseam_render_options;
 
 ISEAM_API void iseam_render_options_init(iseam_render_options* options);

@@ -140,6 +140,7 @@ class BakeOptions(Structure):
         ("struct_size", c_size_t),
         ("frequency", c_double),
         ("max_distance", c_double),
+        ("pattern_size", c_double),
     ]
 
 
@@ -165,6 +166,7 @@ class RenderOptions(Structure):
         ("frequency", c_double),
         ("shading", c_int),
         ("output_uvs", c_int),
+        ("pattern_size", c_double),
     ]
 
 
