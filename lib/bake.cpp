@@ -9,6 +9,7 @@
 #include "sampler.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -114,29 +115,26 @@ double linf_distance(const double c[2], const double t[3][2]) {
     return s;
 }
 
-// Longest side of the mesh's bounding box (0 for a mesh without extent).
-double longest_side(const Mesh& mesh) {
+// The sides of the mesh's bounding box.
+std::array<double, 3> box_sides(const Mesh& mesh) {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
         for (int a = 0; a < 3; ++a) {
             lo[a] = std::min(lo[a], mesh.positions[3 * v + a]);
             hi[a] = std::max(hi[a], mesh.positions[3 * v + a]);
         }
-    double side = 0;
-    for (int a = 0; a < 3; ++a) side = std::max(side, hi[a] - lo[a]);
-    return side;
+    return {std::max(0.0, hi[0] - lo[0]), std::max(0.0, hi[1] - lo[1]), std::max(0.0, hi[2] - lo[2])};
+}
+
+// Longest side of the mesh's bounding box (0 for a mesh without extent).
+double longest_side(const Mesh& mesh) {
+    const std::array<double, 3> s = box_sides(mesh);
+    return std::max({s[0], s[1], s[2]});
 }
 
 double diagonal(const Mesh& mesh) {
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (size_t v = 0; v < mesh.vertex_count(); ++v)
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], mesh.positions[3 * v + a]);
-            hi[a] = std::max(hi[a], mesh.positions[3 * v + a]);
-        }
-    double d = 0;
-    for (int a = 0; a < 3; ++a) d += (hi[a] - lo[a]) * (hi[a] - lo[a]);
-    return std::sqrt(d);
+    const std::array<double, 3> s = box_sides(mesh);
+    return std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
 }
 
 }  // namespace
