@@ -120,6 +120,35 @@ static int parse_u32_option(const char* name, const char* s, uint32_t* out) {
     return 1;
 }
 
+/* A byte count: an integer with an optional K, M, G or T (powers of 1024), or
+ * "none" for no limit (UINT64_MAX). */
+static int parse_bytes_option(const char* name, const char* s, uint64_t* out) {
+    static const char units[] = "KMGT";
+    char* end = NULL;
+    unsigned long long v;
+    const char* unit;
+    if (strcmp(s, "none") == 0) {
+        *out = UINT64_MAX;
+        return 1;
+    }
+    errno = 0;
+    v = (*s >= '0' && *s <= '9') ? strtoull(s, &end, 10) : 0;
+    if (!end || errno != 0 || v == 0 || (*end && (end[1] || !(unit = strchr(units, *end))))) {
+        usage_error("%s expects a size such as 2G, 512M or 1048576 (bytes), or 'none'; got '%s'", name, s);
+        return 0;
+    }
+    if (*end) {
+        int shift = 10 * (int)(unit - units + 1);
+        if (v > (UINT64_MAX >> shift)) {
+            usage_error("%s: %s is too large", name, s);
+            return 0;
+        }
+        v <<= shift;
+    }
+    *out = v;
+    return 1;
+}
+
 static int parse_filter_option(const char* s, iseam_filter* out) {
     if (iseam_filter_parse(s, out) != ISEAM_STATUS_OK) {
         usage_error("--filter: %s", iseam_last_error());
@@ -327,6 +356,9 @@ static void help_build(FILE* out) {
             "  --size WxH         exactly this atlas size; fails if the charts do not fit\n"
             "  --threads N        build threads, 1 to 1024 (default: all cores); the outputs are\n"
             "                     the same bytes for any N\n"
+            "  --max-memory SIZE  fail at once if the build's estimate of its memory exceeds SIZE\n"
+            "                     (bytes, or with K, M, G, T: 512M, 4G; 'none': no limit); default\n"
+            "                     half of this machine's memory\n"
             "  --quiet            print nothing but errors (no progress, no summary)\n"
             "  -h, --help         this help\n");
 }
@@ -395,6 +427,10 @@ static int cmd_build(int argc, char** argv) {
                     usage_error("--threads must be in [1, 1024]; omit it for all cores");
                     return EXIT_USAGE;
                 }
+            } else if (is_option(a, "--max-memory", &v)) {
+                if (!(v = option_value(argc, argv, &i, "--max-memory", v)) ||
+                    !parse_bytes_option("--max-memory", v, &options.max_memory))
+                    return EXIT_USAGE;
             } else if (strcmp(a, "--power-of-two") == 0) {
                 options.power_of_two = 1;
             } else if (strcmp(a, "--square") == 0) {

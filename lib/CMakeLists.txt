@@ -19,6 +19,7 @@ add_library(iseam_objects OBJECT
   place.cpp
   stitch_map.cpp
   build_stitch_map.cpp
+  budget.cpp
   atlas.cpp
   sampler.cpp
   seam_metric.cpp

@@ -46,9 +46,10 @@ BuildOptions build_options_of(const iseam_build_options* o) {
                 sizeof(iseam_build_options));
     ISEAM_CHECK(o->filter >= ISEAM_FILTER_NEAREST && o->filter <= ISEAM_FILTER_BICUBIC, ISEAM_STATUS_INVALID_ARGUMENT,
                 "unknown filter %d", int(o->filter));
-    ISEAM_CHECK(o->scale <= 4096, ISEAM_STATUS_INVALID_ARGUMENT, "scale %u is too large (at most 4096)", o->scale);
-    ISEAM_CHECK(o->max_size >= 1 && o->max_size <= 65536, ISEAM_STATUS_INVALID_ARGUMENT,
-                "max_size %u out of range [1, 65536]", o->max_size);
+    ISEAM_CHECK(o->scale <= ISEAM_MAX_SCALE, ISEAM_STATUS_INVALID_ARGUMENT, "scale %u is too large (at most %u)",
+                o->scale, ISEAM_MAX_SCALE);
+    ISEAM_CHECK(o->max_size >= 1 && o->max_size <= ISEAM_MAX_ATLAS_SIDE, ISEAM_STATUS_INVALID_ARGUMENT,
+                "max_size %u out of range [1, %u]", o->max_size, ISEAM_MAX_ATLAS_SIDE);
     ISEAM_CHECK(o->gpp_tolerance > 0 && o->gpp_tolerance < 0.5, ISEAM_STATUS_INVALID_ARGUMENT,
                 "gpp_tolerance %g out of range (0, 0.5)", o->gpp_tolerance);
     ISEAM_CHECK((o->fixed_width == 0) == (o->fixed_height == 0), ISEAM_STATUS_INVALID_ARGUMENT,
@@ -61,6 +62,7 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     BuildOptions b;
     b.filter = o->filter;
     b.threads = o->threads;
+    b.max_memory = o->max_memory;
     b.firewalls = o->firewalls != 0;
     b.region_facets = o->region_facets;
     b.rotate_charts = o->rotate_charts != 0;
@@ -272,7 +274,7 @@ void iseam_atlas_destroy(iseam_atlas* atlas) {
 
 uint32_t iseam_atlas_width(const iseam_atlas* a) { return a ? a->atlas.width : 0; }
 uint32_t iseam_atlas_height(const iseam_atlas* a) { return a ? a->atlas.height : 0; }
-iseam_filter iseam_atlas_filter(const iseam_atlas* a) { return a ? a->atlas.filter : ISEAM_FILTER_BILINEAR; }
+iseam_filter iseam_atlas_filter(const iseam_atlas* a) { return a ? a->atlas.filter : ISEAM_FILTER_INVALID; }
 uint32_t iseam_atlas_scale(const iseam_atlas* a) { return a ? a->atlas.scale : 0; }
 size_t iseam_atlas_corner_count(const iseam_atlas* a) { return a ? a->atlas.mesh.corner_count() : 0; }
 const double* iseam_atlas_uvs(const iseam_atlas* a) { return a ? a->atlas.mesh.uvs.data() : nullptr; }
@@ -408,7 +410,7 @@ iseam_status iseam_stitch_map_create(iseam_filter filter, uint32_t width, uint32
                                      const uint32_t* waves_per_level, const iseam_wave_view* waves,
                                      iseam_stitch_map** out_map) {
     return guarded([&] {
-        ISEAM_REQUIRE_ARG(out_map != nullptr && levels >= 1 && levels <= 17 && waves_per_level != nullptr);
+        ISEAM_REQUIRE_ARG(out_map != nullptr && levels >= 1 && levels <= ISEAM_MAX_STITCH_LEVELS && waves_per_level != nullptr);
         StitchMap map;
         map.filter = filter;
         map.width = width;

@@ -1,6 +1,7 @@
 // The build pipeline (DESIGN §4): stages in order, timings and the report.
 #include "atlas.hpp"
 
+#include "budget.hpp"
 #include "build_stitch_map.hpp"
 #include "error.hpp"
 #include "parallel.hpp"
@@ -17,6 +18,7 @@
 namespace iseam {
 
 void Progress::operator()(const char* stage, double fraction) const {
+    stage_ = stage;
     if (fn_ && fn_(user_, stage, fraction) != 0)
         fail(ISEAM_STATUS_CANCELLED, format("build cancelled by the progress callback (stage '%s')", stage));
 }
@@ -41,18 +43,6 @@ private:
     Clock::time_point start_, stage_start_;
 };
 
-// Sum of |facet area| in grid units squared (fan of the welded corners).
-double gpp_area(const Mesh& m, const Gpp& gpp) {
-    double total = 0;
-    for (size_t f = 0; f < m.facet_count(); ++f) {
-        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-        i128 twice = 0;
-        for (uint32_t c = b + 1; c + 1 < e; ++c) twice += orient(gpp.fixed_uv[b], gpp.fixed_uv[c], gpp.fixed_uv[c + 1]);
-        total += std::fabs(double(twice)) / 2 / double(kFixedOne) / double(kFixedOne);
-    }
-    return total;
-}
-
 // Default scale (documented in iseam.h and README): the even k in [2, 64]
 // nearest to the k whose atlas side would be min(1024, max_size) texels at a
 // fill ratio of 0.65 (what firewalls and the packer typically reach). Even k
@@ -65,7 +55,6 @@ uint32_t automatic_scale(double area, uint32_t side) {
     const uint32_t even = 2 * uint32_t(std::lround(k / 2));
     return std::min(64u, std::max(2u, even));
 }
-
 
 // Coalescing grows and frees many small maps on several threads; the C
 // library keeps their pages for reuse, but the next stages allocate a few
@@ -134,13 +123,10 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     return s;
 }
 
-}  // namespace
-
-Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
+Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     Atlas a;
     Report& r = a.report;
     StageClock clock(r);
-    Progress progress(o.progress, o.progress_user_data);
     const unsigned threads = thread_count(o.threads);
 
     progress("input", 0);
@@ -160,33 +146,12 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     progress("transitions", 0);
     const Gpp gpp = compute_gpp(mesh, conn, o.gpp_tolerance);
     r.gpp_stats = gpp.stats;
-    const double area = gpp_area(mesh, gpp);
-    uint32_t k = o.scale ? o.scale : automatic_scale(area, std::min(1024u, o.max_size));
-    // Fail fast: the footprints cover at least the facets' area (every point of
-    // a facet lies in the cell of a texel it requires), so a scale whose
-    // texel area exceeds the largest atlas cannot pack. An automatic scale is
-    // halved as the retry below would; an explicit one is an error naming
-    // the size it needs, before any per-texel work.
-    {
-        const bool fixed = o.fixed_width && o.fixed_height;
-        uint32_t side = o.max_size;
-        if (o.power_of_two)
-            while (side & (side - 1)) side &= side - 1;
-        const double limit = fixed ? double(o.fixed_width) * o.fixed_height : double(side) * side;
-        auto needed = [&](uint32_t scale) { return area * double(scale) * double(scale); };
-        if (o.scale == 0)
-            while (k > 1 && needed(k) > limit) k = k > 2 ? std::max(2u, (k / 2) & ~1u) : 1;
-        const double side_needed = std::ceil(std::sqrt(needed(k)));
-        if (fixed)
-            ISEAM_CHECK(needed(k) <= limit, ISEAM_STATUS_LIMIT_EXCEEDED,
-                        "scale %u needs at least %.0f atlas texels (%.0f x %.0f if square), more than the fixed size "
-                        "%u x %u holds; lower the scale or enlarge the atlas",
-                        k, needed(k), side_needed, side_needed, o.fixed_width, o.fixed_height);
-        ISEAM_CHECK(needed(k) <= limit, ISEAM_STATUS_LIMIT_EXCEEDED,
-                    "scale %u needs at least %.0f atlas texels (%.0f x %.0f if square), more than the maximum size "
-                    "%u (%u x %u) holds; lower the scale or raise the maximum size",
-                    k, needed(k), side_needed, side_needed, side, side, side);
-    }
+    // Fail fast, before any per-texel work (lib/budget.hpp): a scale the
+    // atlas or the memory budget cannot hold is an error naming what it needs.
+    const MeshMeasure measure = measure_mesh(mesh, gpp);
+    const double area = measure.area;
+    const FilterGeometry g = filter_geometry(o.filter);
+    uint32_t k = fit_scale(measure, g, automatic_scale(area, std::min(1024u, o.max_size)), o);
     clock.lap("transitions");
 
     progress("segment", 0);
@@ -203,7 +168,6 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
 
     // Texels to packing depend on the scale. An automatic scale that makes the
     // atlas exceed max_size is halved and the stages rerun.
-    const FilterGeometry g = filter_geometry(o.filter);
     const size_t laps_before = r.seconds.size();
     ScaledStages s;
     for (;;) {
@@ -258,6 +222,21 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     progress("stitch map", 1.0);
     clock.total();
     return a;
+}
+
+}  // namespace
+
+Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
+    Progress progress(o.progress, o.progress_user_data);
+    try {
+        return build_stages(std::move(mesh), o, progress);
+    } catch (const std::bad_alloc&) {
+        // The up-front estimate (lib/budget.cpp) passed, but the machine had less.
+        fail(ISEAM_STATUS_OUT_OF_MEMORY,
+             format("out of memory in the '%s' stage: an allocation failed (the memory budget, max_memory, was "
+                    "not reached by the build's estimate); lower the scale or free memory",
+                    progress.stage()));
+    }
 }
 
 std::string report_json(const Atlas& a) {

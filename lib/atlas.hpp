@@ -21,6 +21,7 @@ struct BuildOptions {
     bool power_of_two = false, square = false;
     uint32_t fixed_width = 0, fixed_height = 0;
     double gpp_tolerance = 1e-4;
+    uint64_t max_memory = 0;  // bytes the build may estimate to need; 0 = default_memory_budget()
     unsigned threads = 0;  // 0 = all hardware threads; the result is the same for any count
     iseam_progress_fn progress = nullptr;
     void* progress_user_data = nullptr;

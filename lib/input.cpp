@@ -14,26 +14,49 @@ void Mesh::set_facet_sizes(std::vector<uint32_t> sizes) {
     for (size_t f = 0; f < facet_sizes.size(); ++f) facet_offsets[f + 1] = facet_offsets[f] + facet_sizes[f];
 }
 
+namespace {
+
+// The header's size limits (ISEAM_MAX_FACETS ...), checked before any array
+// of that size is read or allocated.
+void check_mesh_counts(uint64_t facets, uint64_t vertices, uint64_t corners, const char* what) {
+    ISEAM_CHECK(facets <= ISEAM_MAX_FACETS, ISEAM_STATUS_LIMIT_EXCEEDED, "%s has %llu facets, at most %u are accepted",
+                what, (unsigned long long)facets, ISEAM_MAX_FACETS);
+    ISEAM_CHECK(vertices <= ISEAM_MAX_VERTICES, ISEAM_STATUS_LIMIT_EXCEEDED,
+                "%s has %llu vertices, at most %u are accepted", what, (unsigned long long)vertices,
+                ISEAM_MAX_VERTICES);
+    ISEAM_CHECK(corners <= ISEAM_MAX_CORNERS, ISEAM_STATUS_LIMIT_EXCEEDED, "%s has %llu corners, at most %u are accepted",
+                what, (unsigned long long)corners, ISEAM_MAX_CORNERS);
+}
+
+void check_facet_size(uint64_t f, uint64_t corners) {
+    ISEAM_CHECK(corners >= 3, ISEAM_STATUS_INVALID_MESH, "facet %llu has %llu corners (at least 3 are needed)",
+                (unsigned long long)f, (unsigned long long)corners);
+    // Several stages visit a facet's corners once per texel or per corner.
+    ISEAM_CHECK(corners <= ISEAM_MAX_FACET_CORNERS, ISEAM_STATUS_LIMIT_EXCEEDED,
+                "facet %llu has %llu corners; at most %u are accepted (split the polygon)", (unsigned long long)f,
+                (unsigned long long)corners, ISEAM_MAX_FACET_CORNERS);
+}
+
+}  // namespace
+
 Mesh mesh_from_desc(const iseam_mesh_desc& d) {
     const auto bad = ISEAM_STATUS_INVALID_MESH;
     ISEAM_CHECK(d.facet_count > 0, bad, "mesh has no facets");
     ISEAM_CHECK(d.vertex_count > 0 && d.positions, bad, "mesh has no vertices (positions NULL or vertex_count 0)");
     ISEAM_CHECK(d.corners, bad, "mesh corners array is NULL");
-    ISEAM_CHECK(d.facet_count < (1u << 30) && d.vertex_count < (1u << 31), ISEAM_STATUS_LIMIT_EXCEEDED,
-                "mesh too large: %zu facets, %zu vertices", d.facet_count, d.vertex_count);
+    check_mesh_counts(d.facet_count, d.vertex_count, 0, "the mesh");
     Mesh m;
     std::vector<uint32_t> sizes(d.facet_count, 3);
+    uint64_t total = 3 * uint64_t(d.facet_count);
     if (d.facet_sizes) {
-        uint64_t total = 0;
+        total = 0;
         for (size_t f = 0; f < d.facet_count; ++f) {
-            ISEAM_CHECK(d.facet_sizes[f] >= 3 && d.facet_sizes[f] <= 1024, bad, "facet %zu has %u corners", f,
-                        d.facet_sizes[f]);
+            check_facet_size(f, d.facet_sizes[f]);
             sizes[f] = d.facet_sizes[f];
             total += sizes[f];
         }
-        ISEAM_CHECK(total < (1u << 31), ISEAM_STATUS_LIMIT_EXCEEDED, "mesh too large: %llu corners",
-                    (unsigned long long)total);
     }
+    check_mesh_counts(d.facet_count, d.vertex_count, total, "the mesh");
     m.set_facet_sizes(std::move(sizes));
     m.positions.assign(d.positions, d.positions + 3 * d.vertex_count);
     m.corners.assign(d.corners, d.corners + m.facet_offsets.back());
@@ -45,16 +68,14 @@ Mesh mesh_from_desc(const iseam_mesh_desc& d) {
 void validate_mesh(const Mesh& m) {
     const auto bad = ISEAM_STATUS_INVALID_MESH;
     ISEAM_CHECK(m.facet_count() > 0, bad, "mesh has no facets");
+    check_mesh_counts(m.facet_count(), m.vertex_count(), m.corner_count(), "the mesh");
     for (size_t v = 0; v < m.vertex_count(); ++v)
         for (int a = 0; a < 3; ++a)
             ISEAM_CHECK(std::isfinite(m.positions[3 * v + a]), bad, "vertex %zu has a non-finite position (%g, %g, %g)",
                         v, m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
     for (size_t f = 0; f < m.facet_count(); ++f) {
         const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
-        // Several stages visit a facet's corners once per texel or per corner.
-        ISEAM_CHECK(e - b <= ISEAM_MAX_FACET_CORNERS, ISEAM_STATUS_LIMIT_EXCEEDED,
-                    "facet %zu has %u corners; at most %u are accepted (split the polygon)", f, e - b,
-                    unsigned(ISEAM_MAX_FACET_CORNERS));
+        check_facet_size(f, e - b);
         for (uint32_t c = b; c < e; ++c) {
             ISEAM_CHECK(m.corners[c] < m.vertex_count(), bad, "facet %zu corner %u: vertex index %u out of range (%zu vertices)",
                         f, c - b, m.corners[c], m.vertex_count());
@@ -152,8 +173,8 @@ bool split_into_quads(Mesh& m) {
     for (size_t f = 0; f < nf && all_quads; ++f) all_quads = m.facet_size(f) == 4;
     if (all_quads) return false;
     const size_t nc = m.corner_count();
-    ISEAM_CHECK(nv + nc + nf < (size_t(1) << 32) && 4 * nc < (size_t(1) << 32), ISEAM_STATUS_LIMIT_EXCEEDED,
-                "mesh too large to split into quads (%zu vertices, %zu corners)", nv, nc);
+    // One quad per corner, a vertex per facet centroid and per edge midpoint.
+    check_mesh_counts(nc, uint64_t(nv) + nc + nf, 4 * uint64_t(nc), "the mesh split into quads");
     // Midpoints by edge (smaller vertex, larger vertex), numbered in order of first use.
     std::vector<std::pair<uint64_t, uint32_t>> edges(nc);  // (edge key, corner)
     for (size_t f = 0; f < nf; ++f)

@@ -791,8 +791,8 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     ISEAM_CHECK((o.fixed_width == 0) == (o.fixed_height == 0), ISEAM_STATUS_INVALID_ARGUMENT,
                 "packing: fixed_width and fixed_height must be both zero or both nonzero (%u, %u)", o.fixed_width,
                 o.fixed_height);
-    ISEAM_CHECK(o.max_size >= 1 && o.max_size <= 65536, ISEAM_STATUS_INVALID_ARGUMENT,
-                "packing: max_size %u out of range [1, 65536]", o.max_size);
+    ISEAM_CHECK(o.max_size >= 1 && o.max_size <= ISEAM_MAX_ATLAS_SIDE, ISEAM_STATUS_INVALID_ARGUMENT,
+                "packing: max_size %u out of range [1, %u]", o.max_size, ISEAM_MAX_ATLAS_SIDE);
     ISEAM_CHECK(o.padding <= 4096, ISEAM_STATUS_INVALID_ARGUMENT, "packing: padding %u is too large (at most 4096)",
                 o.padding);
     // The largest sides the result may have.

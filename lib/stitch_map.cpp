@@ -27,9 +27,9 @@ void validate_stitch_map(const StitchMap& map) {
     const auto bad = ISEAM_STATUS_INVALID_STITCH_MAP;
     ISEAM_CHECK(map.filter >= ISEAM_FILTER_NEAREST && map.filter <= ISEAM_FILTER_BICUBIC, bad,
                 "stitch map: unknown filter %d", int(map.filter));
-    ISEAM_CHECK(map.width >= 1 && map.height >= 1 && map.width <= 65536 && map.height <= 65536, bad,
+    ISEAM_CHECK(map.width >= 1 && map.height >= 1 && map.width <= ISEAM_MAX_ATLAS_SIDE && map.height <= ISEAM_MAX_ATLAS_SIDE, bad,
                 "stitch map: atlas size %ux%u out of range", map.width, map.height);
-    ISEAM_CHECK(!map.levels.empty() && map.levels.size() <= 17, bad, "stitch map: %zu levels", map.levels.size());
+    ISEAM_CHECK(!map.levels.empty() && map.levels.size() <= ISEAM_MAX_STITCH_LEVELS, bad, "stitch map: %zu levels", map.levels.size());
     for (size_t l = 0; l < map.levels.size(); ++l) {
         const StitchLevel& level = map.levels[l];
         const uint32_t w = std::max(1u, map.width >> l), h = std::max(1u, map.height >> l);
@@ -50,6 +50,9 @@ void validate_stitch_map(const StitchMap& map) {
             for (size_t r = 0; r < wave.dst.size(); ++r) {
                 ISEAM_CHECK(wave.offsets[r] < wave.offsets[r + 1], bad,
                             "stitch map: level %zu wave %zu row %zu has no terms or decreasing offsets", l, k, r);
+                ISEAM_CHECK(wave.offsets[r + 1] - wave.offsets[r] <= ISEAM_MAX_ROW_TERMS, bad,
+                            "stitch map: level %zu wave %zu row %zu has %u terms, at most %u are accepted", l, k, r,
+                            wave.offsets[r + 1] - wave.offsets[r], ISEAM_MAX_ROW_TERMS);
                 ISEAM_CHECK(wave.dst[r] < n, bad, "stitch map: level %zu wave %zu row %zu writes texel %u >= %llu",
                             l, k, r, wave.dst[r], (unsigned long long)n);
                 written.emplace_back(wave.dst[r], uint32_t(k));
@@ -172,7 +175,7 @@ StitchMap deserialize_stitch_map(const uint8_t* data, size_t size) {
     map.width = r.u32("width");
     map.height = r.u32("height");
     const uint32_t levels = r.u32("levels");
-    ISEAM_CHECK(levels >= 1 && levels <= 17, bad, "stitch map: %u levels", levels);
+    ISEAM_CHECK(levels >= 1 && levels <= ISEAM_MAX_STITCH_LEVELS, bad, "stitch map: %u levels", levels);
     for (uint32_t l = 0; l < levels; ++l) {
         StitchLevel level;
         level.width = r.u32("level width");

@@ -83,6 +83,7 @@ set_tests_properties(io PROPERTIES LABELS "io" TIMEOUT 60)
 set(ISEAM_CLI_BAD_INPUTS
   missing_file garbage_file truncated_mesh no_uvs nan_position inf_uv
   non_manifold_edge non_manifold_off not_grid_preserving scale_zero atlas_too_large
+  scale_beyond_max_size memory_budget allocation_failure huge_polygon
   write_failure_rolls_back corrupted_stitch_map truncated_stitch_map wrong_image_size)
 set(ISEAM_CLI_TESTS)
 foreach(case IN LISTS ISEAM_CLI_BAD_INPUTS)
@@ -96,6 +97,13 @@ foreach(script usage stitch_roundtrip determinism)
   list(APPEND ISEAM_CLI_TESTS cli_${script})
 endforeach()
 set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES LABELS "cli;io" TIMEOUT 60 SKIP_RETURN_CODE 77)
+if(ISEAM_SANITIZE)
+  # Relaxes the time and memory bounds of expect_quick_failure (common.sh) and
+  # skips what the sanitizers' runtime cannot run (address-space limits).
+  set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES ENVIRONMENT "ISEAM_TEST_SLOW=1;ISEAM_TEST_SANITIZED=1")
+elseif(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES ENVIRONMENT "ISEAM_TEST_SLOW=1")
+endif()
 # --- end CLI tests (io)
 
 # --- stage tests (lead): C++ tests of lib/ internals, linked to the objects
@@ -185,6 +193,24 @@ endforeach()
 add_test(NAME cli_bake_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bake_render.sh $<TARGET_FILE:iseam_cli>)
 set_tests_properties(cli_bake_render PROPERTIES LABELS "bake;cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 # --- end bake tests (bake)
+
+# --- limits tests: the header's limits, the memory budget, NULL handles (issue 14)
+add_executable(test_limits test_limits.c)
+target_include_directories(test_limits PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_options(test_limits PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_limits PRIVATE iseam::iseam iseam_models PkgConfig::CMOCKA m)
+add_test(NAME limits COMMAND test_limits)
+set_tests_properties(limits PROPERTIES TIMEOUT 60)
+
+# Concurrent builds and stitches, reference and OpenCL (also run under
+# ThreadSanitizer by scripts/test).
+find_package(Threads REQUIRED)
+add_executable(test_concurrency test_concurrency.c)
+target_include_directories(test_concurrency PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_options(test_concurrency PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_concurrency PRIVATE iseam::iseam iseam_models PkgConfig::CMOCKA Threads::Threads m)
+add_test(NAME concurrency COMMAND test_concurrency)
+set_tests_properties(concurrency PROPERTIES TIMEOUT 300)
 
 # --- pack tests (packer)
 # The raster packer (lib/pack.*, DESIGN §4.7) on generated footprints: C++

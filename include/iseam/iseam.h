@@ -107,6 +107,7 @@ typedef enum iseam_filter {
     ISEAM_FILTER_BILINEAR = 1,
     ISEAM_FILTER_BIQUADRATIC = 2,
     ISEAM_FILTER_BICUBIC = 3,
+    ISEAM_FILTER_INVALID = -1,  /* what iseam_atlas_filter(NULL) returns */
     ISEAM_FILTER_MAX_ENUM = 0x7fffffff
 } iseam_filter;
 
@@ -117,9 +118,20 @@ ISEAM_API iseam_status iseam_filter_parse(const char* name, iseam_filter* filter
 
 /* ------------------------------------------------------------------ meshes */
 
-/* The most corners a facet may have (ISEAM_STATUS_LIMIT_EXCEEDED above):
- * several build stages visit a facet's corners once per texel. */
-#define ISEAM_MAX_FACET_CORNERS 1024
+/* Limits, each inclusive; above one a call fails with ISEAM_STATUS_LIMIT_EXCEEDED
+ * (ISEAM_STATUS_INVALID_ARGUMENT for option values, ISEAM_STATUS_INVALID_STITCH_MAP
+ * for a map) and a message giving the figure, before the work it would take.
+ * Corners per facet: several build stages visit a facet's corners once per
+ * texel. Facets, vertices and corners: indices are 32-bit; they apply after a
+ * quad split too (which makes one facet and four corners per input corner). */
+#define ISEAM_MAX_FACET_CORNERS 1024u
+#define ISEAM_MAX_FACETS 0x3fffffffu
+#define ISEAM_MAX_VERTICES 0x7fffffffu
+#define ISEAM_MAX_CORNERS 0x7fffffffu
+#define ISEAM_MAX_SCALE 4096u             /* iseam_build_options.scale */
+#define ISEAM_MAX_ATLAS_SIDE 65536u       /* iseam_build_options.max_size; stitch map width, height */
+#define ISEAM_MAX_STITCH_LEVELS 17u       /* MIP levels of a stitch map (65536 down to 1) */
+#define ISEAM_MAX_ROW_TERMS 256u          /* source terms of one stitch map row */
 
 /* A mesh given as plain arrays; nothing is owned. Shapes:
  *   positions      #V by 3 doubles
@@ -192,6 +204,14 @@ typedef struct iseam_build_options {
                                   1024; 0 = all hardware threads (default). The outputs are
                                   byte-identical for any count. The progress callback is
                                   still called on the building thread only. */
+    uint64_t max_memory;       /* memory budget, bytes: before any per-texel work the build
+                                  estimates its peak memory from the scale, the facets' GPP
+                                  perimeters and the corner count, and fails with
+                                  ISEAM_STATUS_LIMIT_EXCEEDED naming the figure if it exceeds
+                                  this (an automatic scale is halved first); 0 = half the
+                                  machine's physical memory (default), UINT64_MAX = no limit.
+                                  An allocation that fails anyway gives
+                                  ISEAM_STATUS_OUT_OF_MEMORY. */
 } iseam_build_options;
 
 ISEAM_API void iseam_build_options_init(iseam_build_options* options);

@@ -116,6 +116,63 @@ atlas_too_large)
     # gives a 4x4 atlas for the 3x3 grid), so it must be explicit here.
     expect_build_failure "maximum size" grid.obj --scale 2 --max-size 4
     ;;
+scale_beyond_max_size)
+    # Issue 14: a scale whose texels the largest atlas cannot hold (here 150
+    # million texels for a 64 x 64 atlas; the 96-facet cube-sphere took over
+    # 13 GB before this check) fails before any per-texel work.
+    write_grid_obj grid.obj
+    expect_quick_failure "needs at least 150994944 atlas texels" build grid.obj -o out --scale 4096 --max-size 64
+    [ ! -e out ] || fail "out was left behind"
+    ;;
+memory_budget)
+    # The up-front memory estimate against --max-memory: an explicit scale
+    # that needs more fails naming the figure; an automatic one is lowered.
+    write_grid_obj grid.obj
+    expect_quick_failure "more than the memory budget of 2.00 MiB" build grid.obj -o out --scale 1024 --max-size 65536 \
+        --max-memory 2M
+    grep -qE "scale 1024 needs about [0-9]+ MiB of memory" err.txt || fail "no figure in: $(cat err.txt)"
+    [ ! -e out ] || fail "out was left behind"
+    run build grid.obj -o auto --max-memory 1M --quiet
+    [ "$RC" -eq 0 ] || fail "an automatic scale under a 1 MiB budget: $(cat err.txt)"
+    expect_quick_failure "even at scale 1" build grid.obj -o out --max-memory 1K
+    expect_failure "--max-memory expects a size" build grid.obj -o out --max-memory 12Q
+    [ "$RC" -eq 2 ] || fail "a bad --max-memory is a usage error (exit 2), got $RC"
+    ;;
+allocation_failure)
+    # Allocations that fail although the estimate fit the budget (a small
+    # address-space limit, budget off): "out of memory" naming the stage and
+    # exit status 1, never an abort, at every limit tried. A limit under which
+    # the process cannot even load its shared libraries (iseam --version
+    # fails: one of them aborts in its initialiser) is skipped; at least one
+    # limit must make the build itself run out. ulimit -v and the sanitizers'
+    # shadow memory exclude each other: skipped there.
+    [ "${ISEAM_TEST_SANITIZED:-0}" = "1" ] && skip "address-space limits do not work under the sanitizers"
+    write_grid_obj grid.obj
+    ran_out=0
+    for limit_mb in 400 500 600 700 800 1000 1200; do
+        (ulimit -v $((limit_mb * 1024)) && "$ISEAM" --version) >/dev/null 2>&1 || continue
+        rm -rf out
+        ISEAM_WRAP="prlimit --as=$((limit_mb * 1048576))"
+        run build grid.obj -o out --scale 4096 --max-size 65536 --max-memory none --quiet
+        ISEAM_WRAP=
+        [ "$RC" -lt 128 ] || fail "under a $limit_mb MB limit the build crashed (exit $RC): $(cat err.txt)"
+        if [ "$RC" -ne 0 ]; then
+            [ "$RC" -eq 1 ] || fail "under a $limit_mb MB limit: exit $RC, expected 1: $(cat err.txt)"
+            grep -qE "out of memory in the '[a-z ]+' stage" err.txt || fail "under $limit_mb MB: $(cat err.txt)"
+            [ ! -e out ] || fail "out was left behind"
+            ran_out=$((ran_out + 1))
+            echo "ok: $limit_mb MB: $(cat err.txt)"
+        fi
+    done
+    [ "$ran_out" -gt 0 ] || fail "no limit made the build run out of memory"
+    ;;
+huge_polygon)
+    # One polygon of 70,000 corners (it took 42 s before the limit).
+    awk 'BEGIN { n = 70000; for (i = 0; i < n; ++i) printf "v %.9f %.9f 0\n", cos(6.283185307 * i / n), sin(6.283185307 * i / n);
+                 printf "f"; for (i = 1; i <= n; ++i) printf " %d", i; printf "\n" }' >polygon.obj
+    expect_quick_failure "facet 0 has 70000 corners; at most 1024 are accepted" build polygon.obj -o out
+    [ ! -e out ] || fail "out was left behind"
+    ;;
 write_failure_rolls_back)
     # atlas.obj is written, then atlas.ism cannot replace a directory of that
     # name: atlas.obj must be removed again, the directory left as it was.

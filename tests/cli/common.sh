@@ -22,7 +22,8 @@ skip() {
 # run ARGS...: runs iseam, stdout in out.txt, stderr in err.txt, status in $RC.
 # A sanitizer report fails the test whatever the exit status.
 run() {
-    "$ISEAM" "$@" >out.txt 2>err.txt
+    # shellcheck disable=SC2086
+    ${ISEAM_WRAP:-} "$ISEAM" "$@" >out.txt 2>err.txt
     RC=$?
     if grep -qE 'ERROR: (Address|Leak)Sanitizer|runtime error:' err.txt; then
         fail "iseam $*: sanitizer report: $(cat err.txt)"
@@ -39,6 +40,35 @@ expect_failure() {
     [ "$RC" -lt 128 ] || fail "iseam $* crashed (exit status $RC): $(cat err.txt)"
     grep -qF -- "$word" err.txt || fail "iseam $*: stderr does not mention '$word': $(cat err.txt)"
     echo "ok: iseam $* -> exit $RC: $(head -n 3 err.txt | tr '\n' ' ')"
+}
+
+# expect_quick_failure WORD ARGS...: expect_failure, and the failure takes
+# under a second of CPU time (user + system: a loaded machine does not make
+# it flaky) and under 100 MB more memory than `iseam --version` (which is
+# mostly the shared libraries). Needs GNU time (/usr/bin/time); sanitizer
+# builds (ISEAM_TEST_SLOW=1) get 10 s and 1 GB, their runtime being slower
+# and larger.
+expect_quick_failure() {
+    local word=$1 max_s=1 max_kb=102400 base_kb peak_kb seconds
+    shift
+    [ "${ISEAM_TEST_SLOW:-0}" = "1" ] && max_s=10 max_kb=1048576
+    if [ ! -x /usr/bin/time ]; then
+        echo "note: no /usr/bin/time: time and memory not checked"
+        expect_failure "$word" "$@"
+        return
+    fi
+    /usr/bin/time -f "%e %M" -o base.txt "$ISEAM" --version >/dev/null 2>&1
+    base_kb=$(awk '{print $2}' base.txt)
+    ISEAM_WRAP="/usr/bin/time -f %U_%S_%M -o usage.txt"
+    expect_failure "$word" "$@"
+    ISEAM_WRAP=
+    seconds=$(tail -n 1 usage.txt | tr '_' ' ' | awk '{print $1 + $2}')
+    peak_kb=$(tail -n 1 usage.txt | tr '_' ' ' | awk '{print $3}')
+    awk -v s="$seconds" -v m="$max_s" 'BEGIN { exit !(s < m) }' ||
+        fail "iseam $* took $seconds s of CPU time to fail (at most $max_s s)"
+    [ $((peak_kb - base_kb)) -lt "$max_kb" ] ||
+        fail "iseam $* used $((peak_kb - base_kb)) KB more than iseam --version (at most $max_kb KB)"
+    echo "ok: failed in $seconds s of CPU time, $(((peak_kb - base_kb) / 1024)) MB over the process baseline"
 }
 
 # expect_empty_dir DIR: DIR exists and holds nothing (no output, no temporary file).

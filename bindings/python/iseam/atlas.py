@@ -33,6 +33,7 @@ _OPTIONS = {
     "fixed_width": as_uint,
     "fixed_height": as_uint,
     "threads": as_uint,
+    "max_memory": lambda v, name: as_uint(v, name, 64),
 }
 _FLAGS = {name for name, conv in _OPTIONS.items() if conv is _flag}
 
@@ -90,7 +91,8 @@ def _install_unraisable_hook():
 
 def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, filter=None, scale=None,
           max_size=None, coalesce=None, gpp_tolerance=None, firewalls=None, region_facets=None, rotate_charts=None,
-          power_of_two=None, square=None, fixed_width=None, fixed_height=None, threads=None):
+          power_of_two=None, square=None, fixed_width=None, fixed_height=None, threads=None,
+          max_memory=None):
     """Builds a seamless atlas and its stitch map.
 
     mesh: a path (OBJ, PLY, OFF, OM), an iseam.Mesh, or (positions, facets, uvs);
@@ -113,6 +115,9 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
                      (LimitExceededError if the charts do not fit)
       threads        build threads, at most 1024; 0 = all cores (the result is
                      the same bytes for any count)
+      max_memory     memory budget in bytes for the build's up-front estimate
+                     (LimitExceededError above it, before any per-texel work);
+                     0 = half the machine's memory, 2**64 - 1 = no limit
       progress       callable(stage: str, fraction: float); raising inside it
                      cancels the build and the exception propagates from build();
                      returning True cancels with iseam.CancelledError.

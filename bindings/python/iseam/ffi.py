@@ -73,6 +73,7 @@ class BuildOptions(Structure):
         ("fixed_width", c_uint32),
         ("fixed_height", c_uint32),
         ("threads", c_uint32),
+        ("max_memory", c_uint64),
     ]
 
 

@@ -11,9 +11,10 @@ class Filter(enum.IntEnum):
     BILINEAR = 1
     BIQUADRATIC = 2
     BICUBIC = 3
+    INVALID = -1  # what the library's accessors answer for a NULL handle; never accepted
 
     def __str__(self):
-        return filter_name(self)
+        return filter_name(self) or "invalid"
 
 
 def filter_name(value):
@@ -25,15 +26,12 @@ def filter_name(value):
 def as_filter(value):
     """A Filter from a Filter, an int or a name ("bilinear"): names are parsed by
     the library, so they are defined in one place."""
-    if isinstance(value, Filter):
-        return value
     if isinstance(value, str):
         out = c_enum()
         lib.iseam_filter_parse(value.encode(), ctypes.byref(out))
         return Filter(out.value)
     if isinstance(value, int) and not isinstance(value, bool):
-        try:
+        if Filter.NEAREST <= value <= Filter.BICUBIC:
             return Filter(value)
-        except ValueError:
-            raise ValueError(f"unknown filter {value} (expected 0..3)") from None
+        raise ValueError(f"unknown filter {value} (expected 0..3)")
     raise TypeError(f"filter must be a name, an int or iseam.Filter, not {type(value).__name__}")

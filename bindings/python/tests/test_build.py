@@ -18,7 +18,8 @@ def test_default_options_come_from_c(library):
     d = iseam.default_build_options()
     assert d == {"filter": iseam.Filter.BILINEAR, "scale": 0, "max_size": 16384, "coalesce": True,
                  "gpp_tolerance": 1e-4, "firewalls": True, "region_facets": 0, "rotate_charts": True,
-                 "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0, "threads": 0}
+                 "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0, "threads": 0,
+                 "max_memory": 0}
     import inspect
 
     # Every C option is a keyword of build(), and build() has no option C lacks.
@@ -103,6 +104,16 @@ def test_max_size_is_enforced(library, sphere_arrays):
     V, F, UV = sphere_arrays
     with pytest.raises(iseam.LimitExceededError, match="16"):
         iseam.build(positions=V, facets=F, uvs=UV, scale=8, max_size=16)
+
+
+def test_memory_budget_is_enforced_before_the_build(library, sphere_arrays):
+    V, F, UV = sphere_arrays
+    with pytest.raises(iseam.LimitExceededError, match="more than the memory budget of 1.00 MiB"):
+        iseam.build(positions=V, facets=F, uvs=UV, scale=512, max_size=65536, max_memory=1 << 20)
+    with pytest.raises(ValueError):
+        iseam.build(positions=V, facets=F, uvs=UV, max_memory=-1)
+    small = iseam.build(positions=V, facets=F, uvs=UV, max_memory=1 << 20)  # automatic scale: lowered to fit
+    assert small.scale < iseam.build(positions=V, facets=F, uvs=UV, max_memory=2**64 - 1).scale
 
 
 def test_option_type_and_range_errors(library, sphere_arrays):

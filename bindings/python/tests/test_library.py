@@ -101,6 +101,11 @@ def test_every_status_maps_to_its_own_error_class():
 
 def test_filter_names_round_trip(library):
     for f in iseam.Filter:
+        if f is iseam.Filter.INVALID:  # what accessors answer for NULL: no name, never accepted
+            assert iseam.filter_name(f) is None and str(f) == "invalid"
+            with pytest.raises(ValueError):
+                iseam.filters.as_filter(f)
+            continue
         name = iseam.filter_name(f)
         assert name == f.name.lower()
         assert iseam.filters.as_filter(name) is f
