@@ -399,7 +399,14 @@ static void openmesh_non_manifold_is_rejected_with_counts(void** state) {
                "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
                "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
                "0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
-    expect_read_error("nm.ply", ISEAM_STATUS_INVALID_MESH, "non-manifold");
+    {   /* PLY has its own reader, which keeps the file's topology: the build names the edge (as for OBJ). */
+        iseam_mesh_desc d;
+        iseam_atlas* atlas = NULL;
+        iseam_mesh* mesh = read_ok("nm.ply", &d);
+        assert_int_equal(iseam_atlas_build(&d, NULL, &atlas), ISEAM_STATUS_INVALID_MESH);
+        assert_non_null(strstr(iseam_last_error(), "non-manifold edge"));
+        iseam_mesh_destroy(mesh);
+    }
     write_text("empty.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
     expect_read_error("empty.off", ISEAM_STATUS_INVALID_MESH, "no faces");
     write_text("cut.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n");

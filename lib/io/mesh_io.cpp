@@ -1,5 +1,6 @@
 // Mesh files (DESIGN §4.1). OBJ has its own reader so that every error names
-// "file:line"; PLY, OFF and OM go through OpenMesh, whose vertex and face counts
+// "file:line", PLY its own too (io/ply_io.cpp: OpenMesh's crashes on malformed
+// headers, found by tests/fuzz); OFF and OM go through OpenMesh, whose vertex and face counts
 // are checked against the file's own header, because OpenMesh silently
 // duplicates vertices at non-manifold ("complex") edges and drops faces it
 // cannot insert (DESIGN §9).
@@ -439,40 +440,6 @@ HeaderCounts off_counts(const std::string& path) {
     return c;
 }
 
-// PLY: "element vertex N" and "element face N" lines before "end_header"
-// (the header is text in ascii and binary PLY alike).
-HeaderCounts ply_counts(const std::string& path) {
-    const std::vector<unsigned char> data = read_prefix(path, 1 << 16);
-    HeaderTokens tok{data};
-    std::string t;
-    ISEAM_CHECK(tok.next(&t) && t == "ply", ISEAM_STATUS_INVALID_MESH, "%s:1: not a PLY file (no 'ply' magic)",
-                path.c_str());
-    HeaderCounts c;
-    bool seen_vertex = false;
-    while (tok.next(&t)) {
-        if (t == "end_header") {
-            ISEAM_CHECK(seen_vertex, ISEAM_STATUS_INVALID_MESH, "%s: PLY header has no 'element vertex'",
-                        path.c_str());
-            return c;
-        }
-        if (t == "comment" || t == "obj_info") {
-            while (tok.pos < data.size() && data[tok.pos] != '\n') ++tok.pos;
-            continue;
-        }
-        if (t != "element") continue;
-        std::string name, count;
-        uint64_t n = 0;
-        ISEAM_CHECK(tok.next(&name) && tok.next(&count) && parse_count(count, &n), ISEAM_STATUS_INVALID_MESH,
-                    "%s: malformed PLY element line", path.c_str());
-        if (name == "vertex") {
-            c.vertices = n;
-            seen_vertex = true;
-        }
-        else if (name == "face") c.faces = n;
-    }
-    fail(ISEAM_STATUS_INVALID_MESH, format("%s: PLY header without end_header (truncated?)", path.c_str()));
-}
-
 // OM: "OM", mesh kind, version, then u32 vertex, face and edge counts
 // (little-endian, as OpenMesh writes them on every common host).
 HeaderCounts om_counts(const std::string& path) {
@@ -549,7 +516,7 @@ private:
 
 Mesh read_openmesh(const std::string& path, const std::string& ext) {
     require_readable_file(path);
-    const HeaderCounts header = ext == ".ply" ? ply_counts(path) : ext == ".off" ? off_counts(path) : om_counts(path);
+    const HeaderCounts header = ext == ".off" ? off_counts(path) : om_counts(path);
     ISEAM_CHECK(header.faces > 0, ISEAM_STATUS_INVALID_MESH, "%s: no faces (the header declares %llu vertices, 0 faces)",
                 path.c_str(), (unsigned long long)header.vertices);
 
@@ -679,8 +646,8 @@ Mesh read_mesh(const std::string& path) {
     const std::string name = lower(path);
     if (ends_with(name, ".obj") || ends_with(name, ".obj.gz")) return ObjParser(path).parse();
     if (ends_with(name, ".gltf") || ends_with(name, ".glb")) return read_gltf(path);
-    if (ends_with(name, ".ply") && ply_has_corner_texcoords(path)) return read_ply_corner_uvs(path);
-    for (const char* ext : {".ply", ".off", ".om"})
+    if (ends_with(name, ".ply")) return read_ply(path);
+    for (const char* ext : {".off", ".om"})
         if (ends_with(name, ext)) return read_openmesh(path, ext);
     const size_t slash = path.find_last_of('/');
     const size_t dot = path.find_last_of('.');

@@ -7,9 +7,10 @@
 
 namespace iseam::io {
 
-// OBJ (own reader, so errors name the line; .obj.gz through zlib), PLY, OFF, OM
-// (OpenMesh, with vertex and face counts checked against the file's header,
-// since OpenMesh silently duplicates vertices at non-manifold edges).
+// OBJ (own reader, so errors name the line; .obj.gz through zlib), PLY (own
+// reader, io/ply_io.hpp), OFF, OM (OpenMesh, with vertex and face counts
+// checked against the file's header, since OpenMesh silently duplicates
+// vertices at non-manifold edges).
 // Throws ISEAM_STATUS_IO_ERROR (missing, unreadable) or ISEAM_STATUS_INVALID_MESH
 // ("file:line: what"). A file with faces but no UVs gives mesh.uvs empty.
 // .gltf and .glb go to read_gltf (io/gltf_io.hpp).

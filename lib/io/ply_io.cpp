@@ -1,4 +1,4 @@
-// PLY with per-corner UVs (face texcoord lists).
+// PLY, every variant the library reads (see ply_io.hpp).
 #include "io/ply_io.hpp"
 
 #include "error.hpp"
@@ -144,40 +144,37 @@ std::string read_all(const std::string& path) {
     return s.str();
 }
 
-}  // namespace
-
-bool ply_has_corner_texcoords(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string head(1 << 16, '\0');
-    in.read(&head[0], std::streamsize(head.size()));
-    head.resize(size_t(in.gcount()));
-    const size_t end = head.find("end_header");
-    if (head.compare(0, 3, "ply") != 0 || end == std::string::npos) return false;
-    std::istringstream lines(head.substr(0, end));
-    std::string line, element;
-    while (std::getline(lines, line)) {
-        std::istringstream in_line(line);
-        std::string w, a, b, c, name;
-        in_line >> w;
-        if (w == "element") in_line >> element;
-        if (w == "property" && element == "face" && (in_line >> a >> b >> c >> name) && a == "list" &&
-            name == "texcoord")
-            return true;
+// The vertex property names of a UV pair, as PLY writers spell them.
+int vertex_uv_axis(const std::string& name) {
+    static const char* const u[] = {"u", "s", "texture_u", "texture_s"};
+    static const char* const v[] = {"v", "t", "texture_v", "texture_t"};
+    for (int k = 0; k < 4; ++k) {
+        if (name == u[k]) return 0;
+        if (name == v[k]) return 1;
     }
-    return false;
+    return -1;
 }
 
-Mesh read_ply_corner_uvs(const std::string& path) {
+}  // namespace
+
+Mesh read_ply(const std::string& path) {
     const std::string data = read_all(path);
     const Header h = parse_header(path, data);
     Values values(path, data, h);
     Mesh m;
     std::vector<uint32_t> sizes;
+    std::vector<double> vertex_uvs;  // 2 per vertex, when the vertices carry them
+    bool face_uvs = false, vertex_has_uv = false;
+    for (const Element& e : h.elements)
+        for (const Property& p : e.properties) {
+            if (e.name == "face" && p.name == "texcoord" && !p.count_type.empty()) face_uvs = true;
+            if (e.name == "vertex" && p.count_type.empty() && vertex_uv_axis(p.name) >= 0) vertex_has_uv = true;
+        }
     for (const Element& e : h.elements) {
         const bool vertex = e.name == "vertex", face = e.name == "face";
         for (uint64_t i = 0; i < e.count; ++i) {
-            double xyz[3] = {0, 0, 0};
-            int have = 0;
+            double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
+            int have = 0, have_uv = 0;
             std::vector<double> indices, texcoords;
             const std::string what = format("%s %llu", e.name.c_str(), (unsigned long long)i);
             for (const Property& p : e.properties) {
@@ -194,15 +191,22 @@ Mesh read_ply_corner_uvs(const std::string& path) {
                 const double v = values.next(p.type, what.c_str());
                 if (vertex && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z')
                     xyz[p.name[0] - 'x'] = v, have |= 1 << (p.name[0] - 'x');
+                if (vertex && vertex_uv_axis(p.name) >= 0)
+                    uv[vertex_uv_axis(p.name)] = v, have_uv |= 1 << vertex_uv_axis(p.name);
             }
             if (vertex) {
                 ISEAM_CHECK(have == 7, ISEAM_STATUS_INVALID_MESH, "%s: %s has no x, y and z", path.c_str(),
                             what.c_str());
                 m.positions.insert(m.positions.end(), xyz, xyz + 3);
+                if (vertex_has_uv && !face_uvs) {
+                    ISEAM_CHECK(have_uv == 3, ISEAM_STATUS_INVALID_MESH, "%s: %s has only one of its two texture "
+                                "coordinates", path.c_str(), what.c_str());
+                    vertex_uvs.insert(vertex_uvs.end(), uv, uv + 2);
+                }
             } else if (face) {
                 ISEAM_CHECK(indices.size() >= 3, ISEAM_STATUS_INVALID_MESH, "%s: %s has %zu corners", path.c_str(),
                             what.c_str(), indices.size());
-                ISEAM_CHECK(texcoords.size() == 2 * indices.size(), ISEAM_STATUS_INVALID_MESH,
+                ISEAM_CHECK(!face_uvs || texcoords.size() == 2 * indices.size(), ISEAM_STATUS_INVALID_MESH,
                             "%s: %s: texcoord has %zu values for %zu corners (2 per corner)", path.c_str(),
                             what.c_str(), texcoords.size(), indices.size());
                 for (double v : indices) {
@@ -216,6 +220,15 @@ Mesh read_ply_corner_uvs(const std::string& path) {
         }
     }
     ISEAM_CHECK(!sizes.empty(), ISEAM_STATUS_INVALID_MESH, "%s: no faces", path.c_str());
+    if (vertex_has_uv && !face_uvs) {  // each corner carries its vertex's UV
+        m.uvs.reserve(2 * m.corners.size());
+        for (uint32_t v : m.corners) {
+            ISEAM_CHECK(v < m.vertex_count(), ISEAM_STATUS_INVALID_MESH, "%s: vertex index %u out of range (%zu vertices)",
+                        path.c_str(), v, m.vertex_count());
+            m.uvs.push_back(vertex_uvs[2 * size_t(v)]);
+            m.uvs.push_back(vertex_uvs[2 * size_t(v) + 1]);
+        }
+    }
     m.set_facet_sizes(std::move(sizes));
     return m;
 }

@@ -43,6 +43,13 @@ no_uvs)
     printf 'P6\n1 1\n255\n\001\002\003' >in.ppm
     expect_failure "no UVs" render tri.obj in.ppm -o render.png
     ;;
+malformed_ply)
+    # Found by tests/fuzz (fuzz_mesh_read): a mangled PLY header on which
+    # OpenMesh's reader crashed; PLY now has its own reader. The regression
+    # input's first byte is the harness's format choice, not part of the file.
+    tail -c +2 "$(dirname "$0")/../fuzz/regressions/mesh_read/openmesh_ply_header_segv" >bad.ply
+    expect_build_failure "bad.ply" bad.ply
+    ;;
 nan_position)
     printf 'v 0 0 0\nv 1 0 0\nv 0 nan 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' >nan.obj
     expect_build_failure "nan.obj:3: vertex position is NaN or Inf" nan.obj

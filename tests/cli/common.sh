@@ -20,13 +20,15 @@ skip() {
 }
 
 # run ARGS...: runs iseam, stdout in out.txt, stderr in err.txt, status in $RC.
-# A sanitizer report fails the test whatever the exit status.
+# ISEAM_WRAP (a test's own) or else ISEAM_TEST_WRAP (scripts/test-valgrind:
+# "valgrind -q ...") is a command put in front. A sanitizer or valgrind
+# report fails the test whatever the exit status.
 run() {
     # shellcheck disable=SC2086
-    ${ISEAM_WRAP:-} "$ISEAM" "$@" >out.txt 2>err.txt
+    ${ISEAM_WRAP:-${ISEAM_TEST_WRAP:-}} "$ISEAM" "$@" >out.txt 2>err.txt
     RC=$?
-    if grep -qE 'ERROR: (Address|Leak)Sanitizer|runtime error:' err.txt; then
-        fail "iseam $*: sanitizer report: $(cat err.txt)"
+    if grep -qE 'ERROR: (Address|Leak)Sanitizer|runtime error:|^==[0-9]+== ' err.txt; then
+        fail "iseam $*: sanitizer or valgrind report: $(cat err.txt)"
     fi
 }
 
@@ -52,8 +54,8 @@ expect_quick_failure() {
     local word=$1 max_s=1 max_kb=102400 base_kb peak_kb seconds
     shift
     [ "${ISEAM_TEST_SLOW:-0}" = "1" ] && max_s=10 max_kb=1048576
-    if [ ! -x /usr/bin/time ]; then
-        echo "note: no /usr/bin/time: time and memory not checked"
+    if [ ! -x /usr/bin/time ] || [ -n "${ISEAM_TEST_WRAP:-}" ]; then
+        echo "note: time and memory not checked (no /usr/bin/time, or under ISEAM_TEST_WRAP)"
         expect_failure "$word" "$@"
         return
     fi
