@@ -69,8 +69,18 @@ Header parse_header(const std::string& path, const std::string& data) {
             h.format = f == "ascii" ? Header::Ascii : f == "binary_little_endian" ? Header::Little : Header::Big;
         } else if (word == "element") {
             Element e;
-            in >> e.name >> e.count;
-            ISEAM_CHECK(!in.fail(), ISEAM_STATUS_INVALID_MESH, "%s:%zu: malformed element line", path.c_str(), line_no);
+            std::string count;
+            in >> e.name >> count;
+            char* end = nullptr;
+            errno = 0;
+            if (!count.empty() && count[0] >= '0' && count[0] <= '9') e.count = std::strtoull(count.c_str(), &end, 10);
+            ISEAM_CHECK(!in.fail() && end && *end == '\0' && errno == 0, ISEAM_STATUS_INVALID_MESH,
+                        "%s:%zu: malformed element line (a name and a count): '%s'", path.c_str(), line_no,
+                        line.c_str());
+            // Every item of an element with properties takes at least a byte.
+            ISEAM_CHECK(e.count <= data.size(), ISEAM_STATUS_INVALID_MESH,
+                        "%s:%zu: element %s has %llu items, more than the file's %zu bytes hold", path.c_str(),
+                        line_no, e.name.c_str(), (unsigned long long)e.count, data.size());
             h.elements.push_back(e);
         } else if (word == "property") {
             ISEAM_CHECK(!h.elements.empty(), ISEAM_STATUS_INVALID_MESH, "%s:%zu: property before any element",
@@ -172,7 +182,9 @@ Mesh read_ply(const std::string& path) {
         }
     for (const Element& e : h.elements) {
         const bool vertex = e.name == "vertex", face = e.name == "face";
-        for (uint64_t i = 0; i < e.count; ++i) {
+        ISEAM_CHECK(!vertex || e.count == 0 || !e.properties.empty(), ISEAM_STATUS_INVALID_MESH, "%s: vertices without properties",
+                    path.c_str());
+        for (uint64_t i = 0; i < e.count && !e.properties.empty(); ++i) {
             double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
             int have = 0, have_uv = 0;
             std::vector<double> indices, texcoords;
