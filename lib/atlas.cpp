@@ -210,6 +210,7 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     r.seam_edges = place.seam_edges;
     const double atlas_area = double(a.width) * double(a.height);
     r.fill_ratio = area * double(k) * double(k) / atlas_area;
+    r.memory_estimate = estimate_build(measure, g, k).bytes;
     r.texel_utilisation = double(used) / atlas_area;
 
     a.texel_coords = std::move(place.texel_coords);
@@ -279,6 +280,7 @@ std::string report_json(const Atlas& a) {
     count("largest_chart_texels", r.largest_chart_texels);
     num("fill_ratio", r.fill_ratio);
     num("texel_utilisation", r.texel_utilisation);
+    count("memory_estimate_bytes", size_t(std::ceil(r.memory_estimate)));
     count("stitch_waves", a.stitch_map.levels.empty() ? 0 : a.stitch_map.levels[0].waves.size());
     s += "  \"seconds\": {";
     for (size_t i = 0; i < r.seconds.size(); ++i)

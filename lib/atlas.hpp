@@ -37,6 +37,7 @@ struct Report {
     size_t regions = 0, non_disk_regions = 0, firewall_edges = 0;
     size_t charts = 0, largest_chart_facets = 0, largest_chart_texels = 0;
     double fill_ratio = 0, texel_utilisation = 0;
+    double memory_estimate = 0;  // bytes, the up-front estimate at the final scale (lib/budget.hpp)
     std::vector<std::pair<std::string, double>> seconds;  // per stage, in order
 };
 

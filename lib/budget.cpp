@@ -24,7 +24,9 @@ MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp) {
         m.area += std::fabs(double(twice)) / 2 / unit / unit;
         for (uint32_t c = b; c < e; ++c) {
             const P2 p = gpp.fixed_uv[c], q = gpp.fixed_uv[c + 1 < e ? c + 1 : b];
-            m.perimeter_l1 += (std::fabs(double(q.x - p.x)) + std::fabs(double(q.y - p.y))) / unit;
+            const double l1 = (std::fabs(double(q.x - p.x)) + std::fabs(double(q.y - p.y))) / unit;
+            m.perimeter_l1 += l1;
+            if (q.x == p.x || q.y == p.y) m.aligned_l1 += l1;
         }
     }
     return m;
@@ -33,24 +35,27 @@ MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp) {
 // Border texels: those whose influence square (side s = 2 half-widths, in
 // texels) meets a facet's boundary. They lie in the boundary swept by the
 // square, whose area is at most s·k·(|du| + |dv|) summed over the edges at
-// scale k, plus about (s + 1)² at the corners of a facet: that area is the
-// estimate (1.03 to 1.8 times the count on the shared GPP meshes, the most
-// at small k, where the corners weigh most).
+// scale k, plus about (s + 1)² at the corners of a facet. An edge along a
+// grid axis (every edge of a quad-derived GPP) lies on texel rows or cell
+// boundaries, which adds a row: (s + 1)·k·|du + dv| there.
 //
 // Bytes: fitted to the peak memory of the command-line build of the shared
-// GPP meshes (woody to nefertiti, k = 4 to 64, nearest, bilinear and bicubic)
-// over that of an empty build: 250 bytes per corner (mesh, connectivity,
-// GPP, charts), 8 per border texel (runs, edge bits, labels, classes) and 4
-// per atlas texel (packer bitmaps, placement), the atlas taken as the
-// facets' texel area plus the border texels. The estimate is 0.91 to 1.96
-// times the measured peak there (median 1.23).
+// GPP meshes (k = 4 to 64, nearest, bilinear and bicubic;
+// benchmarks/memory_estimate.sh, docs/benchmarks.md) over that of a process
+// that builds nothing: 250 bytes per corner (mesh, connectivity, GPP,
+// charts), 8 per border texel (runs, edge bits, labels, classes), 4 per atlas
+// texel (packer bitmaps, placement; the atlas taken as the facets' texel area
+// plus the border texels), and 24 more per border texel of an axis-aligned
+// edge (on a grid line, texels meet several facets at once: more class
+// members, same-point sets and live texels while coalescing).
 BuildEstimate estimate_build(const MeshMeasure& m, const FilterGeometry& g, uint32_t k) {
     const double s = 2.0 * double(g.half_width) / double(kTexelOne), kk = double(k);
     BuildEstimate e;
     e.required_texels = m.area * kk * kk;
-    e.border_texels = s * kk * m.perimeter_l1 + (s + 1) * (s + 1) * double(m.facets);
+    const double aligned = (s + 1) * kk * m.aligned_l1;
+    e.border_texels = s * kk * (m.perimeter_l1 - m.aligned_l1) + aligned + (s + 1) * (s + 1) * double(m.facets);
     const double atlas_texels = e.required_texels + e.border_texels;
-    e.bytes = 250.0 * double(m.corners) + 8.0 * e.border_texels + 4.0 * atlas_texels;
+    e.bytes = 250.0 * double(m.corners) + 8.0 * e.border_texels + 4.0 * atlas_texels + 24.0 * aligned;
     return e;
 }
 

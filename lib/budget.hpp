@@ -16,6 +16,7 @@ namespace iseam {
 struct MeshMeasure {
     double area = 0;          // sum of |facet area|, grid units squared
     double perimeter_l1 = 0;  // sum over facet edges of |du| + |dv|, grid units
+    double aligned_l1 = 0;    // the part of it on edges along a grid axis (du = 0 or dv = 0)
     size_t facets = 0, corners = 0;
 };
 MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp);

@@ -37,8 +37,19 @@
  * 4. Ownership: inputs are copied unless said otherwise; handles own what
  *    they return until destroyed; iseam_*_destroy(NULL) is a no-op.
  *
- * 5. Thread safety: distinct handles may be used from distinct threads at once;
- *    one handle may be read (const functions) from several threads at once.
+ * 5. Thread safety: every function may be called from any thread. Distinct
+ *    handles may be used from distinct threads at once; one handle may be
+ *    read (the functions taking it as const) from several threads at once; a
+ *    handle being destroyed or a runtime being applied is used by one thread
+ *    only. iseam_last_error() is per thread. Builds, stitches and OpenCL
+ *    runtimes on 8 threads at once are tested under ThreadSanitizer
+ *    (tests/test_concurrency.c).
+ *
+ * 6. Limits: the ISEAM_MAX_* macros below (facets, vertices, corners, corners
+ *    per facet, scale, atlas side, stitch levels, terms per row) and the
+ *    build's memory budget (iseam_build_options.max_memory) are checked before
+ *    the work they bound, with a message giving the figure. Allocations that
+ *    fail anyway give ISEAM_STATUS_OUT_OF_MEMORY, never an abort.
  */
 #ifndef ISEAM_H
 #define ISEAM_H

@@ -71,9 +71,11 @@ const char* error_name(cl_int e) {
 
 namespace {
 
-// Throws ISEAM_STATUS_DEVICE_ERROR naming the call and the OpenCL error.
+// Throws ISEAM_STATUS_DEVICE_ERROR naming the call and the OpenCL error, or
+// ISEAM_STATUS_OUT_OF_MEMORY where host or device memory ran out.
 void check(cl_int e, const char* what) {
-    ISEAM_CHECK(e == CL_SUCCESS, e == CL_OUT_OF_HOST_MEMORY ? ISEAM_STATUS_OUT_OF_MEMORY : ISEAM_STATUS_DEVICE_ERROR,
+    const bool memory = e == CL_OUT_OF_HOST_MEMORY || e == CL_MEM_OBJECT_ALLOCATION_FAILURE;
+    ISEAM_CHECK(e == CL_SUCCESS, memory ? ISEAM_STATUS_OUT_OF_MEMORY : ISEAM_STATUS_DEVICE_ERROR,
                 "OpenCL error %d (%s) in %s", int(e), error_name(e), what);
 }
 

@@ -3,8 +3,12 @@
  * positions and UVs mostly small integers and halves (so that many inputs
  * are grid-preserving and get deep into the stages) and sometimes any double
  * (NaN, infinities, huge, tiny, denormal); every option drawn too. An input
- * that builds must be seamless: random texels, stitched, have seam error 0
- * under the atlas's filter (DESIGN §8), else the harness aborts. */
+ * that builds must be seamless: random texels in [0, 1), stitched, have seam
+ * error at most 1e-5 under the atlas's filter (DESIGN §8), else the harness
+ * aborts. Not exactly 0: iseam_seam_error locates each side's point by
+ * interpolating that side's UVs in doubles and samples a float image, so
+ * equal texels can differ by a rounding step (2^-24 seen); a real seam
+ * differs by about the random texels' spread, 0.1 or more. */
 #include "fuzz_common.h"
 
 #include <math.h>
@@ -86,7 +90,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &image, NULL) != ISEAM_STATUS_OK) abort();
         if (iseam_atlas_get_mesh(atlas, &am) != ISEAM_STATUS_OK) abort();
         if (iseam_seam_error(&am, &image, iseam_atlas_filter(atlas), NULL, &err) != ISEAM_STATUS_OK) abort();
-        if (err.max_error != 0.0) {
+        if (!(err.max_error <= 1e-5)) {
             fprintf(stderr, "seam error %g after stitching (%s, %u x %u, scale %u, %zu seam edges)\n", err.max_error,
                     iseam_filter_name(iseam_atlas_filter(atlas)), w, h, iseam_atlas_scale(atlas), err.seam_edges);
             abort();
