@@ -397,16 +397,16 @@ static int cmd_build(int argc, char** argv) {
                 if (!(v = option_value(argc, argv, &i, "--scale", v)) ||
                     !parse_u32_option("--scale", v, &options.scale))
                     return EXIT_USAGE;
-                if (options.scale == 0) {
-                    usage_error("--scale must be >= 1; omit it for the automatic scale");
+                if (options.scale == 0 || options.scale > ISEAM_MAX_SCALE) {
+                    usage_error("--scale must be in [1, %u]; omit it for the automatic scale", ISEAM_MAX_SCALE);
                     return EXIT_USAGE;
                 }
             } else if (is_option(a, "--max-size", &v)) {
                 if (!(v = option_value(argc, argv, &i, "--max-size", v)) ||
                     !parse_u32_option("--max-size", v, &options.max_size))
                     return EXIT_USAGE;
-                if (options.max_size == 0) {
-                    usage_error("--max-size must be >= 1");
+                if (options.max_size == 0 || options.max_size > ISEAM_MAX_ATLAS_SIDE) {
+                    usage_error("--max-size must be in [1, %u]", ISEAM_MAX_ATLAS_SIDE);
                     return EXIT_USAGE;
                 }
             } else if (strcmp(a, "--no-coalesce") == 0) {
@@ -439,8 +439,9 @@ static int cmd_build(int argc, char** argv) {
                 char tail = 0;
                 unsigned w = 0, h = 0;
                 if (!(v = option_value(argc, argv, &i, "--size", v))) return EXIT_USAGE;
-                if (sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0) {
-                    usage_error("--size expects WxH with W, H >= 1 (got '%s')", v);
+                if (sscanf(v, "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0 || w > ISEAM_MAX_ATLAS_SIDE ||
+                    h > ISEAM_MAX_ATLAS_SIDE) {
+                    usage_error("--size expects WxH with W, H in [1, %u] (got '%s')", ISEAM_MAX_ATLAS_SIDE, v);
                     return EXIT_USAGE;
                 }
                 options.fixed_width = w;

@@ -114,7 +114,7 @@ OBJ
     ;;
 scale_zero)
     write_grid_obj grid.obj
-    expect_build_failure "--scale must be >= 1" grid.obj --scale 0
+    expect_build_failure "--scale must be in [1, 4096]" grid.obj --scale 0
     [ "$RC" -eq 2 ] || fail "--scale 0 is a usage error (exit 2), got $RC"
     ;;
 atlas_too_large)
@@ -122,6 +122,15 @@ atlas_too_large)
     # An explicit scale is kept; the automatic one shrinks to fit (k = 1
     # gives a 4x4 atlas for the 3x3 grid), so it must be explicit here.
     expect_build_failure "maximum size" grid.obj --scale 2 --max-size 4
+    ;;
+option_limits)
+    # The header's limits on options, refused by the tool as usage errors.
+    write_grid_obj grid.obj
+    expect_quick_failure "--scale must be in [1, 4096]" build grid.obj -o out --scale 4097
+    expect_quick_failure "--max-size must be in [1, 65536]" build grid.obj -o out --max-size 65537
+    expect_quick_failure "--size expects WxH with W, H in [1, 65536]" build grid.obj -o out --size 70000x16
+    [ "$RC" -eq 2 ] || fail "an option over its limit is a usage error (exit 2), got $RC"
+    [ ! -e out ] || fail "out was left behind"
     ;;
 scale_beyond_max_size)
     # Issue 14: a scale whose texels the largest atlas cannot hold (here 150
