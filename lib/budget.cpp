@@ -22,12 +22,16 @@ MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp) {
         i128 twice = 0;
         for (uint32_t c = b + 1; c + 1 < e; ++c) twice += orient(gpp.fixed_uv[b], gpp.fixed_uv[c], gpp.fixed_uv[c + 1]);
         m.area += std::fabs(double(twice)) / 2 / unit / unit;
+        i64 lox = gpp.fixed_uv[b].x, hix = lox, loy = gpp.fixed_uv[b].y, hiy = loy;
         for (uint32_t c = b; c < e; ++c) {
             const P2 p = gpp.fixed_uv[c], q = gpp.fixed_uv[c + 1 < e ? c + 1 : b];
+            lox = std::min(lox, p.x), hix = std::max(hix, p.x), loy = std::min(loy, p.y), hiy = std::max(hiy, p.y);
             const double l1 = (std::fabs(double(q.x - p.x)) + std::fabs(double(q.y - p.y))) / unit;
             m.perimeter_l1 += l1;
             if (q.x == p.x || q.y == p.y) m.aligned_l1 += l1;
         }
+        const double extent = double(std::max(hix - lox, hiy - loy)) / unit;
+        if (extent > m.max_extent) m.max_extent = extent, m.max_extent_facet = f;
     }
     return m;
 }
@@ -94,9 +98,13 @@ uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t autom
         while (side & (side - 1)) side &= side - 1;
     const double atlas_limit = fixed ? double(o.fixed_width) * o.fixed_height : double(side) * side;
     const double budget = o.max_memory ? double(o.max_memory) : double(default_memory_budget());
+    // A chart is at least as long as each of its facets: the longest facet
+    // must fit the atlas's longer side (turned along it, if need be).
+    const double side_limit = fixed ? double(std::max(o.fixed_width, o.fixed_height)) : double(side);
+    auto facet_texels = [&](uint32_t k) { return std::floor(m.max_extent * double(k)); };
     auto fits = [&](uint32_t k) {
         const BuildEstimate e = estimate_build(m, g, k);
-        return e.required_texels <= atlas_limit && e.bytes <= budget;
+        return e.required_texels <= atlas_limit && e.bytes <= budget && facet_texels(k) <= side_limit;
     };
     uint32_t k = o.scale ? o.scale : automatic;
     if (o.scale == 0)
@@ -113,6 +121,10 @@ uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t autom
                 "scale %u needs at least %.0f atlas texels (%.0f x %.0f if square), more than the maximum size "
                 "%u (%u x %u) holds; lower the scale or raise the maximum size",
                 k, e.required_texels, side_needed, side_needed, side, side, side);
+    ISEAM_CHECK(facet_texels(k) <= side_limit, ISEAM_STATUS_LIMIT_EXCEEDED,
+                "facet %zu spans %.0f texels at scale %u, more than the atlas's %s side of %.0f; lower the scale or "
+                "raise the maximum size",
+                m.max_extent_facet, facet_texels(k), k, fixed ? "longer fixed" : "maximum", side_limit);
     ISEAM_CHECK(e.bytes <= budget || o.scale != 0 || k > 1, ISEAM_STATUS_LIMIT_EXCEEDED,
                 "the mesh needs about %s of memory even at scale 1 (%.0f border texels, %zu corners), more than the "
                 "memory budget of %s; raise the budget (max_memory, --max-memory)",

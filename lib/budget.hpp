@@ -17,6 +17,8 @@ struct MeshMeasure {
     double area = 0;          // sum of |facet area|, grid units squared
     double perimeter_l1 = 0;  // sum over facet edges of |du| + |dv|, grid units
     double aligned_l1 = 0;    // the part of it on edges along a grid axis (du = 0 or dv = 0)
+    double max_extent = 0;    // the largest side of a facet's bounding box, grid units
+    size_t max_extent_facet = 0;
     size_t facets = 0, corners = 0;
 };
 MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp);

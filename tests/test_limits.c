@@ -156,6 +156,35 @@ static void memory_budget_fails_fast_or_lowers_the_scale(void** state) {
     model_free(&m);
 }
 
+/* A sliver 90,000 grid units tall (found by fuzz_build: 28 s under ASan before
+ * the packer refused its chart) fails before the texels stage, naming the
+ * facet, whatever the scale; a fixed size whose longer side holds it does not. */
+static void a_facet_longer_than_the_atlas_fails_fast(void** state) {
+    const double positions[9] = {3, 0, 1, 0, 0, 1, -4, 4, -3};
+    const double uvs[6] = {-0.5, 90224.06446177154, -4, 3.5, -4, -4};
+    const uint32_t corners[3] = {0, 1, 2};
+    iseam_mesh_desc d;
+    iseam_build_options o;
+    iseam_atlas* atlas = NULL;
+    (void)state;
+    iseam_mesh_desc_init(&d);
+    d.positions = positions;
+    d.vertex_count = 3;
+    d.corners = corners;
+    d.facet_count = 1;
+    d.uvs = uvs;
+    iseam_build_options_init(&o);
+    o.max_size = 512;
+    o.progress = watch_stages;
+    g_texel_stage_reached = 0;
+    expect_status(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_LIMIT_EXCEEDED,
+                  "facet 0 spans 90228 texels at scale 1, more than the atlas's maximum side of 512");
+    o.scale = 2;
+    expect_status(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_LIMIT_EXCEEDED, "facet 0 spans 180456 texels at scale 2");
+    assert_false(g_texel_stage_reached);
+    assert_null(atlas);
+}
+
 /* A row of more than ISEAM_MAX_ROW_TERMS terms is refused, at the limit accepted. */
 static void stitch_rows_have_at_most_the_term_limit(void** state) {
     enum { W = 32, H = 32, T = ISEAM_MAX_ROW_TERMS + 1 };
@@ -188,6 +217,7 @@ int main(void) {
         cmocka_unit_test(mesh_counts_are_checked_before_reading),
         cmocka_unit_test(option_ranges_are_the_header_limits),
         cmocka_unit_test(memory_budget_fails_fast_or_lowers_the_scale),
+        cmocka_unit_test(a_facet_longer_than_the_atlas_fails_fast),
         cmocka_unit_test(stitch_rows_have_at_most_the_term_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
