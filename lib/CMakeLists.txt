@@ -35,7 +35,10 @@ add_library(iseam_objects OBJECT
 target_include_directories(iseam_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_compile_definitions(iseam_objects PRIVATE ISEAM_BUILDING)
-target_compile_options(iseam_objects PRIVATE ${ISEAM_WARNING_FLAGS})
+# ISO C++17 only (issue 17: the core must build with any compiler): no
+# compiler extension passes in lib/.
+target_compile_options(iseam_objects PRIVATE ${ISEAM_WARNING_FLAGS}
+  $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-pedantic-errors>)
 set_target_properties(iseam_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden

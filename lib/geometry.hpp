@@ -1,8 +1,11 @@
 // Exact integer geometry (DESIGN §3). Points are fixed-point integers; every
-// predicate works on them with 64-bit coordinates and 128-bit products, so an
-// edge gives the same answer seen from either of its facets. Callers keep
-// |coordinates| below 2^58 (checked where coordinates are made).
+// predicate works on them with 64-bit coordinates and 128-bit products
+// (lib/int128.hpp, portable C++), so an edge gives the same answer seen from
+// either of its facets. Callers keep |coordinates| below 2^58 (checked where
+// coordinates are made).
 #pragma once
+
+#include "int128.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -10,7 +13,7 @@
 namespace iseam {
 
 using i64 = int64_t;
-using i128 = __int128;
+using i128 = Int128;
 
 constexpr int kFixedBits = 20;             // GPP coordinates: units of 2^-20 grid units
 constexpr i64 kFixedOne = i64(1) << kFixedBits;
@@ -38,7 +41,11 @@ inline P2 rotate(P2 p, int r) {
 
 // (b - a) x (c - a): > 0 when a, b, c turn counter-clockwise.
 inline i128 orient(P2 a, P2 b, P2 c) {
-    return i128(b.x - a.x) * i128(c.y - a.y) - i128(b.y - a.y) * i128(c.x - a.x);
+    const i64 ux = b.x - a.x, uy = b.y - a.y, vx = c.x - a.x, vy = c.y - a.y;
+    // Most texel-space triangles span fewer than 2^31 units (1024 texels):
+    // then both products and their difference fit 64 bits.
+    if (Int128::small(ux) && Int128::small(uy) && Int128::small(vx) && Int128::small(vy)) return ux * vy - uy * vx;
+    return Int128::mul(ux, vy) - Int128::mul(uy, vx);
 }
 
 inline i64 abs64(i64 v) { return v < 0 ? -v : v; }
@@ -59,7 +66,7 @@ inline bool square_meets_segment(P2 c, i64 h, bool closed, P2 a, P2 b) {
     if (a == b) return true;
     i128 f = orient(a, b, c);
     if (f < 0) f = -f;
-    const i128 reach = i128(h) * i128(abs64(b.x - a.x) + abs64(b.y - a.y));
+    const i128 reach = Int128::mul(h, abs64(b.x - a.x) + abs64(b.y - a.y));
     return closed ? f <= reach : f < reach;
 }
 
@@ -87,7 +94,7 @@ inline bool square_meets_triangle(P2 c, i64 h, bool closed, P2 a, P2 b, P2 d) {
     for (int k = 0; k < 3; ++k) {
         P2 p0 = v[k], p1 = v[(k + 1) % 3];
         // Largest value of orient(p0, p1, .) over the square; the triangle is where it is >= 0.
-        i128 sup = orient(p0, p1, c) + i128(h) * i128(abs64(p1.x - p0.x) + abs64(p1.y - p0.y));
+        i128 sup = orient(p0, p1, c) + Int128::mul(h, abs64(p1.x - p0.x) + abs64(p1.y - p0.y));
         if (closed ? sup < 0 : sup <= 0) return false;
     }
     return true;

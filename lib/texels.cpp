@@ -58,7 +58,7 @@ bool facet_is_simple(const Mesh& m, const std::vector<P2>& corners, uint32_t f) 
     for (uint32_t k = b + 1; k + 1 < e; ++k) {
         const i128 t = orient(o, corners[k], corners[k + 1]);
         if (t == 0 || (t > 0 ? 1 : -1) != sign) return false;
-        const i128 s = orient(o, first, corners[k + 1]) * sign;
+        const i128 s = sign > 0 ? orient(o, first, corners[k + 1]) : -orient(o, first, corners[k + 1]);
         if (past_half && s >= 0) return false;
         if (s <= 0) past_half = true;
     }

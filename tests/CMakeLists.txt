@@ -136,6 +136,12 @@ target_compile_options(test_models PRIVATE ${ISEAM_WARNING_FLAGS})
 target_link_libraries(test_models PRIVATE iseam_models iseam_oracle_support PkgConfig::CMOCKA m)
 add_test(NAME models COMMAND test_models)
 
+add_executable(test_int128 test_int128.cpp)
+target_include_directories(test_int128 PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_compile_options(test_int128 PRIVATE ${ISEAM_WARNING_FLAGS})
+add_test(NAME int128 COMMAND test_int128)
+set_tests_properties(int128 PROPERTIES SKIP_RETURN_CODE 77)
+
 add_executable(test_half test_half.cpp)
 target_include_directories(test_half PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(test_half PRIVATE ${ISEAM_WARNING_FLAGS})

@@ -11,8 +11,11 @@
 #include "io/ply_io.hpp"
 
 // OpenMesh's VectorT default constructor leaves its elements uninitialised on
-// purpose; GCC then warns inside OpenMesh's property containers at -O2.
+// purpose; GCC then warns inside OpenMesh's property containers at -O2
+// (clang has no such warning).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
