@@ -49,16 +49,22 @@ target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO PkgConfi
 # runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
 # DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
 # find at run time); the OpenCL 1.2 API only.
-find_package(OpenCL REQUIRED)
+find_path(ISEAM_OPENCL_INCLUDE_DIR CL/cl.h DOC "the Khronos OpenCL headers (opencl-headers)")
+if(NOT ISEAM_OPENCL_INCLUDE_DIR)
+  message(FATAL_ERROR "iseam: no CL/cl.h: install the Khronos OpenCL headers (Debian: opencl-headers)")
+endif()
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedCL.cmake)
 set(ISEAM_CL_SOURCES ${PROJECT_SOURCE_DIR}/cl/common.cl ${PROJECT_SOURCE_DIR}/cl/stitch.cl)
 iseam_embed_cl(${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp ${ISEAM_CL_SOURCES})
 target_sources(iseam_objects PRIVATE
+  runtime/cl_loader.cpp
   runtime/opencl.cpp
   runtime/runtime_api.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)
 target_compile_definitions(iseam_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(iseam_objects PUBLIC OpenCL::OpenCL)
+# Headers only: the loader is opened at run time (runtime/cl_loader.cpp).
+target_include_directories(iseam_objects PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
+target_link_libraries(iseam_objects PUBLIC ${CMAKE_DL_LIBS})
 # end runtime
 
 add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)
@@ -70,7 +76,7 @@ if(NOT SKBUILD)  # a wheel holds one file, not a chain of symlinks
     SOVERSION ${PROJECT_VERSION_MAJOR})
 endif()
 # The objects carry no link dependencies into the shared library: name them.
-target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB OpenCL::OpenCL
+target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB ${CMAKE_DL_LIBS}
                       Threads::Threads)
 
 include(GNUInstallDirs)

@@ -22,6 +22,14 @@ add_test(NAME opencl_no_device COMMAND test_opencl --no-device)
 set_tests_properties(opencl_no_device PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${ISEAM_EMPTY_ICD_DIR};OCL_ICD_FILENAMES=;OPENCL_VENDOR_PATH=${ISEAM_EMPTY_ICD_DIR}"
   TIMEOUT 60)
+# No OpenCL loader at all: libiseam opens it at run time (lib/runtime/cl_loader.cpp),
+# so naming a missing one must give the same NO_DEVICE path, saying so; and the
+# library itself must not link one.
+add_test(NAME opencl_no_loader COMMAND test_opencl --no-device)
+set_tests_properties(opencl_no_loader PROPERTIES
+  ENVIRONMENT "ISEAM_OPENCL_LIBRARY=${CMAKE_CURRENT_BINARY_DIR}/no-such-dir/libOpenCL.so.1" TIMEOUT 60)
+add_test(NAME opencl_not_linked
+  COMMAND sh -c "readelf -d \"$1\" | grep NEEDED | grep -i opencl && exit 1; exit 0" sh $<TARGET_FILE:iseam>)
 # --- end runtime tests (runtime)
 # --- python tests (python)
 # pytest over bindings/python/tests, one ctest per file, against the library and

@@ -683,6 +683,8 @@ static void no_device_gives_clear_status(void** state) {
     assert_int_equal(iseam_runtime_create(NULL, &rt), ISEAM_STATUS_NO_DEVICE);
     assert_ptr_equal(rt, (iseam_runtime*)0x1);
     assert_true(strstr(iseam_last_error(), "no OpenCL") != NULL);
+    if (getenv("ISEAM_OPENCL_LIBRARY")) /* opencl_no_loader: the loader itself is missing */
+        assert_true(strstr(iseam_last_error(), "no OpenCL loader found: ") != NULL);
     iseam_runtime_options o;
     iseam_runtime_options_init(&o);
     o.device_type = ISEAM_DEVICE_CPU;

@@ -538,7 +538,11 @@ ISEAM_API iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_ima
  *      iseam_runtime_destroy(rt);
  *
  * OpenCL handles (cl_context, cl_command_queue, cl_mem) pass as void* so this
- * header needs no OpenCL headers. The kernels are embedded in the library; the
+ * header needs no OpenCL headers. The library does not link an OpenCL loader:
+ * it opens one on first use ($ISEAM_OPENCL_LIBRARY if set, else
+ * libOpenCL.so.1, OpenCL.dll or the macOS framework); without one every
+ * runtime call answers as on a machine without a platform (no devices,
+ * ISEAM_STATUS_NO_DEVICE saying no loader was found). The kernels are embedded in the library; the
  * program is built once per (context, device) and shared by every runtime on
  * that pair while one of them lives. OpenCL failures give
  * ISEAM_STATUS_DEVICE_ERROR with the OpenCL error number and name (and the

@@ -4,6 +4,8 @@
 // and an application's context is not kept alive after its last runtime.
 #include "runtime/opencl.hpp"
 
+#include "runtime/cl_loader.hpp"
+
 #include "error.hpp"
 #include "runtime/cl_sources.hpp"
 #include "runtime/tables.hpp"
@@ -81,18 +83,18 @@ void check(cl_int e, const char* what) {
 
 std::string device_string(cl_device_id d, cl_device_info what) {
     size_t n = 0;
-    if (clGetDeviceInfo(d, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
+    if (cl().clGetDeviceInfo(d, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
     std::string s(n, '\0');
-    if (clGetDeviceInfo(d, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
+    if (cl().clGetDeviceInfo(d, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
     s.resize(std::strlen(s.c_str()));
     return s;
 }
 
 std::string platform_string(cl_platform_id p, cl_platform_info what) {
     size_t n = 0;
-    if (clGetPlatformInfo(p, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
+    if (cl().clGetPlatformInfo(p, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
     std::string s(n, '\0');
-    if (clGetPlatformInfo(p, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
+    if (cl().clGetPlatformInfo(p, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
     s.resize(std::strlen(s.c_str()));
     return s;
 }
@@ -151,20 +153,20 @@ cl_program build_program(cl_context context, cl_device_id device, const std::str
     const char* text = source.c_str();
     const size_t size = source.size();
     cl_int e = CL_SUCCESS;
-    cl_program program = clCreateProgramWithSource(context, 1, &text, &size, &e);
+    cl_program program = cl().clCreateProgramWithSource(context, 1, &text, &size, &e);
     check(e, "clCreateProgramWithSource");
     const std::string options = build_options(device);
-    e = clBuildProgram(program, 1, &device, options.c_str(), nullptr, nullptr);
+    e = cl().clBuildProgram(program, 1, &device, options.c_str(), nullptr, nullptr);
     g_builds.fetch_add(1);
     if (e != CL_SUCCESS) {
         size_t n = 0;
         std::string log;
-        if (clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n) == CL_SUCCESS && n > 0) {
+        if (cl().clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n) == CL_SUCCESS && n > 0) {
             log.resize(n);
-            clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, n, &log[0], nullptr);
+            cl().clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, n, &log[0], nullptr);
             log.resize(std::strlen(log.c_str()));
         }
-        clReleaseProgram(program);
+        cl().clReleaseProgram(program);
         fail(ISEAM_STATUS_DEVICE_ERROR, format("OpenCL program build failed on %s: error %d (%s); build log:\n%s",
                                                device_name.c_str(), int(e), error_name(e), log.c_str()));
     }
@@ -181,11 +183,11 @@ CacheEntry acquire_program(cl_context context, cl_device_id device, const std::s
             entry.program = build_program(context, device, program_source(), device_name);
             const std::vector<float>& table = conversion_table();
             cl_int e = CL_SUCCESS;
-            entry.lut = clCreateBuffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, table.size() * sizeof(float),
+            entry.lut = cl().clCreateBuffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, table.size() * sizeof(float),
                                        const_cast<float*>(table.data()), &e);
             check(e, "clCreateBuffer(conversion table)");
         } catch (...) {
-            if (entry.program) clReleaseProgram(entry.program);
+            if (entry.program) cl().clReleaseProgram(entry.program);
             g_cache.erase({context, device});
             throw;
         }
@@ -199,14 +201,14 @@ void release_program(cl_context context, cl_device_id device) {
     auto it = g_cache.find({context, device});
     if (it == g_cache.end()) return;
     if (--it->second.users > 0) return;
-    clReleaseMemObject(it->second.lut);
-    clReleaseProgram(it->second.program);
+    cl().clReleaseMemObject(it->second.lut);
+    cl().clReleaseProgram(it->second.program);
     g_cache.erase(it);
 }
 
 template <class T>
 void set_arg(cl_kernel k, cl_uint i, const T& value) {
-    check(clSetKernelArg(k, i, sizeof(T), &value), "clSetKernelArg");
+    check(cl().clSetKernelArg(k, i, sizeof(T), &value), "clSetKernelArg");
 }
 
 size_t channel_bytes(iseam_format f) {
@@ -227,9 +229,9 @@ uint64_t program_build_count() { return g_builds.load(); }
 Device describe_device(cl_device_id d) {
     Device dev;
     dev.device = d;
-    clGetDeviceInfo(d, CL_DEVICE_PLATFORM, sizeof dev.platform, &dev.platform, nullptr);
+    cl().clGetDeviceInfo(d, CL_DEVICE_PLATFORM, sizeof dev.platform, &dev.platform, nullptr);
     cl_device_type t = 0;
-    clGetDeviceInfo(d, CL_DEVICE_TYPE, sizeof t, &t, nullptr);
+    cl().clGetDeviceInfo(d, CL_DEVICE_TYPE, sizeof t, &t, nullptr);
     dev.type = (t & CL_DEVICE_TYPE_GPU)           ? ISEAM_DEVICE_GPU
                : (t & CL_DEVICE_TYPE_CPU)         ? ISEAM_DEVICE_CPU
                : (t & CL_DEVICE_TYPE_ACCELERATOR) ? ISEAM_DEVICE_ACCELERATOR
@@ -238,27 +240,31 @@ Device describe_device(cl_device_id d) {
     dev.version = device_string(d, CL_DEVICE_VERSION);
     dev.platform_name = dev.platform ? platform_string(dev.platform, CL_PLATFORM_NAME) : "";
     cl_uint units = 0;
-    clGetDeviceInfo(d, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof units, &units, nullptr);
+    cl().clGetDeviceInfo(d, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof units, &units, nullptr);
     dev.compute_units = units;
     cl_ulong mem = 0;
-    clGetDeviceInfo(d, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof mem, &mem, nullptr);
+    cl().clGetDeviceInfo(d, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof mem, &mem, nullptr);
     dev.global_memory = mem;
     return dev;
 }
 
 std::vector<Device> list_devices(cl_int* platform_error) {
     std::vector<Device> out;
+    if (!load_api()) {  // no loader: no platform
+        if (platform_error) *platform_error = CL_INVALID_PLATFORM;
+        return out;
+    }
     cl_uint np = 0;
-    cl_int e = clGetPlatformIDs(0, nullptr, &np);
+    cl_int e = cl().clGetPlatformIDs(0, nullptr, &np);
     if (platform_error) *platform_error = e;
     if (e != CL_SUCCESS || np == 0) return out;
     std::vector<cl_platform_id> platforms(np);
-    if (clGetPlatformIDs(np, platforms.data(), nullptr) != CL_SUCCESS) return out;
+    if (cl().clGetPlatformIDs(np, platforms.data(), nullptr) != CL_SUCCESS) return out;
     for (cl_platform_id p : platforms) {
         cl_uint nd = 0;
-        if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
+        if (cl().clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
         std::vector<cl_device_id> devices(nd);
-        if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, nd, devices.data(), nullptr) != CL_SUCCESS) continue;
+        if (cl().clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, nd, devices.data(), nullptr) != CL_SUCCESS) continue;
         for (cl_device_id d : devices) {
             Device dev = describe_device(d);
             dev.platform = p;
@@ -270,6 +276,7 @@ std::vector<Device> list_devices(cl_int* platform_error) {
 }
 
 Device select_device(const Selection& sel) {
+    cl();  // NO_DEVICE naming the loader when there is none
     cl_int platform_error = CL_SUCCESS;
     const std::vector<Device> all = list_devices(&platform_error);
     ISEAM_CHECK(!all.empty(), ISEAM_STATUS_NO_DEVICE,
@@ -317,8 +324,8 @@ size_t ImageGeometry::span() const { return size_t(height - 1) * row_pitch + siz
 
 DeviceMap::~DeviceMap() {
     for (DeviceLevel& l : levels)
-        if (l.buffer) clReleaseMemObject(l.buffer);
-    if (context) clReleaseContext(context);
+        if (l.buffer) cl().clReleaseMemObject(l.buffer);
+    if (context) cl().clReleaseContext(context);
 }
 
 // ------------------------------------------------------------------ runtime
@@ -327,16 +334,16 @@ Runtime::Runtime(const Selection& selection) {
     device_ = select_device(selection);
     const cl_context_properties props[] = {CL_CONTEXT_PLATFORM, cl_context_properties(device_.platform), 0};
     cl_int e = CL_SUCCESS;
-    context_ = clCreateContext(props, 1, &device_.device, nullptr, nullptr, &e);
+    context_ = cl().clCreateContext(props, 1, &device_.device, nullptr, nullptr, &e);
     check(e, "clCreateContext");
     owns_context_ = true;
     try {
-        queue_ = clCreateCommandQueue(context_, device_.device, 0, &e);
+        queue_ = cl().clCreateCommandQueue(context_, device_.device, 0, &e);
         check(e, "clCreateCommandQueue");
         init_program();
     } catch (...) {
-        if (queue_) clReleaseCommandQueue(queue_);
-        clReleaseContext(context_);
+        if (queue_) cl().clReleaseCommandQueue(queue_);
+        cl().clReleaseContext(context_);
         throw;
     }
 }
@@ -345,34 +352,34 @@ Runtime::Runtime(cl_context context, cl_command_queue queue) {
     ISEAM_CHECK(context && queue, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_runtime_create_from_cl: NULL %s",
                 context ? "cl_command_queue" : "cl_context");
     cl_context queue_context = nullptr;
-    check(clGetCommandQueueInfo(queue, CL_QUEUE_CONTEXT, sizeof queue_context, &queue_context, nullptr),
+    check(cl().clGetCommandQueueInfo(queue, CL_QUEUE_CONTEXT, sizeof queue_context, &queue_context, nullptr),
           "clGetCommandQueueInfo(CL_QUEUE_CONTEXT)");
     ISEAM_CHECK(queue_context == context, ISEAM_STATUS_INVALID_ARGUMENT,
                 "iseam_runtime_create_from_cl: the command queue belongs to another context");
     cl_command_queue_properties qp = 0;
-    check(clGetCommandQueueInfo(queue, CL_QUEUE_PROPERTIES, sizeof qp, &qp, nullptr),
+    check(cl().clGetCommandQueueInfo(queue, CL_QUEUE_PROPERTIES, sizeof qp, &qp, nullptr),
           "clGetCommandQueueInfo(CL_QUEUE_PROPERTIES)");
     ISEAM_CHECK(!(qp & CL_QUEUE_OUT_OF_ORDER_EXEC_MODE_ENABLE), ISEAM_STATUS_INVALID_ARGUMENT,
                 "iseam_runtime_create_from_cl: the command queue is out-of-order; waves must run in order "
                 "(DESIGN §6), pass an in-order queue");
     cl_device_id device = nullptr;
-    check(clGetCommandQueueInfo(queue, CL_QUEUE_DEVICE, sizeof device, &device, nullptr),
+    check(cl().clGetCommandQueueInfo(queue, CL_QUEUE_DEVICE, sizeof device, &device, nullptr),
           "clGetCommandQueueInfo(CL_QUEUE_DEVICE)");
     device_ = describe_device(device);
     for (const Device& d : list_devices())
         if (d.device == device) device_.index = d.index;
-    check(clRetainContext(context), "clRetainContext");
+    check(cl().clRetainContext(context), "clRetainContext");
     context_ = context;
-    if (clRetainCommandQueue(queue) != CL_SUCCESS) {
-        clReleaseContext(context_);
+    if (cl().clRetainCommandQueue(queue) != CL_SUCCESS) {
+        cl().clReleaseContext(context_);
         fail(ISEAM_STATUS_DEVICE_ERROR, "OpenCL error in clRetainCommandQueue");
     }
     queue_ = queue;
     try {
         init_program();
     } catch (...) {
-        clReleaseCommandQueue(queue_);
-        clReleaseContext(context_);
+        cl().clReleaseCommandQueue(queue_);
+        cl().clReleaseContext(context_);
         throw;
     }
 }
@@ -394,10 +401,10 @@ void Runtime::init_program() {
         const bool gpu = device_.type == ISEAM_DEVICE_GPU;
         size_t local = gpu ? 256 : 64, limit = 1 << 20;
         auto make = [&](const char* name) {
-            cl_kernel k = clCreateKernel(program_, name, &e);
+            cl_kernel k = cl().clCreateKernel(program_, name, &e);
             check(e, name);
             size_t wg = 0;
-            if (clGetKernelWorkGroupInfo(k, device_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof wg, &wg, nullptr) ==
+            if (cl().clGetKernelWorkGroupInfo(k, device_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof wg, &wg, nullptr) ==
                     CL_SUCCESS &&
                 wg > 0) {
                 local = std::min(local, wg);
@@ -415,32 +422,32 @@ void Runtime::init_program() {
         local_size_max_ = limit;
     } catch (...) {
         for (cl_kernel& k : copy_)
-            if (k) clReleaseKernel(k);
+            if (k) cl().clReleaseKernel(k);
         for (cl_kernel& k : copy_tight_)
-            if (k) clReleaseKernel(k);
+            if (k) cl().clReleaseKernel(k);
         for (cl_kernel& k : weighted_)
-            if (k) clReleaseKernel(k);
+            if (k) cl().clReleaseKernel(k);
         release_program(context_, device_.device);
         throw;
     }
 }
 
 Runtime::~Runtime() {
-    if (queue_) clFinish(queue_);
+    if (queue_) cl().clFinish(queue_);
     for (cl_kernel k : copy_)
-        if (k) clReleaseKernel(k);
+        if (k) cl().clReleaseKernel(k);
     for (cl_kernel k : copy_tight_)
-        if (k) clReleaseKernel(k);
+        if (k) cl().clReleaseKernel(k);
     for (cl_kernel k : weighted_)
-        if (k) clReleaseKernel(k);
+        if (k) cl().clReleaseKernel(k);
     release_program(context_, device_.device);
-    if (queue_) clReleaseCommandQueue(queue_);
-    if (context_) clReleaseContext(context_);
+    if (queue_) cl().clReleaseCommandQueue(queue_);
+    if (context_) cl().clReleaseContext(context_);
 }
 
 DeviceMap* Runtime::upload(const StitchMap& map) const {
     auto out = std::make_unique<DeviceMap>();
-    check(clRetainContext(context_), "clRetainContext");
+    check(cl().clRetainContext(context_), "clRetainContext");
     out->context = context_;
     for (size_t l = 0; l < map.levels.size(); ++l) {
         const StitchLevel& level = map.levels[l];
@@ -483,7 +490,7 @@ DeviceMap* Runtime::upload(const StitchMap& map) const {
         dl.words = uint32_t(words.size());
         if (!words.empty()) {
             cl_int e = CL_SUCCESS;
-            dl.buffer = clCreateBuffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, words.size() * 4,
+            dl.buffer = cl().clCreateBuffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, words.size() * 4,
                                        words.data(), &e);
             check(e, "clCreateBuffer(stitch map)");
         }
@@ -575,7 +582,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
         const size_t local = local_size_;
         const size_t items = (size_t(w.rows) + per_item - 1) / per_item;
         const size_t global = (items + local - 1) / local * local;
-        check(clEnqueueNDRangeKernel(queue_, k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
+        check(cl().clEnqueueNDRangeKernel(queue_, k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
               w.copies ? "clEnqueueNDRangeKernel(stitch copy)" : "clEnqueueNDRangeKernel(stitch weighted)");
     }
 }
@@ -593,22 +600,22 @@ void Runtime::apply_host(const DeviceMap& map, uint32_t level, const ImageView& 
     cl_int e = CL_SUCCESS;
     // The host memory itself backs the buffer: CPU devices work on it in
     // place, GPUs copy it in and out.
-    cl_mem buffer = clCreateBuffer(context_, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, g.span(), image.data, &e);
+    cl_mem buffer = cl().clCreateBuffer(context_, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, g.span(), image.data, &e);
     check(e, "clCreateBuffer(CL_MEM_USE_HOST_PTR image)");
     // Whatever happens, the host memory is ours again before we return.
     struct Guard {
         cl_command_queue q;
         cl_mem b;
         ~Guard() {
-            clFinish(q);
-            clReleaseMemObject(b);
+            cl().clFinish(q);
+            cl().clReleaseMemObject(b);
         }
     } guard{queue_, buffer};
     launch(map, level, buffer, 0, g, reinterpret_cast<uintptr_t>(image.data), srgb);
-    void* p = clEnqueueMapBuffer(queue_, buffer, CL_TRUE, CL_MAP_READ, 0, g.span(), 0, nullptr, nullptr, &e);
+    void* p = cl().clEnqueueMapBuffer(queue_, buffer, CL_TRUE, CL_MAP_READ, 0, g.span(), 0, nullptr, nullptr, &e);
     check(e, "clEnqueueMapBuffer(image)");
-    check(clEnqueueUnmapMemObject(queue_, buffer, p, 0, nullptr, nullptr), "clEnqueueUnmapMemObject(image)");
-    check(clFinish(queue_), "clFinish");
+    check(cl().clEnqueueUnmapMemObject(queue_, buffer, p, 0, nullptr, nullptr), "clEnqueueUnmapMemObject(image)");
+    check(cl().clFinish(queue_), "clFinish");
 }
 
 void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
@@ -616,23 +623,23 @@ void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, 
     ISEAM_CHECK(buffer != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_cl_image.buffer is NULL");
     check_level(map, level, g);
     cl_context buffer_context = nullptr;
-    check(clGetMemObjectInfo(buffer, CL_MEM_CONTEXT, sizeof buffer_context, &buffer_context, nullptr),
+    check(cl().clGetMemObjectInfo(buffer, CL_MEM_CONTEXT, sizeof buffer_context, &buffer_context, nullptr),
           "clGetMemObjectInfo(CL_MEM_CONTEXT)");
     ISEAM_CHECK(buffer_context == context_, ISEAM_STATUS_INVALID_ARGUMENT,
                 "the cl_mem buffer belongs to another OpenCL context than this runtime's");
     size_t size = 0;
-    check(clGetMemObjectInfo(buffer, CL_MEM_SIZE, sizeof size, &size, nullptr), "clGetMemObjectInfo(CL_MEM_SIZE)");
+    check(cl().clGetMemObjectInfo(buffer, CL_MEM_SIZE, sizeof size, &size, nullptr), "clGetMemObjectInfo(CL_MEM_SIZE)");
     ISEAM_CHECK(offset <= size && g.span() <= size - offset, ISEAM_STATUS_INVALID_ARGUMENT,
                 "the cl_mem buffer holds %zu bytes, the image needs %zu from offset %zu", size, g.span(), offset);
     cl_mem_flags flags = 0;
-    check(clGetMemObjectInfo(buffer, CL_MEM_FLAGS, sizeof flags, &flags, nullptr), "clGetMemObjectInfo(CL_MEM_FLAGS)");
+    check(cl().clGetMemObjectInfo(buffer, CL_MEM_FLAGS, sizeof flags, &flags, nullptr), "clGetMemObjectInfo(CL_MEM_FLAGS)");
     ISEAM_CHECK(!(flags & CL_MEM_READ_ONLY), ISEAM_STATUS_INVALID_ARGUMENT,
                 "the cl_mem buffer is CL_MEM_READ_ONLY; stitching writes to it");
     launch(map, level, buffer, offset, g, 0, srgb);
-    check(clFlush(queue_), "clFlush");
+    check(cl().clFlush(queue_), "clFlush");
 }
 
-void Runtime::finish() { check(clFinish(queue_), "clFinish"); }
+void Runtime::finish() { check(cl().clFinish(queue_), "clFinish"); }
 
 void Runtime::set_launch_shape(uint32_t rows_per_item, size_t local_size) {
     ISEAM_CHECK(rows_per_item >= 1 && local_size >= 1 && local_size <= local_size_max_, ISEAM_STATUS_INVALID_ARGUMENT,
@@ -644,7 +651,7 @@ void Runtime::set_launch_shape(uint32_t rows_per_item, size_t local_size) {
 
 void Runtime::build_for_test(const std::string& source) const {
     cl_program p = build_program(context_, device_.device, source, device_.name);
-    clReleaseProgram(p);
+    cl().clReleaseProgram(p);
 }
 
 }  // namespace opencl
