@@ -14,6 +14,15 @@ option(ISEAM_BUILD_TESTS "Build the tests" ON)
 option(ISEAM_WERROR "Treat warnings as errors" OFF)
 option(ISEAM_BUILD_EXAMPLES "Build the command-line tool, the demo and the benchmarks" ON)
 option(ISEAM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; instruments everything)" OFF)
+# OFF: libiseam without any third-party dependency (no OpenMesh, OpenImageIO,
+# TinyGLTF, zlib): meshes and images pass as arrays; the file functions answer
+# ISEAM_STATUS_UNSUPPORTED. The command-line tool, the demo and the tests need ON.
+option(ISEAM_WITH_IO "Mesh and image files (OpenMesh, OpenImageIO, TinyGLTF, zlib)" ON)
+if(NOT ISEAM_WITH_IO AND (ISEAM_BUILD_EXAMPLES OR ISEAM_BUILD_TESTS))
+  message(STATUS "iseam: ISEAM_WITH_IO=OFF: the examples and tests (which read files) are not built")
+  set(ISEAM_BUILD_EXAMPLES OFF)
+  set(ISEAM_BUILD_TESTS OFF)
+endif()
 # pip (bindings/python, scikit-build-core) builds the shared library alone and
 # puts it inside the Python package.
 if(SKBUILD)
@@ -41,13 +50,15 @@ endif()
 # every path (DESIGN §6): no fused multiply-add behind our back.
 add_compile_options(-ffp-contract=off)
 
-find_package(PkgConfig REQUIRED)
-find_package(OpenMesh REQUIRED)
-find_package(ZLIB REQUIRED)
-# DESIGN §9: OpenImageIO's CMake package needs OpenCV's headers; pkg-config does not.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-# glTF: Debian's TinyGLTF, a shared library (its header alone declares the classes).
-pkg_check_modules(TINYGLTF REQUIRED IMPORTED_TARGET tinygltf)
+if(ISEAM_WITH_IO)
+  find_package(PkgConfig REQUIRED)
+  find_package(OpenMesh REQUIRED)
+  find_package(ZLIB REQUIRED)
+  # DESIGN §9: OpenImageIO's CMake package needs OpenCV's headers; pkg-config does not.
+  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  # glTF: Debian's TinyGLTF, a shared library (its header alone declares the classes).
+  pkg_check_modules(TINYGLTF REQUIRED IMPORTED_TARGET tinygltf)
+endif()
 
 add_subdirectory(lib)
 if(ISEAM_BUILD_EXAMPLES)

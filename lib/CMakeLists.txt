@@ -24,10 +24,6 @@ add_library(iseam_objects OBJECT
   sampler.cpp
   seam_metric.cpp
   runtime/reference.cpp
-  io/mesh_io.cpp
-  io/image_io.cpp
-  io/gltf_io.cpp
-  io/ply_io.cpp
   bake.cpp
   render.cpp
   bake_api.cpp
@@ -44,7 +40,14 @@ set_target_properties(iseam_objects PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 find_package(Threads REQUIRED)
-target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB Threads::Threads)
+target_link_libraries(iseam_objects PUBLIC Threads::Threads)
+# File formats (lib/io/): the only code that uses third-party libraries.
+if(ISEAM_WITH_IO)
+  target_sources(iseam_objects PRIVATE io/mesh_io.cpp io/image_io.cpp io/gltf_io.cpp io/ply_io.cpp)
+  target_link_libraries(iseam_objects PUBLIC OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB)
+else()
+  target_sources(iseam_objects PRIVATE io/without_io.cpp)
+endif()
 
 # runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
 # DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
@@ -76,8 +79,10 @@ if(NOT SKBUILD)  # a wheel holds one file, not a chain of symlinks
     SOVERSION ${PROJECT_VERSION_MAJOR})
 endif()
 # The objects carry no link dependencies into the shared library: name them.
-target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB ${CMAKE_DL_LIBS}
-                      Threads::Threads)
+target_link_libraries(iseam PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+if(ISEAM_WITH_IO)
+  target_link_libraries(iseam PRIVATE OpenMeshCore PkgConfig::OIIO PkgConfig::TINYGLTF ZLIB::ZLIB)
+endif()
 
 include(GNUInstallDirs)
 if(SKBUILD)

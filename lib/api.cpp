@@ -158,6 +158,7 @@ const char* iseam_status_name(iseam_status status) {
         ISEAM_CASE(ISEAM_STATUS_NO_DEVICE)
         ISEAM_CASE(ISEAM_STATUS_DEVICE_ERROR)
         ISEAM_CASE(ISEAM_STATUS_INTERNAL_ERROR)
+        ISEAM_CASE(ISEAM_STATUS_UNSUPPORTED)
 #undef ISEAM_CASE
         default: return "ISEAM_STATUS_UNKNOWN";
     }

@@ -244,6 +244,10 @@ set_tests_properties(pack PROPERTIES TIMEOUT 60)
 # find_package(iseam) and pkg-config.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install PROPERTIES LABELS "install")
+# add_subdirectory(iseam) from another project, with and without the file
+# formats (ISEAM_WITH_IO), each running an embedder (tests/subproject).
+add_test(NAME subproject COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_subproject.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(subproject PROPERTIES LABELS "install" TIMEOUT 900)
 # pip install and pip wheel of bindings/python from a fresh copy of the tree
 # (builds the library again: about a minute; skipped without a package index).
 add_test(NAME pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_pip.sh ${PROJECT_SOURCE_DIR})

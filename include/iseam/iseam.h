@@ -99,6 +99,7 @@ typedef enum iseam_status {
     ISEAM_STATUS_NO_DEVICE = 10,       /* no OpenCL platform or device */
     ISEAM_STATUS_DEVICE_ERROR = 11,    /* an OpenCL call failed (message has the error number) */
     ISEAM_STATUS_INTERNAL_ERROR = 12,
+    ISEAM_STATUS_UNSUPPORTED = 13,     /* not in this build: file formats need ISEAM_WITH_IO=ON */
     ISEAM_STATUS_MAX_ENUM = 0x7fffffff
 } iseam_status;
 
@@ -170,7 +171,12 @@ ISEAM_API void iseam_mesh_desc_init(iseam_mesh_desc* desc);
 /* A mesh read from a file. */
 typedef struct iseam_mesh iseam_mesh;
 
-/* Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY (vertex u v, or a
+/* (The file functions — iseam_mesh_read, iseam_atlas_build_from_file,
+ * iseam_atlas_write_obj, iseam_mesh_write_gltf, iseam_image_read,
+ * iseam_image_write — return ISEAM_STATUS_UNSUPPORTED in a library built
+ * with ISEAM_WITH_IO=OFF, which has no third-party dependency.)
+ *
+ * Reads OBJ (v, vt, f with per-corner vt; .obj.gz too), PLY (vertex u v, or a
  * face texcoord list: per-corner UVs), OFF, OM or glTF
  * 2.0 (.gltf, .glb: every triangle primitive, TEXCOORD_0 as the UVs with v
  * flipped to the bottom-left origin, vertices at bit-identical positions

@@ -29,7 +29,7 @@ static inline uint64_t fuzz_take(fuzz_bytes* b, int n) {
  * a status outside the enum. */
 static inline void fuzz_check_status(iseam_status s, const char* call) {
     if (s == ISEAM_STATUS_OK) return;
-    if ((int)s < 0 || s > ISEAM_STATUS_INTERNAL_ERROR || iseam_last_error()[0] == '\0' ||
+    if ((int)s < 0 || s > ISEAM_STATUS_UNSUPPORTED || iseam_last_error()[0] == '\0' ||
         s == ISEAM_STATUS_INTERNAL_ERROR) {
         fprintf(stderr, "%s: status %s, message '%s'\n", call, iseam_status_name(s), iseam_last_error());
         abort();

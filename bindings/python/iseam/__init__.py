@@ -17,7 +17,7 @@ the source tree's build/lib, then the system (see iseam.ffi.library_candidates).
 from .atlas import Atlas, build, default_build_options
 from .errors import (CancelledError, DeviceError, Error, InternalError, InvalidArgumentError, InvalidMeshError,
                      InvalidStitchMapError, IoError, LibraryError, LimitExceededError, NoDeviceError,
-                     NotGridPreservingError, OutOfMemoryError, SizeMismatchError, Status)
+                     NotGridPreservingError, OutOfMemoryError, SizeMismatchError, Status, UnsupportedError)
 from .ffi import HEADER_VERSION, library_candidates, load_library
 from .filters import Filter, filter_name
 from .images import Format, format_size, read_image, sample, write_image

@@ -23,6 +23,7 @@ class Status(enum.IntEnum):
     NO_DEVICE = 10
     DEVICE_ERROR = 11
     INTERNAL_ERROR = 12
+    UNSUPPORTED = 13
 
 
 class Error(Exception):
@@ -90,10 +91,16 @@ class InternalError(Error):
     status = Status.INTERNAL_ERROR
 
 
+class UnsupportedError(Error):
+    """A feature this build of the library lacks (file formats: built with ISEAM_WITH_IO=OFF)."""
+
+    status = Status.UNSUPPORTED
+
+
 _BY_STATUS = {cls.status: cls for cls in (InvalidArgumentError, IoError, InvalidMeshError, NotGridPreservingError,
                                            LimitExceededError, InvalidStitchMapError, SizeMismatchError,
                                            CancelledError, OutOfMemoryError, NoDeviceError, DeviceError,
-                                           InternalError)}
+                                           InternalError, UnsupportedError)}
 
 
 def error_for_status(status, message):
