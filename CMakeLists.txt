@@ -49,6 +49,10 @@ endif()
 # Weighted stitch rows must sum in the same order, without contraction, on
 # every path (DESIGN §6): no fused multiply-add behind our back.
 add_compile_options(-ffp-contract=off)
+# MinGW: the C99 printf family (%zu, %llu), as on every other platform.
+if(MINGW)
+  add_compile_definitions(__USE_MINGW_ANSI_STDIO=1)
+endif()
 
 if(ISEAM_WITH_IO)
   find_package(PkgConfig REQUIRED)

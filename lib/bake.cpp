@@ -165,7 +165,7 @@ void eval_pattern(const Pattern& pattern, const double p[3], float rgb[3]) {
             return;
         }
         case Pattern::Stripes: {
-            const double s = 0.5 + 0.5 * std::sin(2 * M_PI * (q[0] + 0.5 * q[1] + 0.25 * q[2]));
+            const double s = 0.5 + 0.5 * std::sin(2 * kPi * (q[0] + 0.5 * q[1] + 0.25 * q[2]));
             rgb[0] = float(0.1 + 0.8 * s), rgb[1] = float(0.3 + 0.4 * s), rgb[2] = float(0.9 - 0.7 * s);
             return;
         }

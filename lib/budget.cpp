@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #if defined(_WIN32)
+#ifndef NOMINMAX
+#define NOMINMAX
+#endif
 #include <windows.h>
 #else
 #include <unistd.h>

@@ -20,7 +20,11 @@ private:
 };
 
 // printf-style message formatting.
+#if defined(__MINGW32__)
+std::string format(const char* fmt, ...) __attribute__((format(gnu_printf, 1, 2)));  // C99 formats (%zu)
+#else
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+#endif
 
 [[noreturn]] void fail(iseam_status status, const std::string& message);
 

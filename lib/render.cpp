@@ -53,7 +53,7 @@ Camera look_at(Vec3 eye, Vec3 target, Vec3 up_hint, double fov, uint32_t height)
     if (std::fabs(dot(normalize(up_hint), cam.forward)) > 0.999) up_hint = {1, 0, 0};
     cam.right = normalize(cross(cam.forward, up_hint));
     cam.up = cross(cam.right, cam.forward);
-    cam.focal = 0.5 * height / std::tan(0.5 * fov * M_PI / 180);
+    cam.focal = 0.5 * height / std::tan(0.5 * fov * kPi / 180);
     return cam;
 }
 
@@ -82,7 +82,7 @@ bool seam_camera(const Mesh& mesh, double fov, uint32_t height, Camera* cam) {
     const Vec3 n = normalize(facet_normal(mesh, conn.corner_facet[best]) +
                              facet_normal(mesh, conn.corner_facet[size_t(conn.opposite[best])]));
     // The edge fills about two thirds of the picture height, running upwards.
-    const double distance = 0.75 * longest / std::tan(0.5 * fov * M_PI / 180);
+    const double distance = 0.75 * longest / std::tan(0.5 * fov * kPi / 180);
     *cam = look_at(mid + distance * n, mid, b - a, fov, height);
     return true;
 }
@@ -122,10 +122,10 @@ std::vector<float> render(const Mesh& mesh, const ImageView& texture, const Rend
     Camera cam;
     if (!(options.zoom_on_seams && seam_camera(mesh, options.fov, height, &cam))) {
         ISEAM_CHECK(!options.zoom_on_seams, ISEAM_STATUS_INVALID_MESH, "render: --zoom-on-seams: the mesh has no seam edge");
-        const double az = options.azimuth * M_PI / 180, el = options.elevation * M_PI / 180;
+        const double az = options.azimuth * kPi / 180, el = options.elevation * kPi / 180;
         const Vec3 dir{std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
         const double fov = std::min(options.fov * width / height, options.fov);
-        const double distance = 1.05 * radius / std::sin(0.5 * fov * M_PI / 180);
+        const double distance = 1.05 * radius / std::sin(0.5 * fov * kPi / 180);
         cam = look_at(centre + distance * dir, centre, {0, 1, 0}, options.fov, height);
     }
 

@@ -10,6 +10,8 @@
 
 namespace iseam {
 
+constexpr double kPi = 3.14159265358979323846;  // M_PI is POSIX, not ISO C++
+
 // A polygon mesh with optional per-corner GPP coordinates.
 struct Mesh {
     std::vector<double> positions;       // #V by 3

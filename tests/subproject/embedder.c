@@ -69,9 +69,13 @@ int main(int argc, char** argv) {
     } else {
         CHECK(s == ISEAM_STATUS_IO_ERROR, "iseam_mesh_read of a missing file: %s", iseam_status_name(s));
     }
-    printf("embedder (%s): %ux%u atlas, %zu seam edges exact, %zu-byte stitch map round-trips, files %s\n",
-           core ? "core" : "io", iseam_atlas_width(atlas), iseam_atlas_height(atlas), err.seam_edges, n,
-           core ? "unsupported as documented" : "supported");
+    {   /* FNV-1a of the map's bytes: the same on every platform (scripts/test-windows compares) */
+        uint64_t h = 1469598103934665603ull;
+        for (i = 0; i < n; ++i) h = (h ^ ((const unsigned char*)bytes)[i]) * 1099511628211ull;
+        printf("embedder (%s): %ux%u atlas, %zu seam edges exact, %zu-byte stitch map %016llx round-trips, files %s\n",
+               core ? "core" : "io", iseam_atlas_width(atlas), iseam_atlas_height(atlas), err.seam_edges, n,
+               (unsigned long long)h, core ? "unsupported as documented" : "supported");
+    }
     iseam_free(bytes);
     iseam_free(again);
     iseam_stitch_map_destroy(loaded);
