@@ -28,8 +28,10 @@ void validate_stitch_map(const StitchMap& map) {
     ISEAM_CHECK(map.filter >= ISEAM_FILTER_NEAREST && map.filter <= ISEAM_FILTER_BICUBIC, bad,
                 "stitch map: unknown filter %d", int(map.filter));
     ISEAM_CHECK(map.width >= 1 && map.height >= 1 && map.width <= ISEAM_MAX_ATLAS_SIDE && map.height <= ISEAM_MAX_ATLAS_SIDE, bad,
-                "stitch map: atlas size %ux%u out of range", map.width, map.height);
-    ISEAM_CHECK(!map.levels.empty() && map.levels.size() <= ISEAM_MAX_STITCH_LEVELS, bad, "stitch map: %zu levels", map.levels.size());
+                "stitch map: atlas size %ux%u out of range (1 to %u per side)", map.width, map.height,
+                ISEAM_MAX_ATLAS_SIDE);
+    ISEAM_CHECK(!map.levels.empty() && map.levels.size() <= ISEAM_MAX_STITCH_LEVELS, bad,
+                "stitch map: %zu levels (1 to %u are accepted)", map.levels.size(), ISEAM_MAX_STITCH_LEVELS);
     for (size_t l = 0; l < map.levels.size(); ++l) {
         const StitchLevel& level = map.levels[l];
         const uint32_t w = std::max(1u, map.width >> l), h = std::max(1u, map.height >> l);
@@ -175,7 +177,8 @@ StitchMap deserialize_stitch_map(const uint8_t* data, size_t size) {
     map.width = r.u32("width");
     map.height = r.u32("height");
     const uint32_t levels = r.u32("levels");
-    ISEAM_CHECK(levels >= 1 && levels <= ISEAM_MAX_STITCH_LEVELS, bad, "stitch map: %u levels", levels);
+    ISEAM_CHECK(levels >= 1 && levels <= ISEAM_MAX_STITCH_LEVELS, bad, "stitch map: %u levels (1 to %u are accepted)",
+                levels, ISEAM_MAX_STITCH_LEVELS);
     for (uint32_t l = 0; l < levels; ++l) {
         StitchLevel level;
         level.width = r.u32("level width");

@@ -92,7 +92,7 @@ set(ISEAM_CLI_BAD_INPUTS
   missing_file garbage_file truncated_mesh no_uvs malformed_ply nan_position inf_uv
   non_manifold_edge non_manifold_off not_grid_preserving scale_zero atlas_too_large
   option_limits scale_beyond_max_size memory_budget allocation_failure huge_polygon
-  write_failure_rolls_back corrupted_stitch_map truncated_stitch_map wrong_image_size)
+  write_failure_rolls_back corrupted_stitch_map truncated_stitch_map stitch_map_limits wrong_image_size)
 set(ISEAM_CLI_TESTS)
 foreach(case IN LISTS ISEAM_CLI_BAD_INPUTS)
   add_test(NAME cli_bad_${case}

@@ -217,6 +217,41 @@ truncated_stitch_map)
     expect_failure "truncated" stitch cut.ism in.ppm -o stitched/out.png
     expect_empty_dir stitched
     ;;
+stitch_map_limits)
+    # Maps over the header's limits (ISEAM_MAX_STITCH_LEVELS, ISEAM_MAX_ROW_TERMS,
+    # ISEAM_MAX_ATLAS_SIDE), written with a valid checksum so that the
+    # validator, not the checksum, refuses them (format: lib/stitch_map.cpp).
+    command -v python3 >/dev/null 2>&1 || skip "python3 is not installed"
+    python3 - <<'PY' || fail "could not write the maps"
+import struct
+def fnv(b):
+    h = 1469598103934665603
+    for x in b:
+        h = ((h ^ x) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+def save(name, width, height, levels):  # levels: [[(dst, offsets, src, weights), ...], ...]
+    out = b"ISEAMSM\0" + struct.pack("<5I", 1, 1, width, height, len(levels))
+    for l, waves in enumerate(levels):
+        out += struct.pack("<3I", max(1, width >> l), max(1, height >> l), len(waves))
+        for dst, offsets, src, weights in waves:
+            out += struct.pack("<2I", len(dst), len(src))
+            out += struct.pack("<%dI" % len(dst), *dst) + struct.pack("<%dI" % len(offsets), *offsets)
+            out += struct.pack("<%dI" % len(src), *src) + struct.pack("<%df" % len(weights), *weights)
+    open(name, "wb").write(out + struct.pack("<Q", fnv(out)))
+save("levels.ism", 4, 4, [[] for _ in range(18)])
+save("terms.ism", 32, 32, [[([0], [0, 257], list(range(1, 258)), [1 / 512] * 257)]])
+save("side.ism", 65537, 1, [[]])
+save("ok.ism", 32, 32, [[([0], [0, 256], list(range(1, 257)), [1 / 512] * 256)]])
+PY
+    { printf 'P6\n32 32\n255\n'; head -c $((32 * 32 * 3)) /dev/zero; } >in.ppm
+    mkdir stitched
+    expect_quick_failure "stitch map: 18 levels (1 to 17 are accepted)" stitch levels.ism in.ppm -o stitched/out.png
+    expect_quick_failure "row 0 has 257 terms, at most 256 are accepted" stitch terms.ism in.ppm -o stitched/out.png
+    expect_quick_failure "atlas size 65537x1 out of range" stitch side.ism in.ppm -o stitched/out.png
+    expect_empty_dir stitched
+    run stitch ok.ism in.ppm -o stitched/out.png
+    [ "$RC" -eq 0 ] || fail "a map at the term limit was refused: $(cat err.txt)"
+    ;;
 wrong_image_size)
     build_valid_atlas
     w=$(json_int width atlas/report.json)
