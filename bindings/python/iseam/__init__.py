@@ -9,12 +9,14 @@ and out:
     atlas.stitch_map.apply(image, out=image)           # seamless, in place
     print(iseam.seam_error(atlas, image).max_error)    # 0.0
     atlas.stitch_map.save("atlas.ism"); atlas.write_obj("atlas.obj")
+    image = iseam.bake_procedural(atlas, "noise")      # or bake_from_source(); render() to look
 
 The library is found through $ISEAM_LIBRARY, then this package's folder, then
 the source tree's build/lib, then the system (see iseam.ffi.library_candidates).
 """
 
 from .atlas import Atlas, build, default_build_options
+from .bake import bake_from_source, bake_procedural, render
 from .errors import (CancelledError, DeviceError, Error, InternalError, InvalidArgumentError, InvalidMeshError,
                      InvalidStitchMapError, IoError, LibraryError, LimitExceededError, NoDeviceError,
                      NotGridPreservingError, OutOfMemoryError, SizeMismatchError, Status, UnsupportedError)
