@@ -68,6 +68,10 @@ target_compile_definitions(iseam_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
 # Headers only: the loader is opened at run time (runtime/cl_loader.cpp).
 target_include_directories(iseam_objects PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
 target_link_libraries(iseam_objects PUBLIC ${CMAKE_DL_LIBS})
+# Test-only entry points (runtime/testing.h), outside the shipped library.
+add_library(iseam_testing STATIC runtime/testing.cpp)
+target_link_libraries(iseam_testing PUBLIC iseam_objects)
+target_include_directories(iseam_testing PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
 # end runtime
 
 add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)

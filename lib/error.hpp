@@ -60,3 +60,7 @@ iseam_status guarded(F&& f) noexcept {
     do {                                                               \
         if (!(cond)) ::iseam::fail((status), ::iseam::format(__VA_ARGS__)); \
     } while (0)
+
+// A precondition on a C API argument (NULL handles and the like).
+#define ISEAM_REQUIRE_ARG(cond) \
+    ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)

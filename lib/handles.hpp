@@ -22,5 +22,3 @@ struct iseam_atlas {
 // names the argument in messages.
 iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
 
-#define ISEAM_REQUIRE_ARG(cond) \
-    ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)
