@@ -49,7 +49,7 @@ else()
   target_sources(iseam_objects PRIVATE io/without_io.cpp)
 endif()
 
-# runtime (runtime engineer): OpenCL sources, embedding and linkage go here.
+# The OpenCL runtime.
 # DESIGN §6: cl/*.cl are embedded as byte arrays at build time (no files to
 # find at run time); the OpenCL 1.2 API only.
 find_path(ISEAM_OPENCL_INCLUDE_DIR CL/cl.h DOC "the Khronos OpenCL headers (opencl-headers)")
@@ -72,7 +72,6 @@ target_link_libraries(iseam_objects PUBLIC ${CMAKE_DL_LIBS})
 add_library(iseam_testing STATIC runtime/testing.cpp)
 target_link_libraries(iseam_testing PUBLIC iseam_objects)
 target_include_directories(iseam_testing PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
-# end runtime
 
 add_library(iseam SHARED $<TARGET_OBJECTS:iseam_objects>)
 add_library(iseam::iseam ALIAS iseam)

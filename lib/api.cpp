@@ -1,5 +1,7 @@
-// Every extern "C" function of include/iseam/iseam.h, each behind the one
-// exception barrier iseam::guarded() (STYLE.md: no exception crosses the ABI).
+// The extern "C" functions of include/iseam/iseam.h but those of the runtime
+// (runtime/runtime_api.cpp) and of baking and rendering (bake_api.cpp), each
+// behind the one exception barrier iseam::guarded() (STYLE.md: no exception
+// crosses the ABI).
 #include "iseam/iseam.h"
 
 #include "atlas.hpp"

@@ -1,7 +1,7 @@
-# --- runtime tests (runtime)
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
+# cmocka for every C and C++ test below.
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+# Runtime tests
 add_executable(test_stitch_reference test_stitch_reference.c)
 target_link_libraries(test_stitch_reference PRIVATE iseam::iseam PkgConfig::CMOCKA m)
 add_test(NAME stitch_reference COMMAND test_stitch_reference)
@@ -31,8 +31,7 @@ set_tests_properties(opencl_no_loader PROPERTIES
   ENVIRONMENT "ISEAM_OPENCL_LIBRARY=${CMAKE_CURRENT_BINARY_DIR}/no-such-dir/libOpenCL.so.1" TIMEOUT 60)
 add_test(NAME opencl_not_linked
   COMMAND sh -c "readelf -d \"$1\" | grep NEEDED | grep -i opencl && exit 1; exit 0" sh $<TARGET_FILE:iseam>)
-# --- end runtime tests (runtime)
-# --- python tests (python)
+# Python tests
 # pytest over bindings/python/tests, one ctest per file, against the library and
 # command-line tool of this build. The interpreter needs numpy and pytest
 # (scripts/setup makes .venv with them).
@@ -70,13 +69,9 @@ if(EXISTS "${ISEAM_PYTHON}")
 else()
   message(STATUS "iseam: no Python at ${ISEAM_PYTHON} (set ISEAM_PYTHON): Python binding tests skipped")
 endif()
-# --- end python tests (python)
 
-# --- CLI tests (io)
+# CLI tests
 # Mesh and image files through the public API (lib/io/).
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
 add_executable(test_io test_io.c)
 target_compile_options(test_io PRIVATE ${ISEAM_WARNING_FLAGS})
 target_link_libraries(test_io PRIVATE iseam::iseam PkgConfig::CMOCKA m)
@@ -113,27 +108,19 @@ if(ISEAM_SANITIZE)
 elseif(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES ENVIRONMENT "ISEAM_TEST_SLOW=1")
 endif()
-# --- end CLI tests (io)
 
-# --- stage tests (lead): C++ tests of lib/ internals, linked to the objects
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
+# Stage tests: C++ tests of lib/ internals, linked to the objects
 foreach(stage geometry transitions classes coalesce_pack)
   add_executable(test_${stage} test_${stage}.cpp)
   target_link_libraries(test_${stage} PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
   target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   add_test(NAME ${stage} COMMAND test_${stage})
 endforeach()
-# --- end stage tests (lead)
 
-# --- oracle tests (oracle)
+# Oracle tests
 # The generated models, the shared sampler, half floats, and the seam oracle
 # (DESIGN §8). The oracle reads ../shared/gpp when present; ISEAM_TEST_QUICK=1
 # trims its model list (sanitizer runs); the large models are a separate test.
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
 add_library(iseam_oracle_support STATIC support/mesh_check.c support/ref_sampler.c)
 target_include_directories(iseam_oracle_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(iseam_oracle_support PRIVATE ${ISEAM_WARNING_FLAGS})
@@ -176,27 +163,19 @@ if(ISEAM_SANITIZE)
   # ASan + UBSan make the oracle 3-5x slower: the trimmed model list.
   set_tests_properties(seam_oracle PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")
 endif()
-# --- end oracle tests (oracle)
 
-# --- segment tests (segment)
+# Segment tests
 # Firewall segmentation (lib/segment.*): C++ test of the stage, linked to the objects.
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
 add_executable(test_segment test_segment.cpp)
 target_link_libraries(test_segment PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
 target_include_directories(test_segment PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 target_compile_options(test_segment PRIVATE ${ISEAM_WARNING_FLAGS})
 add_test(NAME segment COMMAND test_segment)
 set_tests_properties(segment PROPERTIES TIMEOUT 60)
-# --- end segment tests (segment)
 
-# --- bake tests (bake)
+# Bake tests
 # Baking into an atlas and the software renderer (lib/bake.*, lib/render.*)
 # through the public API; the CLI's bake and render commands (tests/cli/bake_render.sh).
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
 foreach(name bake render)
   add_executable(test_${name} test_${name}.c)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
@@ -207,9 +186,8 @@ foreach(name bake render)
 endforeach()
 add_test(NAME cli_bake_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bake_render.sh $<TARGET_FILE:iseam_cli>)
 set_tests_properties(cli_bake_render PROPERTIES LABELS "bake;cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
-# --- end bake tests (bake)
 
-# --- limits tests: the header's limits, the memory budget, NULL handles (issue 14)
+# Limits tests: the header's limits, the memory budget, NULL handles (issue 14)
 add_executable(test_limits test_limits.c)
 target_include_directories(test_limits PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
 target_compile_options(test_limits PRIVATE ${ISEAM_WARNING_FLAGS})
@@ -227,19 +205,15 @@ target_link_libraries(test_concurrency PRIVATE iseam::iseam iseam_models PkgConf
 add_test(NAME concurrency COMMAND test_concurrency)
 set_tests_properties(concurrency PROPERTIES TIMEOUT 300)
 
-# --- pack tests (packer)
+# Pack tests
 # The raster packer (lib/pack.*, DESIGN §4.7) on generated footprints: C++
 # test of the stage, linked to the objects.
-if(NOT TARGET PkgConfig::CMOCKA)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-endif()
 add_executable(test_pack test_pack.cpp)
 target_link_libraries(test_pack PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
 target_include_directories(test_pack PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 target_compile_options(test_pack PRIVATE ${ISEAM_WARNING_FLAGS})
 add_test(NAME pack COMMAND test_pack)
 set_tests_properties(pack PROPERTIES TIMEOUT 60)
-# --- end pack tests (packer)
 
 # An install into a temporary prefix, moved, then used by consumers through
 # find_package(iseam) and pkg-config.

@@ -3,7 +3,7 @@
 #include "iseam/iseam.h"
 
 #include "error.hpp"
-#include "handles.hpp"
+#include "map_handles.hpp"
 #include "runtime/opencl.hpp"
 #include "runtime/runtime_handles.hpp"
 #include "stitch_map.hpp"
