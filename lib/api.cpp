@@ -22,7 +22,6 @@
 #include <memory>
 #include <string>
 
-
 using namespace iseam;
 
 namespace {
@@ -448,15 +447,7 @@ iseam_status iseam_stitch_map_create(iseam_filter filter, uint32_t width, uint32
     });
 }
 
-size_t iseam_format_size(iseam_format format) {
-    switch (format) {
-        case ISEAM_FORMAT_UINT8: return 1;
-        case ISEAM_FORMAT_UINT16: return 2;
-        case ISEAM_FORMAT_HALF: return 2;
-        case ISEAM_FORMAT_FLOAT32: return 4;
-        default: return 0;
-    }
-}
+size_t iseam_format_size(iseam_format format) { return format_bytes(format); }
 
 iseam_status iseam_image_read(const char* path, iseam_image* out_image) {
     return guarded([&] {

@@ -14,16 +14,6 @@ namespace iseam {
 
 namespace {
 
-size_t format_bytes(iseam_format format) {
-    switch (format) {
-        case ISEAM_FORMAT_UINT8: return 1;
-        case ISEAM_FORMAT_UINT16: return 2;
-        case ISEAM_FORMAT_HALF: return 2;
-        case ISEAM_FORMAT_FLOAT32: return 4;
-        default: return 0;
-    }
-}
-
 // Most texels any filter reads along one axis (bicubic: 4).
 constexpr int kMaxTaps = 4;
 
@@ -87,8 +77,6 @@ double clamp_coordinate(double t, uint32_t size) {
 }
 
 }  // namespace
-
-size_t ImageView::pixel_size() const { return size_t(channels) * format_bytes(format); }
 
 float texel_value(const ImageView& image, int i, int j, uint32_t c) {
     i = std::clamp(i, 0, int(image.width) - 1);

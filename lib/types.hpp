@@ -30,13 +30,22 @@ struct Mesh {
     void set_facet_sizes(std::vector<uint32_t> sizes);
 };
 
+// Bytes of one channel of a pixel format, 0 outside the enum: the one table
+// of format sizes (iseam_format_size() answers with it).
+constexpr size_t format_bytes(iseam_format f) {
+    return f == ISEAM_FORMAT_UINT8                             ? 1
+           : f == ISEAM_FORMAT_UINT16 || f == ISEAM_FORMAT_HALF ? 2
+           : f == ISEAM_FORMAT_FLOAT32                          ? 4
+                                                                : 0;
+}
+
 // A view of pixels in host memory (iseam_image, with row_pitch resolved).
 struct ImageView {
     uint8_t* data = nullptr;
     uint32_t width = 0, height = 0, channels = 0;
     iseam_format format = ISEAM_FORMAT_UINT8;
     size_t row_pitch = 0;  // bytes
-    size_t pixel_size() const;
+    size_t pixel_size() const { return size_t(channels) * format_bytes(format); }
 };
 
 // One wave: rows that read only texels that are free or written by earlier waves

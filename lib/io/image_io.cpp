@@ -47,8 +47,6 @@ iseam_format format_of(OIIO::TypeDesc type) {
     return ISEAM_FORMAT_FLOAT32;
 }
 
-size_t format_bytes(iseam_format format) { return format == ISEAM_FORMAT_UINT8 ? 1 : format == ISEAM_FORMAT_FLOAT32 ? 4 : 2; }
-
 // What an OpenImageIO writer stores without loss, measured by writing and
 // reading back every (channels, type) pair with OpenImageIO 2.4. TIFF keeps
 // half as float (exact); PNG and SGI would round half/float to 8 bits; PNM

@@ -211,15 +211,6 @@ void set_arg(cl_kernel k, cl_uint i, const T& value) {
     check(cl().clSetKernelArg(k, i, sizeof(T), &value), "clSetKernelArg");
 }
 
-size_t channel_bytes(iseam_format f) {
-    switch (f) {
-        case ISEAM_FORMAT_UINT8: return 1;
-        case ISEAM_FORMAT_UINT16: case ISEAM_FORMAT_HALF: return 2;
-        case ISEAM_FORMAT_FLOAT32: return 4;
-        default: return 0;
-    }
-}
-
 }  // namespace
 
 uint64_t program_build_count() { return g_builds.load(); }
@@ -319,7 +310,7 @@ Device select_device(const Selection& sel) {
 
 // ------------------------------------------------------------------ geometry
 
-size_t ImageGeometry::pixel() const { return size_t(channels) * channel_bytes(format); }
+size_t ImageGeometry::pixel() const { return size_t(channels) * format_bytes(format); }
 size_t ImageGeometry::span() const { return size_t(height - 1) * row_pitch + size_t(width) * pixel(); }
 
 DeviceMap::~DeviceMap() {
@@ -508,7 +499,7 @@ void Runtime::check_level(const DeviceMap& map, uint32_t level, const ImageGeome
     ISEAM_CHECK(g.width == l.width && g.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
                 "image is %ux%u but level %u of the stitch map is %ux%u", g.width, g.height, level, l.width,
                 l.height);
-    ISEAM_CHECK(g.channels >= 1 && g.channels <= 4 && channel_bytes(g.format) != 0, ISEAM_STATUS_INVALID_ARGUMENT,
+    ISEAM_CHECK(g.channels >= 1 && g.channels <= 4 && format_bytes(g.format) != 0, ISEAM_STATUS_INVALID_ARGUMENT,
                 "image has %u channels of format %d, expected 1 to 4 channels of a known format", g.channels,
                 int(g.format));
     ISEAM_CHECK(g.row_pitch >= size_t(g.width) * g.pixel(), ISEAM_STATUS_INVALID_ARGUMENT,

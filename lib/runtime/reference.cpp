@@ -57,15 +57,6 @@ const std::vector<float>& conversion_table() {
 
 namespace {
 
-size_t channel_bytes(iseam_format f) {
-    switch (f) {
-        case ISEAM_FORMAT_UINT8: return 1;
-        case ISEAM_FORMAT_UINT16: case ISEAM_FORMAT_HALF: return 2;
-        case ISEAM_FORMAT_FLOAT32: return 4;
-        default: return 0;
-    }
-}
-
 uint32_t bits_of(float f) {
     uint32_t b;
     std::memcpy(&b, &f, 4);
@@ -162,7 +153,7 @@ void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& ima
     ISEAM_CHECK(image.width == lv.width && image.height == lv.height, ISEAM_STATUS_SIZE_MISMATCH,
                 "stitch: image is %ux%u but level %u of the stitch map is %ux%u", image.width, image.height, level,
                 lv.width, lv.height);
-    const size_t cb = channel_bytes(image.format);
+    const size_t cb = format_bytes(image.format);
     ISEAM_CHECK(cb != 0 && image.channels >= 1 && image.channels <= 4 && image.data != nullptr,
                 ISEAM_STATUS_INVALID_ARGUMENT, "stitch: invalid image (format %d, %u channels)", int(image.format),
                 image.channels);
