@@ -42,9 +42,7 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     iseam_build_options defaults;
     iseam_build_options_init(&defaults);
     if (!o) o = &defaults;
-    ISEAM_CHECK(o->struct_size == sizeof(iseam_build_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                "iseam_build_options.struct_size is %zu, expected %zu (call iseam_build_options_init)", o->struct_size,
-                sizeof(iseam_build_options));
+    check_struct_size(*o, "iseam_build_options");
     ISEAM_CHECK(o->filter >= ISEAM_FILTER_NEAREST && o->filter <= ISEAM_FILTER_BICUBIC, ISEAM_STATUS_INVALID_ARGUMENT,
                 "unknown filter %d", int(o->filter));
     ISEAM_CHECK(o->scale <= ISEAM_MAX_SCALE, ISEAM_STATUS_INVALID_ARGUMENT, "scale %u is too large (at most %u)",
@@ -192,8 +190,7 @@ iseam_status iseam_filter_parse(const char* name, iseam_filter* filter) {
 
 void iseam_mesh_desc_init(iseam_mesh_desc* desc) {
     if (!desc) return;
-    std::memset(desc, 0, sizeof *desc);
-    desc->struct_size = sizeof *desc;
+    zero_struct(desc);
 }
 
 iseam_status iseam_mesh_read(const char* path, iseam_mesh** out_mesh) {
@@ -221,8 +218,7 @@ iseam_status iseam_mesh_get_desc(const iseam_mesh* mesh, iseam_mesh_desc* out_de
 
 void iseam_build_options_init(iseam_build_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
     o->filter = ISEAM_FILTER_BILINEAR;
     o->scale = 0;
     o->max_size = 16384;
@@ -244,9 +240,7 @@ iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_op
                                iseam_atlas** out_atlas) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(desc != nullptr && out_atlas != nullptr);
-        ISEAM_CHECK(desc->struct_size == sizeof(iseam_mesh_desc), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_mesh_desc.struct_size is %zu, expected %zu (call iseam_mesh_desc_init)", desc->struct_size,
-                    sizeof(iseam_mesh_desc));
+        check_struct_size(*desc, "iseam_mesh_desc");
         BuildOptions b = build_options_of(options);
         auto handle = std::make_unique<iseam_atlas>();
         handle->atlas = build_atlas(mesh_from_desc(*desc), b);
@@ -367,9 +361,7 @@ void iseam_stitch_map_destroy(iseam_stitch_map* map) { delete map; }
 iseam_status iseam_stitch_map_get_info(const iseam_stitch_map* map, iseam_stitch_map_info* info) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr && info != nullptr);
-        ISEAM_CHECK(info->struct_size == sizeof(iseam_stitch_map_info), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_stitch_map_info.struct_size is %zu, expected %zu", info->struct_size,
-                    sizeof(iseam_stitch_map_info));
+        check_struct_size(*info, "iseam_stitch_map_info");
         iseam_stitch_map_info out{};
         out.struct_size = sizeof out;
         out.filter = map->map.filter;
@@ -474,8 +466,7 @@ iseam_status iseam_image_write(const char* path, const iseam_image* image) {
 
 void iseam_stitch_options_init(iseam_stitch_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
 }
 
 iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
@@ -485,9 +476,7 @@ iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level,
         iseam_stitch_options defaults;
         iseam_stitch_options_init(&defaults);
         if (!options) options = &defaults;
-        ISEAM_CHECK(options->struct_size == sizeof(iseam_stitch_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_stitch_options.struct_size is %zu, expected %zu", options->struct_size,
-                    sizeof(iseam_stitch_options));
+        check_struct_size(*options, "iseam_stitch_options");
         ImageView v = view_of(image);
         ISEAM_CHECK(level < map->map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT,
                     "level %u: the stitch map has %zu levels", level, map->map.levels.size());
@@ -511,8 +500,7 @@ iseam_status iseam_sample(const iseam_image* image, iseam_filter filter, double 
 
 void iseam_seam_error_options_init(iseam_seam_error_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
     o->samples_per_edge = 16;
     o->seed = 1;
 }
@@ -525,9 +513,7 @@ iseam_status iseam_seam_error(const iseam_mesh_desc* desc, const iseam_image* im
         iseam_seam_error_options defaults;
         iseam_seam_error_options_init(&defaults);
         if (!options) options = &defaults;
-        ISEAM_CHECK(options->struct_size == sizeof(iseam_seam_error_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_seam_error_options.struct_size is %zu, expected %zu", options->struct_size,
-                    sizeof(iseam_seam_error_options));
+        check_struct_size(*options, "iseam_seam_error_options");
         ISEAM_CHECK(iseam_filter_name(filter) != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "unknown filter %d",
                     int(filter));
         ImageView v = view_of(image);

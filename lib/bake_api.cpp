@@ -16,9 +16,7 @@ namespace {
 const iseam_bake_options& bake_options(const iseam_bake_options* options, iseam_bake_options& defaults) {
     iseam_bake_options_init(&defaults);
     if (!options) return defaults;
-    ISEAM_CHECK(options->struct_size == sizeof(iseam_bake_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                "iseam_bake_options.struct_size is %zu, expected %zu", options->struct_size,
-                sizeof(iseam_bake_options));
+    check_struct_size(*options, "iseam_bake_options");
     return *options;
 }
 
@@ -48,8 +46,7 @@ extern "C" {
 
 void iseam_bake_options_init(iseam_bake_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
     o->frequency = 8.0;
     o->max_distance = 0.0;
     o->pattern_size = 0.0;
@@ -85,17 +82,14 @@ iseam_status iseam_pattern_eval(const char* pattern, const iseam_bake_options* o
 
 void iseam_bake_source_init(iseam_bake_source* s) {
     if (!s) return;
-    std::memset(s, 0, sizeof *s);
-    s->struct_size = sizeof *s;
+    zero_struct(s);
 }
 
 iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter filter, const iseam_bake_source* source,
                                     const iseam_bake_options* options, const iseam_image* out) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(source != nullptr);
-        ISEAM_CHECK(source->struct_size == sizeof(iseam_bake_source), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_bake_source.struct_size is %zu, expected %zu", source->struct_size,
-                    sizeof(iseam_bake_source));
+        check_struct_size(*source, "iseam_bake_source");
         ISEAM_CHECK(source->mesh != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "bake: the source has no mesh");
         ISEAM_CHECK(source->texture != nullptr || source->vertex_colors != nullptr, ISEAM_STATUS_INVALID_ARGUMENT,
                     "bake: the source has neither a texture nor vertex colours");
@@ -127,8 +121,7 @@ const float* iseam_mesh_vertex_colors(const iseam_mesh* mesh) {
 
 void iseam_render_options_init(iseam_render_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
     o->filter = ISEAM_FILTER_BILINEAR;
     o->azimuth = 30;
     o->elevation = 20;
@@ -146,9 +139,7 @@ iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* textur
         iseam_render_options defaults;
         iseam_render_options_init(&defaults);
         if (!options) options = &defaults;
-        ISEAM_CHECK(options->struct_size == sizeof(iseam_render_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_render_options.struct_size is %zu, expected %zu", options->struct_size,
-                    sizeof(iseam_render_options));
+        check_struct_size(*options, "iseam_render_options");
         check_filter(options->filter);
         ISEAM_CHECK(mesh->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "render: the mesh has no UVs");
         const Mesh m = mesh_from_desc(*mesh);

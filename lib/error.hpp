@@ -5,6 +5,7 @@
 
 #include "iseam/iseam.h"
 
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -64,3 +65,23 @@ iseam_status guarded(F&& f) noexcept {
 // A precondition on a C API argument (NULL handles and the like).
 #define ISEAM_REQUIRE_ARG(cond) \
     ISEAM_CHECK(cond, ISEAM_STATUS_INVALID_ARGUMENT, "%s: invalid argument: %s", __func__, #cond)
+
+namespace iseam {
+
+// A struct of the C API must carry this library's struct_size: another value
+// means the caller was compiled against another version of the header.
+template <class T>
+void check_struct_size(const T& s, const char* name) {
+    ISEAM_CHECK(s.struct_size == sizeof(T), ISEAM_STATUS_INVALID_ARGUMENT,
+                "%s.struct_size is %zu, expected %zu (set it to sizeof(%s), or call %s_init)", name, s.struct_size,
+                sizeof(T), name, name);
+}
+
+// The start of every _init function: all zero, struct_size set.
+template <class T>
+void zero_struct(T* s) {
+    std::memset(s, 0, sizeof *s);
+    s->struct_size = sizeof *s;
+}
+
+}  // namespace iseam

@@ -38,8 +38,7 @@ void fill_device_info(const opencl::Device& d, iseam_device_info* out) {
 
 bool srgb_of(const iseam_stitch_options* o) {
     if (!o) return false;
-    ISEAM_CHECK(o->struct_size == sizeof(iseam_stitch_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                "iseam_stitch_options.struct_size is %zu, expected %zu", o->struct_size, sizeof(iseam_stitch_options));
+    check_struct_size(*o, "iseam_stitch_options");
     return o->srgb != 0;
 }
 
@@ -64,8 +63,7 @@ iseam_status iseam_device_count(size_t* out_count) {
 iseam_status iseam_device_get_info(size_t index, iseam_device_info* out) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(out != nullptr);
-        ISEAM_CHECK(out->struct_size == sizeof(iseam_device_info), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_device_info.struct_size is %zu, expected %zu", out->struct_size, sizeof(iseam_device_info));
+        check_struct_size(*out, "iseam_device_info");
         const std::vector<opencl::Device> all = opencl::list_devices();
         ISEAM_CHECK(index < all.size(), ISEAM_STATUS_INVALID_ARGUMENT, "device index %zu: %zu OpenCL devices found",
                     index, all.size());
@@ -75,8 +73,7 @@ iseam_status iseam_device_get_info(size_t index, iseam_device_info* out) {
 
 void iseam_runtime_options_init(iseam_runtime_options* o) {
     if (!o) return;
-    std::memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
+    zero_struct(o);
     o->device_type = ISEAM_DEVICE_DEFAULT;
     o->device_index = -1;
     o->device_name = nullptr;
@@ -88,9 +85,7 @@ iseam_status iseam_runtime_create(const iseam_runtime_options* options, iseam_ru
         iseam_runtime_options defaults;
         iseam_runtime_options_init(&defaults);
         if (!options) options = &defaults;
-        ISEAM_CHECK(options->struct_size == sizeof(iseam_runtime_options), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_runtime_options.struct_size is %zu, expected %zu (call iseam_runtime_options_init)",
-                    options->struct_size, sizeof(iseam_runtime_options));
+        check_struct_size(*options, "iseam_runtime_options");
         ISEAM_CHECK(options->device_type >= ISEAM_DEVICE_DEFAULT && options->device_type <= ISEAM_DEVICE_ANY,
                     ISEAM_STATUS_INVALID_ARGUMENT, "unknown device type %d", int(options->device_type));
         opencl::Selection sel;
@@ -118,9 +113,7 @@ void iseam_runtime_destroy(iseam_runtime* runtime) { delete runtime; }
 iseam_status iseam_runtime_get_info(const iseam_runtime* runtime, iseam_runtime_info* out_info) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(runtime != nullptr && out_info != nullptr);
-        ISEAM_CHECK(out_info->struct_size == sizeof(iseam_runtime_info), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "iseam_runtime_info.struct_size is %zu, expected %zu", out_info->struct_size,
-                    sizeof(iseam_runtime_info));
+        check_struct_size(*out_info, "iseam_runtime_info");
         iseam_runtime_info info;
         std::memset(&info, 0, sizeof info);
         info.struct_size = sizeof info;
