@@ -3,6 +3,7 @@
 add_library(iseam_objects OBJECT
   api.cpp
   error.cpp
+  atomic_file.cpp
   geometry.cpp
   input.cpp
   transitions.cpp

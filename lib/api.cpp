@@ -5,6 +5,7 @@
 #include "iseam/iseam.h"
 
 #include "atlas.hpp"
+#include "atomic_file.hpp"
 #include "error.hpp"
 #include "handles.hpp"
 #include "input.hpp"
@@ -76,25 +77,6 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     b.progress = o->progress;
     b.progress_user_data = o->progress_user_data;
     return b;
-}
-
-void write_file_atomically(const std::string& path, const void* data, size_t size) {
-    const std::string tmp = path + ".tmp-iseam";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        ISEAM_CHECK(out.good(), ISEAM_STATUS_IO_ERROR, "%s: cannot open for writing: %s", path.c_str(),
-                    std::strerror(errno));
-        out.write(static_cast<const char*>(data), std::streamsize(size));
-        out.close();
-        if (!out.good()) {
-            std::remove(tmp.c_str());
-            fail(ISEAM_STATUS_IO_ERROR, format("%s: write failed", path.c_str()));
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot rename into place: %s", path.c_str(), std::strerror(errno)));
-    }
 }
 
 std::vector<uint8_t> read_file(const std::string& path) {

@@ -638,6 +638,33 @@ static void image_read_errors(void** state) {
     assert_null(img.data); /* output untouched */
 }
 
+/* Every file the library writes goes through one rule (lib/atomic_file.cpp):
+ * a FIFO or other non-regular file in the way is refused, not replaced, and
+ * neither the target nor a temporary file is left changed. */
+static void writers_refuse_to_replace_a_fifo(void** state) {
+    const uint32_t waves = 0;
+    iseam_stitch_map* map = NULL;
+    uint8_t pixel[4] = {1, 2, 3, 4};
+    iseam_image image = {pixel, 1, 1, 4, ISEAM_FORMAT_UINT8, 0};
+    struct stat st;
+    (void)state;
+    assert_int_equal(iseam_stitch_map_create(ISEAM_FILTER_BILINEAR, 4, 4, 1, &waves, NULL, &map), ISEAM_STATUS_OK);
+    remove(path("fifo.ism"));
+    remove(path("fifo.png"));
+    assert_int_equal(mkfifo(path("fifo.ism"), 0600), 0);
+    assert_int_equal(mkfifo(path("fifo.png"), 0600), 0);
+    assert_int_equal(iseam_stitch_map_save(map, path("fifo.ism")), ISEAM_STATUS_IO_ERROR);
+    assert_non_null(strstr(iseam_last_error(), "exists and is not a regular file"));
+    assert_int_equal(iseam_image_write(path("fifo.png"), &image), ISEAM_STATUS_IO_ERROR);
+    assert_non_null(strstr(iseam_last_error(), "exists and is not a regular file"));
+    assert_int_equal(stat(path("fifo.ism"), &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    assert_int_not_equal(stat(path("fifo.tmp-iseam.ism"), &st), 0);
+    remove(path("fifo.ism"));
+    remove(path("fifo.png"));
+    iseam_stitch_map_destroy(map);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(obj_keeps_polygons_and_per_corner_uvs),
@@ -657,6 +684,7 @@ int main(void) {
         cmocka_unit_test(images_round_trip_bit_exactly),
         cmocka_unit_test(image_write_refuses_what_the_format_cannot_hold),
         cmocka_unit_test(image_read_errors),
+        cmocka_unit_test(writers_refuse_to_replace_a_fifo),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

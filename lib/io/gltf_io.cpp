@@ -1,6 +1,8 @@
 // glTF 2.0 reading and writing through TinyGLTF.
 #include "io/gltf_io.hpp"
 
+#include "atomic_file.hpp"
+
 #include "error.hpp"
 
 #include <tiny_gltf.h>
@@ -280,14 +282,11 @@ void write_gltf(const std::string& path, const Mesh& mesh, iseam_filter filter, 
     model.scenes.push_back(scene);
     model.defaultScene = 0;
 
-    const std::string tmp = path + ".tmp-iseam" + (binary ? ".glb" : ".gltf");
+    AtomicFile file(path);
     tinygltf::TinyGLTF writer;
-    const bool ok = writer.WriteGltfSceneToFile(&model, tmp, true, true, !binary, binary);
-    if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int e = errno;
-        std::remove(tmp.c_str());
-        fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot write: %s", path.c_str(), ok ? std::strerror(e) : "glTF writer failed"));
-    }
+    ISEAM_CHECK(writer.WriteGltfSceneToFile(&model, file.temporary(), true, true, !binary, binary),
+                ISEAM_STATUS_IO_ERROR, "%s: cannot write: the glTF writer failed", path.c_str());
+    file.commit();
 }
 
 }  // namespace iseam::io

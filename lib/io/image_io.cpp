@@ -5,6 +5,8 @@
 // loss, so that a stitched texture stays stitched on disk.
 #include "io/image_io.hpp"
 
+#include "atomic_file.hpp"
+
 #include "error.hpp"
 
 #include <OpenImageIO/imageio.h>
@@ -124,12 +126,9 @@ void write_image(const std::string& path, const ImageView& image) {
     const std::string ext = extension_of(path);
     ISEAM_CHECK(!ext.empty(), ISEAM_STATUS_INVALID_ARGUMENT,
                 "%s: no file extension to choose the image format by (e.g. .png, .tif, .exr)", path.c_str());
-    struct stat st;
-    // The rename below would replace a device or FIFO by a regular file.
-    ISEAM_CHECK(::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode), ISEAM_STATUS_IO_ERROR,
-                "%s: exists and is not a regular file; not replacing it", path.c_str());
-    // OpenImageIO picks the writer by extension, so the temporary name keeps it.
-    const std::string tmp = path.substr(0, path.size() - ext.size()) + ".tmp-iseam" + ext;
+    // OpenImageIO picks the writer by extension, which the temporary name keeps.
+    AtomicFile file(path);
+    const std::string& tmp = file.temporary();
 
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) {
@@ -163,7 +162,6 @@ void write_image(const std::string& path, const ImageView& image) {
     auto failed = [&](const char* what) {
         std::string why = out->geterror();
         out.reset();
-        std::remove(tmp.c_str());
         fail(ISEAM_STATUS_IO_ERROR, format("%s: %s: %s", path.c_str(), what, why.empty() ? std::strerror(errno) : why.c_str()));
     };
     if (!out->open(tmp, spec)) failed("cannot open for writing");
@@ -172,11 +170,7 @@ void write_image(const std::string& path, const ImageView& image) {
         failed("write failed");
     if (!out->close()) failed("write failed");
     out.reset();
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int e = errno;
-        std::remove(tmp.c_str());
-        fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot rename into place: %s", path.c_str(), std::strerror(e)));
-    }
+    file.commit();
 }
 
 }  // namespace iseam::io

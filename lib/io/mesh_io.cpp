@@ -10,6 +10,8 @@
 #include "io/gltf_io.hpp"
 #include "io/ply_io.hpp"
 
+#include "atomic_file.hpp"
+
 // OpenMesh's VectorT default constructor leaves its elements uninitialised on
 // purpose; GCC then warns inside OpenMesh's property containers at -O2
 // (clang has no such warning).
@@ -664,16 +666,12 @@ Mesh read_mesh(const std::string& path) {
 }
 
 void write_obj(const std::string& path, const Mesh& mesh) {
-    // The rename below would replace a device or FIFO by a regular file.
-    struct stat st;
-    ISEAM_CHECK(::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode), ISEAM_STATUS_IO_ERROR,
-                "%s: exists and is not a regular file; not replacing it", path.c_str());
-    const std::string tmp = path + ".tmp-iseam";
+    AtomicFile file(path);
     errno = 0;
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    std::FILE* f = std::fopen(file.temporary().c_str(), "wb");
     if (!f) fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot open for writing: %s", path.c_str(), std::strerror(errno)));
     int error = 0;
-    try {
+    {
         Out out(f);
         out.put("# written by iseam %s\n", iseam_version_string());
         // Every number as the shortest decimal that reads back as the same
@@ -701,19 +699,9 @@ void write_obj(const std::string& path, const Mesh& mesh) {
             out.put("\n");
         }
         error = out.close();
-    } catch (...) {
-        std::remove(tmp.c_str());
-        throw;
     }
-    if (error != 0) {
-        std::remove(tmp.c_str());
-        fail(ISEAM_STATUS_IO_ERROR, format("%s: write failed: %s", path.c_str(), std::strerror(error)));
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int e = errno;
-        std::remove(tmp.c_str());
-        fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot rename into place: %s", path.c_str(), std::strerror(e)));
-    }
+    ISEAM_CHECK(error == 0, ISEAM_STATUS_IO_ERROR, "%s: write failed: %s", path.c_str(), std::strerror(error));
+    file.commit();
 }
 
 }  // namespace iseam::io

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     CHECK(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(atlas), &bytes, &n) == ISEAM_STATUS_OK, "save");
     CHECK(iseam_stitch_map_load_memory(bytes, n, &loaded) == ISEAM_STATUS_OK, "load");
     CHECK(iseam_stitch_map_save(loaded, "embedder.ism") == ISEAM_STATUS_OK, "save file");
+    CHECK(iseam_stitch_map_save(loaded, "embedder.ism") == ISEAM_STATUS_OK, "save over an existing file");
     CHECK(iseam_stitch_map_load("embedder.ism", &from_file) == ISEAM_STATUS_OK, "load file");
     CHECK(iseam_stitch_map_save_memory(from_file, &again, &n2) == ISEAM_STATUS_OK && n2 == n &&
               memcmp(bytes, again, n) == 0,
