@@ -158,7 +158,7 @@ static void memory_budget_fails_fast_or_lowers_the_scale(void** state) {
 
 /* A sliver 90,000 grid units tall (found by fuzz_build: 28 s under ASan before
  * the packer refused its chart) fails before the texels stage, naming the
- * facet, whatever the scale; a fixed size whose longer side holds it does not. */
+ * facet, at the automatic scale and at an explicit one. */
 static void a_facet_longer_than_the_atlas_fails_fast(void** state) {
     const double positions[9] = {3, 0, 1, 0, 0, 1, -4, 4, -3};
     const double uvs[6] = {-0.5, 90224.06446177154, -4, 3.5, -4, -4};
