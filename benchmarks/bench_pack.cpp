@@ -39,7 +39,7 @@ struct Disc {
 
 // A footprint of roughly `area` texels of the given kind.
 Footprint make_chart(Rng& rng, double area, int kind) {
-    std::vector<Disc> add, cut;
+    iseam::vector<Disc> add, cut;
     double thick = 0;
     const double rad = std::sqrt(area / M_PI);
     if (kind == 0 || kind == 1) {  // blob: a random walk of discs; kind 1 gets holes
@@ -78,7 +78,7 @@ Footprint make_chart(Rng& rng, double area, int kind) {
     const int ox = int(rng.next() % 200) - 100, oy = int(rng.next() % 200) - 100;
     const int gx = int(std::floor(x0)), gy = int(std::floor(y0));
     const int gw = int(std::ceil(x1)) - gx + 1, gh = int(std::ceil(y1)) - gy + 1;
-    std::vector<uint8_t> grid(size_t(gw) * gh, 0);
+    iseam::vector<uint8_t> grid(size_t(gw) * gh, 0);
     auto paint = [&](const Disc& d, uint8_t v, bool closed) {
         const int j0 = std::max(gy, int(std::floor(d.y - d.r))), j1 = std::min(gy + gh - 1, int(std::ceil(d.y + d.r)));
         const int i0 = std::max(gx, int(std::floor(d.x - d.r))), i1 = std::min(gx + gw - 1, int(std::ceil(d.x + d.r)));
@@ -101,12 +101,12 @@ Footprint make_chart(Rng& rng, double area, int kind) {
 // count charts totalling about `total` texels, sizes long-tailed (Pareto-like).
 // Compact family (what a segmentation into disk-like regions gives): blobs,
 // a third of them with holes. Mixed family: also thick strokes and rings.
-std::vector<Footprint> make_charts(uint64_t seed, int count, double total, bool mixed) {
+iseam::vector<Footprint> make_charts(uint64_t seed, int count, double total, bool mixed) {
     Rng rng{seed};
-    std::vector<double> w(count);
+    iseam::vector<double> w(count);
     double sum = 0;
     for (double& v : w) sum += (v = std::pow(1.0 - rng.uniform() * 0.999, -1.0 / 1.3));
-    std::vector<Footprint> charts;
+    iseam::vector<Footprint> charts;
     for (int c = 0; c < count; ++c) {
         const double a = std::max(1.0, total * w[c] / sum);
         const uint32_t k = rng.next() % 20;
@@ -116,8 +116,8 @@ std::vector<Footprint> make_charts(uint64_t seed, int count, double total, bool 
     return charts;
 }
 
-bool check(const std::vector<Footprint>& fps, const FootprintPacking& p) {
-    std::vector<uint8_t> used(size_t(p.width) * p.height, 0);
+bool check(const iseam::vector<Footprint>& fps, const FootprintPacking& p) {
+    iseam::vector<uint8_t> used(size_t(p.width) * p.height, 0);
     for (size_t c = 0; c < fps.size(); ++c)
         for (const auto& t : fps[c]) {
             const auto a = place_texel(p.placed[c], t.first, t.second);
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
         uint64_t texels = 0;
         bool ok = true;
         for (int seed = 1; seed <= seeds; ++seed) {
-            const std::vector<Footprint> fps =
+            const iseam::vector<Footprint> fps =
                 make_charts(uint64_t(seed) * 7919 + uint64_t(cfg.charts), cfg.charts, cfg.texels, cfg.mixed);
             uint64_t n = 0;
             for (const Footprint& f : fps) n += f.size();

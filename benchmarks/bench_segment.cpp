@@ -33,9 +33,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void row(const std::string& name, const Mesh& mesh, const SegmentOptions& o, int repeat) {
+void row(const iseam::string& name, const Mesh& mesh, const SegmentOptions& o, int repeat) {
     Connectivity conn = build_connectivity(mesh);
-    std::vector<double> times, cpu;
+    iseam::vector<double> times, cpu;
     Segmentation s;
     for (int r = 0; r < repeat; ++r) {
         auto t0 = std::chrono::steady_clock::now();
@@ -46,7 +46,7 @@ void row(const std::string& name, const Mesh& mesh, const SegmentOptions& o, int
     }
     std::sort(times.begin(), times.end());
     std::sort(cpu.begin(), cpu.end());
-    std::vector<size_t> n(s.regions, 0);
+    iseam::vector<size_t> n(s.regions, 0);
     for (uint32_t r : s.facet_region) ++n[r];
     size_t lo = n.empty() ? 0 : *std::min_element(n.begin(), n.end());
     size_t hi = n.empty() ? 0 : *std::max_element(n.begin(), n.end());
@@ -62,9 +62,9 @@ void row(const std::string& name, const Mesh& mesh, const SegmentOptions& o, int
 int main(int argc, char** argv) {
     int repeat = 3;
 #ifdef ISEAM_SHARED_GPP_DIR
-    std::string dir = ISEAM_SHARED_GPP_DIR;
+    iseam::string dir = ISEAM_SHARED_GPP_DIR;
 #else
-    std::string dir = "../shared/gpp";
+    iseam::string dir = "../shared/gpp";
 #endif
     SegmentOptions o;
     for (int i = 1; i < argc; ++i) {
@@ -80,10 +80,10 @@ int main(int argc, char** argv) {
     }
     std::printf("| %-34s | %8s | %8s | %8s | %7s | %6s | %8s | %-25s |\n", "mesh", "facets", "wall ms", "cpu ms",
                 "regions", "rounds", "non-disk", "facets/region min/mean/max");
-    std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(36, '-').c_str(), std::string(10, '-').c_str(),
-                std::string(10, '-').c_str(), std::string(10, '-').c_str(), std::string(9, '-').c_str(),
-                std::string(8, '-').c_str(),
-                std::string(10, '-').c_str(), std::string(27, '-').c_str());
+    std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|\n", iseam::string(36, '-').c_str(), iseam::string(10, '-').c_str(),
+                iseam::string(10, '-').c_str(), iseam::string(10, '-').c_str(), iseam::string(9, '-').c_str(),
+                iseam::string(8, '-').c_str(),
+                iseam::string(10, '-').c_str(), iseam::string(27, '-').c_str());
     try {
         model_mesh m;
         if (model_cube_sphere(64, &m) == 0) row("cube_sphere(64)", mesh_from_desc(model_desc(&m)), o, repeat);
@@ -91,18 +91,18 @@ int main(int argc, char** argv) {
         if (model_torus(256, 96, &m) == 0) row("torus(256, 96)", mesh_from_desc(model_desc(&m)), o, repeat);
         model_free(&m);
 
-        std::vector<std::string> files;
+        iseam::vector<iseam::string> files;
         if (DIR* d = opendir(dir.c_str())) {
             while (dirent* e = readdir(d)) {
-                std::string f = e->d_name;
-                if (f.find(".obj") != std::string::npos) files.push_back(f);
+                iseam::string f = e->d_name;
+                if (f.find(".obj") != iseam::string::npos) files.push_back(f);
             }
             closedir(d);
         } else {
             std::fprintf(stderr, "bench_segment: no folder %s, generated models only\n", dir.c_str());
         }
         std::sort(files.begin(), files.end());
-        for (const std::string& f : files) row(f, io::read_mesh(dir + "/" + f), o, repeat);
+        for (const iseam::string& f : files) row(f, io::read_mesh(dir + "/" + f), o, repeat);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_segment: %s\n", e.what());
         return 1;

@@ -15,6 +15,8 @@
  *     [--cube N:K]...  also pipeline maps: a stitch map file (`iseam build`), or a cube of
  *     6 N x N quads built here at scale K without coalescing (--sizes '' for no crafted maps)
  *   bench_stitch --first-call                          runtime create + upload + first apply
+ *   bench_stitch --region S [--sizes ...] [--cube N:K]... [--map F]...   partial re-stitch:
+ *     an S x S dirty rectangle at random places vs a full stitch, reference and OpenCL
  *   --huge-pages: host images (CLhost, ref) on 2 MiB pages where the kernel allows it
  *     (madvise(MADV_HUGEPAGE)); the device-buffer columns are unchanged
  */
@@ -590,6 +592,145 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     free(c.b);
 }
 
+/* ------------------------------------------------------- partial re-stitch */
+
+static int cmp_double(const void* a, const void* b) {
+    const double x = *(const double*)a, y = *(const double*)b;
+    return x < y ? -1 : x > y;
+}
+static double median(double* t, int n) {
+    qsort(t, (size_t)n, sizeof *t, cmp_double);
+    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+/* Rows of level 0 whose destination lies in r: a lower bound on the rows a
+ * region call applies (the closure adds readers), shown to size the work. */
+static uint64_t rows_with_dst_in(const iseam_stitch_map* map, uint32_t width, const iseam_rect* r) {
+    uint64_t n = 0;
+    for (uint32_t k = 0; k < iseam_stitch_map_level_waves(map, 0); ++k) {
+        iseam_wave_view v;
+        CHECK(iseam_stitch_map_get_wave(map, 0, k, &v));
+        for (uint32_t i = 0; i < v.rows; ++i) {
+            const uint32_t x = v.dst[i] % width, y = v.dst[i] / width;
+            n += x - r->x < r->width && y - r->y < r->height;
+        }
+    }
+    return n;
+}
+
+/* Full stitch (median of 9) vs an S x S rectangle at 15 random places
+ * (median, each call timed alone) on both paths; "first" is the first region
+ * call on a fresh handle, which builds the level's index. */
+static void bench_region(iseam_runtime* rt, const char* label, const iseam_stitch_map* map, uint32_t s) {
+    iseam_stitch_map_info mi;
+    mi.struct_size = sizeof mi;
+    CHECK(iseam_stitch_map_get_info(map, &mi));
+    const uint32_t w = mi.width, h = mi.height, side = s < w && s < h ? s : (w < h ? w : h);
+    const size_t bytes = (size_t)w * h * 4;
+    uint8_t* pixels = image_alloc(bytes);
+    for (size_t i = 0; i < bytes; ++i) pixels[i] = (uint8_t)rng();
+    iseam_image img = {pixels, w, h, 4, ISEAM_FORMAT_UINT8, 0};
+    /* a fresh copy of the map, so that its index is not built yet */
+    void* blob = NULL;
+    size_t blob_size = 0;
+    CHECK(iseam_stitch_map_save_memory(map, &blob, &blob_size));
+    iseam_stitch_map* fresh = NULL;
+    CHECK(iseam_stitch_map_load_memory(blob, blob_size, &fresh));
+    iseam_free(blob);
+    iseam_device_map* dmap = NULL;
+    CHECK(iseam_runtime_upload(rt, fresh, &dmap));
+    CHECK(iseam_runtime_apply(rt, dmap, 0, &img, NULL)); /* warm the kernels */
+
+    double full_ref[9], full_cl[9], part_ref[15], part_cl[15], rows[15];
+    for (int i = 0; i < 9; ++i) {
+        double t0 = now();
+        CHECK(iseam_stitch_map_apply(fresh, 0, &img, NULL));
+        full_ref[i] = now() - t0;
+        t0 = now();
+        CHECK(iseam_runtime_apply(rt, dmap, 0, &img, NULL));
+        full_cl[i] = now() - t0;
+    }
+    double first_ref = 0, first_cl = 0;
+    for (int i = 0; i < 15; ++i) {
+        const iseam_rect r = {rng() % (w - side + 1), rng() % (h - side + 1), side, side};
+        double t0 = now();
+        CHECK(iseam_stitch_map_apply_region(fresh, 0, &img, &r, 1, NULL));
+        part_ref[i] = now() - t0;
+        t0 = now();
+        CHECK(iseam_runtime_apply_region(rt, dmap, 0, &img, &r, 1, NULL));
+        part_cl[i] = now() - t0;
+        if (i == 0) first_ref = part_ref[0], first_cl = part_cl[0];
+        rows[i] = (double)rows_with_dst_in(fresh, w, &r);
+    }
+    /* the first call of each path built its index: time a second call at the same place */
+    const double fr = median(full_ref, 9), fc = median(full_cl, 9);
+    const double pr = median(part_ref + 1, 14), pc = median(part_cl + 1, 14);
+    printf("%-9s %-10s %9u %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label, mi.rows,
+           median(rows, 15), fr * 1e3, first_ref * 1e3, pr * 1e3, 100.0 * pr / fr, fc * 1e3, first_cl * 1e3,
+           pc * 1e3, 100.0 * pc / fc);
+    iseam_device_map_destroy(dmap);
+    iseam_stitch_map_destroy(fresh);
+    free(pixels);
+}
+
+static int region_table(int argc, char** argv, uint32_t s) {
+    iseam_runtime* rt = NULL;
+    CHECK(iseam_runtime_create(NULL, &rt));
+    iseam_runtime_info info;
+    info.struct_size = sizeof info;
+    CHECK(iseam_runtime_get_info(rt, &info));
+    printf("device: %s (%s); RGBA8 images; an %ux%u dirty rectangle at 15 random places, medians; full: whole\n"
+           "stitch (median of 9); first: the first region call on a fresh map, which builds the level's index;\n"
+           "region: later calls; %%: region / full; dst rows: rows whose destination is in the rectangle\n\n",
+           info.device.name, info.device.platform, s, s);
+    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "ref full",
+           "first", "region", "%", "CL full", "first", "region", "%");
+    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms", "ms",
+           "ms", "");
+    for (int i = 1; i < argc; ++i) {
+        uint32_t n, k;
+        if (!strcmp(argv[i], "--cube") && i + 1 < argc && sscanf(argv[i + 1], "%u:%u", &n, &k) == 2) {
+            double seconds;
+            iseam_stitch_map* map = cube_map(n, k, &seconds);
+            iseam_stitch_map_info mi;
+            mi.struct_size = sizeof mi;
+            CHECK(iseam_stitch_map_get_info(map, &mi));
+            char label[40];
+            snprintf(label, sizeof label, "cube%u:%u", n, k);
+            printf("%ux%u\n", mi.width, mi.height);
+            bench_region(rt, label, map, s);
+            iseam_stitch_map_destroy(map);
+        }
+        if (!strcmp(argv[i], "--map") && i + 1 < argc) {
+            iseam_stitch_map* map = NULL;
+            CHECK(iseam_stitch_map_load(argv[i + 1], &map));
+            iseam_stitch_map_info mi;
+            mi.struct_size = sizeof mi;
+            CHECK(iseam_stitch_map_get_info(map, &mi));
+            const char* name = strrchr(argv[i + 1], '/');
+            printf("%ux%u  %s\n", mi.width, mi.height, argv[i + 1]);
+            bench_region(rt, name ? name + 1 : argv[i + 1], map, s);
+            iseam_stitch_map_destroy(map);
+        }
+        if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
+            char list[256];
+            snprintf(list, sizeof list, "%s", argv[i + 1]);
+            for (char* t = strtok(list, ","); t; t = strtok(NULL, ",")) {
+                const uint32_t size = (uint32_t)atoi(t);
+                for (int weighted = 0; weighted <= 1; ++weighted) {
+                    uint64_t rows = 0;
+                    iseam_stitch_map* map = chart_map(size, 40, weighted, &rows);
+                    printf("%ux%u\n", size, size);
+                    bench_region(rt, weighted ? "weighted" : "copies", map, s);
+                    iseam_stitch_map_destroy(map);
+                }
+            }
+        }
+    }
+    iseam_runtime_destroy(rt);
+    return 0;
+}
+
 /* ------------------------------------------------------------------ table */
 
 int main(int argc, char** argv) {
@@ -599,6 +740,8 @@ int main(int argc, char** argv) {
     const char* maps[8];
     int nmaps = 0, ncubes = 0;
     uint32_t cubes[8][2];
+    for (int i = 1; i + 1 < argc; ++i)
+        if (!strcmp(argv[i], "--region")) return region_table(argc, argv, (uint32_t)atoi(argv[i + 1]));
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--cube") && i + 1 < argc && ncubes < 8 &&
             sscanf(argv[++i], "%u:%u", &cubes[ncubes][0], &cubes[ncubes][1]) == 2)

@@ -120,6 +120,31 @@ static int parse_u32_option(const char* name, const char* s, uint32_t* out) {
     return 1;
 }
 
+/* "X,Y,W,H": four unsigned integers (a rectangle of texels). */
+static int parse_rect_option(const char* name, const char* s, iseam_rect* out) {
+    unsigned long long v[4];
+    char buf[96];
+    char* p = buf;
+    int k;
+    if (strlen(s) >= sizeof buf) goto bad;
+    strcpy(buf, s);
+    for (k = 0; k < 4; ++k) {
+        char* comma = k < 3 ? strchr(p, ',') : NULL;
+        if (k < 3 && !comma) goto bad;
+        if (comma) *comma = '\0';
+        if (!parse_u64(p, UINT32_MAX, &v[k])) goto bad;
+        p = comma ? comma + 1 : p;
+    }
+    out->x = (uint32_t)v[0];
+    out->y = (uint32_t)v[1];
+    out->width = (uint32_t)v[2];
+    out->height = (uint32_t)v[3];
+    return 1;
+bad:
+    usage_error("%s expects X,Y,W,H (four non-negative integers), got '%s'", name, s);
+    return 0;
+}
+
 /* A byte count: an integer with an optional K, M, G or T (powers of 1024), or
  * "none" for no limit (UINT64_MAX). */
 static int parse_bytes_option(const char* name, const char* s, uint64_t* out) {
@@ -558,6 +583,7 @@ static int cmd_build(int argc, char** argv) {
 static void help_stitch(FILE* out) {
     fprintf(out,
             "usage: iseam stitch MAP IN -o OUT [--srgb] [--device auto|cpu|opencl[:SPEC]]\n"
+            "                    [--region X,Y,W,H ...]\n"
             "\n"
             "Applies the stitch map MAP (an atlas.ism from 'iseam build') to the painted atlas image\n"
             "IN and writes the seamless image OUT. IN must have the atlas size; its channels (1-4)\n"
@@ -576,6 +602,10 @@ static void help_stitch(FILE* out) {
             "                                or whose name contains SPEC (e.g. opencl:1, opencl:nvidia)\n"
             "                       auto     OpenCL if a device is there, else the reference path,\n"
             "                                saying so on stderr (default)\n"
+            "  --region X,Y,W,H   partial re-stitch: IN was stitched with MAP before and changed only\n"
+            "                     inside this rectangle (columns X..X+W-1, rows Y..Y+H-1, row 0 the\n"
+            "                     top of the image); only the rows the change makes stale are applied,\n"
+            "                     and OUT equals a full stitch. Repeat for several rectangles (up to 64)\n"
             "  -h, --help         this help\n");
 }
 
@@ -583,7 +613,8 @@ static void help_stitch(FILE* out) {
  * default device, digits for a device index, else a name substring. Returns
  * the status; on ISEAM_STATUS_NO_DEVICE nothing was touched. */
 static iseam_status stitch_opencl(const iseam_stitch_map* map, const iseam_image* image,
-                                  const iseam_stitch_options* options, const char* spec) {
+                                  const iseam_stitch_options* options, const char* spec, const iseam_rect* rects,
+                                  size_t rect_count) {
     iseam_runtime_options ro;
     iseam_runtime* rt = NULL;
     iseam_device_map* dmap = NULL;
@@ -595,7 +626,9 @@ static iseam_status stitch_opencl(const iseam_stitch_map* map, const iseam_image
     }
     if ((s = iseam_runtime_create(&ro, &rt)) != ISEAM_STATUS_OK) return s;
     s = iseam_runtime_upload(rt, map, &dmap);
-    if (s == ISEAM_STATUS_OK) s = iseam_runtime_apply(rt, dmap, 0, image, options);
+    if (s == ISEAM_STATUS_OK)
+        s = rects ? iseam_runtime_apply_region(rt, dmap, 0, image, rects, rect_count, options)
+                  : iseam_runtime_apply(rt, dmap, 0, image, options);
     iseam_device_map_destroy(dmap);
     iseam_runtime_destroy(rt);
     return s;
@@ -610,6 +643,8 @@ static int cmd_stitch(int argc, char** argv) {
     iseam_stitch_map* map = NULL;
     iseam_image image;
     const char* device = "auto";
+    iseam_rect rects[64];
+    size_t rect_count = 0;
 
     if (wants_help(argc, argv)) {
         help_stitch(stdout);
@@ -626,6 +661,15 @@ static int cmd_stitch(int argc, char** argv) {
                 if (!(out_path = option_value(argc, argv, &i, "-o", v))) return EXIT_USAGE;
             } else if (strcmp(a, "--srgb") == 0) {
                 options.srgb = 1;
+            } else if (is_option(a, "--region", &v)) {
+                const char* r = option_value(argc, argv, &i, "--region", v);
+                if (!r) return EXIT_USAGE;
+                if (rect_count == sizeof rects / sizeof rects[0]) {
+                    usage_error("at most %zu --region options", sizeof rects / sizeof rects[0]);
+                    return EXIT_USAGE;
+                }
+                if (!parse_rect_option("--region", r, &rects[rect_count])) return EXIT_USAGE;
+                ++rect_count;
             } else if (is_option(a, "--device", &v)) {
                 if (!(device = option_value(argc, argv, &i, "--device", v))) return EXIT_USAGE;
                 if (strcmp(device, "auto") != 0 && strcmp(device, "cpu") != 0 && strcmp(device, "opencl") != 0 &&
@@ -663,13 +707,17 @@ static int cmd_stitch(int argc, char** argv) {
     }
     {
         iseam_status s = ISEAM_STATUS_OK;
+        const iseam_rect* region = rect_count ? rects : NULL;
         if (strcmp(device, "cpu") == 0) {
-            s = iseam_stitch_map_apply(map, 0, &image, &options);
+            s = region ? iseam_stitch_map_apply_region(map, 0, &image, region, rect_count, &options)
+                       : iseam_stitch_map_apply(map, 0, &image, &options);
         } else {
-            s = stitch_opencl(map, &image, &options, strncmp(device, "opencl:", 7) == 0 ? device + 7 : NULL);
+            s = stitch_opencl(map, &image, &options, strncmp(device, "opencl:", 7) == 0 ? device + 7 : NULL, region,
+                              rect_count);
             if (s == ISEAM_STATUS_NO_DEVICE && strcmp(device, "auto") == 0) {
                 fprintf(stderr, "iseam: %s; stitching with the reference path instead\n", iseam_last_error());
-                s = iseam_stitch_map_apply(map, 0, &image, &options);
+                s = region ? iseam_stitch_map_apply_region(map, 0, &image, region, rect_count, &options)
+                           : iseam_stitch_map_apply(map, 0, &image, &options);
             }
         }
         if (s != ISEAM_STATUS_OK || iseam_image_write(out_path, &image) != ISEAM_STATUS_OK) rc = library_error();

@@ -2,6 +2,7 @@
 # the C API (hidden visibility), and the stage tests link the objects directly.
 add_library(iseam_objects OBJECT
   api.cpp
+  memory.cpp
   error.cpp
   atomic_file.cpp
   geometry.cpp
@@ -25,6 +26,7 @@ add_library(iseam_objects OBJECT
   sampler.cpp
   seam_metric.cpp
   runtime/reference.cpp
+  runtime/regions.cpp
   bake.cpp
   render.cpp
   bake_api.cpp

@@ -19,9 +19,8 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <memory>
-#include <string>
+#include "memory.hpp"
 
 using namespace iseam;
 
@@ -79,13 +78,6 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     return b;
 }
 
-std::vector<uint8_t> read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    ISEAM_CHECK(in.good(), ISEAM_STATUS_IO_ERROR, "%s: cannot open: %s", path.c_str(), std::strerror(errno));
-    std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    ISEAM_CHECK(!in.bad(), ISEAM_STATUS_IO_ERROR, "%s: read failed", path.c_str());
-    return data;
-}
 
 }  // namespace
 
@@ -108,6 +100,16 @@ ImageView view_of(const iseam_image* image, const char* what) {
                 "%s: row pitch %zu is smaller than a row (%zu bytes)", what, v.row_pitch,
                 size_t(image->width) * v.pixel_size());
     return v;
+}
+
+const StitchLevel& checked_level(const StitchMap& map, uint32_t level, const ImageView& image) {
+    ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
+                level, map.levels.size());
+    const StitchLevel& l = map.levels[level];
+    ISEAM_CHECK(image.width == l.width && image.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
+                "image is %ux%u but level %u of the stitch map is %ux%u", image.width, image.height, level, l.width,
+                l.height);
+    return l;
 }
 
 extern "C" {
@@ -226,7 +228,7 @@ iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_op
         BuildOptions b = build_options_of(options);
         auto handle = std::make_unique<iseam_atlas>();
         handle->atlas = build_atlas(mesh_from_desc(*desc), b);
-        handle->map_handle = new iseam_stitch_map{handle->atlas.stitch_map};
+        handle->map_handle = new iseam_stitch_map(handle->atlas.stitch_map);
         *out_atlas = handle.release();
     });
 }
@@ -239,7 +241,7 @@ iseam_status iseam_atlas_build_from_file(const char* path, const iseam_build_opt
         Mesh mesh = io::read_mesh(path);
         auto handle = std::make_unique<iseam_atlas>();
         handle->atlas = build_atlas(std::move(mesh), b);
-        handle->map_handle = new iseam_stitch_map{handle->atlas.stitch_map};
+        handle->map_handle = new iseam_stitch_map(handle->atlas.stitch_map);
         *out_atlas = handle.release();
     });
 }
@@ -270,7 +272,7 @@ char* iseam_atlas_report_json(const iseam_atlas* atlas) {
     char* out = nullptr;
     iseam_status s = guarded([&] {
         ISEAM_REQUIRE_ARG(atlas != nullptr);
-        std::string json = report_json(atlas->atlas);
+        string json = report_json(atlas->atlas);
         out = static_cast<char*>(std::malloc(json.size() + 1));
         ISEAM_CHECK(out != nullptr, ISEAM_STATUS_OUT_OF_MEMORY, "out of memory");
         std::memcpy(out, json.c_str(), json.size() + 1);
@@ -300,10 +302,10 @@ const iseam_stitch_map* iseam_atlas_stitch_map(const iseam_atlas* atlas) { retur
 iseam_status iseam_stitch_map_load(const char* path, iseam_stitch_map** out_map) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(path != nullptr && out_map != nullptr);
-        std::vector<uint8_t> data = read_file(path);
+        vector<uint8_t> data = read_whole_file(path);
         try {
             StitchMap map = deserialize_stitch_map(data.data(), data.size());
-            *out_map = new iseam_stitch_map{std::move(map)};
+            *out_map = new iseam_stitch_map(std::move(map));
         } catch (const Error& e) {
             fail(e.status(), format("%s: %s", path, e.what()));
         }
@@ -314,14 +316,14 @@ iseam_status iseam_stitch_map_load_memory(const void* data, size_t size, iseam_s
     return guarded([&] {
         ISEAM_REQUIRE_ARG(data != nullptr && out_map != nullptr);
         StitchMap map = deserialize_stitch_map(static_cast<const uint8_t*>(data), size);
-        *out_map = new iseam_stitch_map{std::move(map)};
+        *out_map = new iseam_stitch_map(std::move(map));
     });
 }
 
 iseam_status iseam_stitch_map_save(const iseam_stitch_map* map, const char* path) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr && path != nullptr);
-        std::vector<uint8_t> bytes = serialize_stitch_map(map->map);
+        vector<uint8_t> bytes = serialize_stitch_map(map->map);
         write_file_atomically(path, bytes.data(), bytes.size());
     });
 }
@@ -329,7 +331,7 @@ iseam_status iseam_stitch_map_save(const iseam_stitch_map* map, const char* path
 iseam_status iseam_stitch_map_save_memory(const iseam_stitch_map* map, void** out_data, size_t* out_size) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr && out_data != nullptr && out_size != nullptr);
-        std::vector<uint8_t> bytes = serialize_stitch_map(map->map);
+        vector<uint8_t> bytes = serialize_stitch_map(map->map);
         void* blob = std::malloc(bytes.size());
         ISEAM_CHECK(blob != nullptr, ISEAM_STATUS_OUT_OF_MEMORY, "out of memory");
         std::memcpy(blob, bytes.data(), bytes.size());
@@ -417,7 +419,7 @@ iseam_status iseam_stitch_map_create(iseam_filter filter, uint32_t width, uint32
             map.levels.push_back(std::move(level));
         }
         validate_stitch_map(map);
-        *out_map = new iseam_stitch_map{std::move(map)};
+        *out_map = new iseam_stitch_map(std::move(map));
     });
 }
 
@@ -459,14 +461,24 @@ iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level,
         iseam_stitch_options_init(&defaults);
         if (!options) options = &defaults;
         check_struct_size(*options, "iseam_stitch_options");
-        ImageView v = view_of(image);
-        ISEAM_CHECK(level < map->map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT,
-                    "level %u: the stitch map has %zu levels", level, map->map.levels.size());
-        const StitchLevel& l = map->map.levels[level];
-        ISEAM_CHECK(v.width == l.width && v.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
-                    "image is %ux%u but level %u of the stitch map is %ux%u", v.width, v.height, level, l.width,
-                    l.height);
-        stitch_reference(map->map, level, v, options->srgb != 0);
+        const ImageView v = view_of(image);
+        stitch_level_reference(checked_level(map->map, level, v), v, options->srgb != 0);
+    });
+}
+
+iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
+                                           const iseam_rect* rects, size_t rect_count,
+                                           const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(map != nullptr);
+        iseam_stitch_options defaults;
+        iseam_stitch_options_init(&defaults);
+        if (!options) options = &defaults;
+        check_struct_size(*options, "iseam_stitch_options");
+        const ImageView v = view_of(image);
+        const StitchLevel& l = checked_level(map->map, level, v);
+        const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_stitch_map_apply_region");
+        stitch_level_reference(select_rows(l, map->regions.get(map->map, level).select(l, r)), v, options->srgb != 0);
     });
 }
 

@@ -196,7 +196,7 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     for (const StitchLevel& level : a.stitch_map.levels)
         for (const StitchWave& wave : level.waves) r.constrained_texels += wave.dst.size();
     r.charts = s.charts.count;
-    std::vector<size_t> chart_facets(s.charts.count, 0);
+    vector<size_t> chart_facets(s.charts.count, 0);
     for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[s.charts.facet_chart[f]];
     for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
     // Footprints never share an atlas texel: their sum counts the distinct
@@ -240,10 +240,10 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     }
 }
 
-std::string report_json(const Atlas& a) {
+string report_json(const Atlas& a) {
     const Report& r = a.report;
-    std::string s = "{\n";
-    auto field = [&](const char* name, const std::string& value) { s += format("  \"%s\": %s,\n", name, value.c_str()); };
+    string s = "{\n";
+    auto field = [&](const char* name, const string& value) { s += format("  \"%s\": %s,\n", name, value.c_str()); };
     auto num = [&](const char* name, double v) { field(name, format("%.17g", v)); };
     auto count = [&](const char* name, size_t v) { field(name, format("%zu", v)); };
     field("version", format("\"%s\"", iseam_version_string()));

@@ -6,7 +6,7 @@
 #include "transitions.hpp"
 #include "types.hpp"
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -38,13 +38,13 @@ struct Report {
     size_t charts = 0, largest_chart_facets = 0, largest_chart_texels = 0;
     double fill_ratio = 0, texel_utilisation = 0;
     double memory_estimate = 0;  // bytes, the up-front estimate at the final scale (lib/budget.hpp)
-    std::vector<std::pair<std::string, double>> seconds;  // per stage, in order
+    vector<std::pair<string, double>> seconds;  // per stage, in order
 };
 
 struct Atlas {
     Mesh mesh;                         // input positions and facets, final UVs
-    std::vector<double> texel_coords;  // 2 per corner, exact atlas texel space
-    std::vector<uint32_t> facet_chart; // #F
+    vector<double> texel_coords;  // 2 per corner, exact atlas texel space
+    vector<uint32_t> facet_chart; // #F
     iseam_filter filter = ISEAM_FILTER_BILINEAR;
     uint32_t scale = 0, width = 0, height = 0;
     StitchMap stitch_map;
@@ -53,6 +53,6 @@ struct Atlas {
 
 Atlas build_atlas(Mesh mesh, const BuildOptions& options);
 
-std::string report_json(const Atlas& atlas);
+string report_json(const Atlas& atlas);
 
 }  // namespace iseam

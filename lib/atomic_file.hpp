@@ -7,28 +7,32 @@
 // one rule for every file the library writes (.ism, OBJ, glTF, images).
 #pragma once
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam {
 
 class AtomicFile {
 public:
-    explicit AtomicFile(std::string path);
+    explicit AtomicFile(string path);
     ~AtomicFile();
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
 
-    const std::string& path() const { return path_; }
-    const std::string& temporary() const { return tmp_; }
+    const string& path() const { return path_; }
+    const string& temporary() const { return tmp_; }
     // Renames the temporary file into place (ISEAM_STATUS_IO_ERROR naming the path).
     void commit();
 
 private:
-    std::string path_, tmp_;
+    string path_, tmp_;
     bool committed_ = false;
 };
 
 // The whole of data as the file at path, through an AtomicFile.
-void write_file_atomically(const std::string& path, const void* data, size_t size);
+void write_file_atomically(const string& path, const void* data, size_t size);
+
+// The whole file at path (its reading counterpart; stdio unbuffered, read
+// straight into the vector).
+vector<uint8_t> read_whole_file(const char* path);
 
 }  // namespace iseam

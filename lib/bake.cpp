@@ -181,7 +181,7 @@ void eval_pattern(const Pattern& pattern, const double p[3], float rgb[3]) {
     }
 }
 
-std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height) {
+vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height) {
     ISEAM_CHECK(mesh.has_uvs(), ISEAM_STATUS_INVALID_MESH, "bake: the atlas mesh has no UVs");
     ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "bake: empty atlas %ux%u", width, height);
     const double h = influence_half_width(filter);
@@ -189,9 +189,9 @@ std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint3
     // Texel (i, j) sits at (i, j) in X = u*W - ½, Y = v*H - ½, for every filter
     // (DESIGN §2: the centred filters' chart coordinate is u*W, texel at i+½).
     const size_t n = size_t(width) * height;
-    std::vector<double> best(n, std::numeric_limits<double>::infinity());
-    std::vector<uint32_t> owner(n, UINT32_MAX);
-    std::vector<double> point(3 * n);
+    vector<double> best(n, std::numeric_limits<double>::infinity());
+    vector<uint32_t> owner(n, UINT32_MAX);
+    vector<double> point(3 * n);
     const double tolerance = 1e-9 * std::max(width, height);
     const bool closed = filter == ISEAM_FILTER_NEAREST;  // as the build's FilterGeometry
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
@@ -231,7 +231,7 @@ std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint3
                 }
         }
     }
-    std::vector<TexelPoint> out;
+    vector<TexelPoint> out;
     for (size_t index = 0; index < n; ++index) {
         if (owner[index] == UINT32_MAX) continue;
         TexelPoint tp;
@@ -243,10 +243,10 @@ std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint3
     return out;
 }
 
-std::vector<float> bake_procedural(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+vector<float> bake_procedural(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
                                    const Pattern& pattern) {
-    const std::vector<TexelPoint> points = bake_points(mesh, filter, width, height);
-    std::vector<float> rgba(size_t(width) * height * 4, 0.0f);
+    const vector<TexelPoint> points = bake_points(mesh, filter, width, height);
+    vector<float> rgba(size_t(width) * height * 4, 0.0f);
     for (const TexelPoint& tp : points) {
         float* out = &rgba[4 * size_t(tp.index)];
         eval_pattern(pattern, tp.point, out);
@@ -263,7 +263,7 @@ ClosestPoint::ClosestPoint(const Mesh& mesh) : mesh_(mesh) {
         for (uint32_t k = 1; k + 1 < mesh.facet_size(f); ++k) tris_.push_back({uint32_t(f), {c0, c0 + k, c0 + k + 1}});
     }
     ISEAM_CHECK(!tris_.empty(), ISEAM_STATUS_INVALID_MESH, "bake: the source mesh has no facets");
-    std::vector<double> centroids(3 * tris_.size());
+    vector<double> centroids(3 * tris_.size());
     for (size_t t = 0; t < tris_.size(); ++t)
         for (int a = 0; a < 3; ++a) {
             double s = 0;
@@ -274,7 +274,7 @@ ClosestPoint::ClosestPoint(const Mesh& mesh) : mesh_(mesh) {
     build(0, uint32_t(tris_.size()), centroids);
 }
 
-uint32_t ClosestPoint::build(uint32_t first, uint32_t count, std::vector<double>& centroids) {
+uint32_t ClosestPoint::build(uint32_t first, uint32_t count, vector<double>& centroids) {
     const uint32_t id = uint32_t(nodes_.size());
     nodes_.push_back(Node{});
     Node node;
@@ -295,15 +295,15 @@ uint32_t ClosestPoint::build(uint32_t first, uint32_t count, std::vector<double>
     for (int a = 1; a < 3; ++a)
         if (node.hi[a] - node.lo[a] > node.hi[axis] - node.lo[axis]) axis = a;
     // Median split on centroids (triangles and centroids permuted together).
-    std::vector<uint32_t> order(count);
+    vector<uint32_t> order(count);
     std::iota(order.begin(), order.end(), first);
     const uint32_t half = count / 2;
     std::nth_element(order.begin(), order.begin() + half, order.end(), [&](uint32_t x, uint32_t y) {
         const double cx = centroids[3 * x + axis], cy = centroids[3 * y + axis];
         return cx < cy || (cx == cy && x < y);
     });
-    std::vector<Tri> tris(count);
-    std::vector<double> cents(3 * size_t(count));
+    vector<Tri> tris(count);
+    vector<double> cents(3 * size_t(count));
     for (uint32_t k = 0; k < count; ++k) {
         tris[k] = tris_[order[k]];
         std::memcpy(&cents[3 * k], &centroids[3 * size_t(order[k])], 3 * sizeof(double));
@@ -328,7 +328,7 @@ ClosestPoint::Hit ClosestPoint::query(const double p[3]) const {
         }
         return d;
     };
-    std::vector<uint32_t> stack{0};
+    vector<uint32_t> stack{0};
     while (!stack.empty()) {
         const Node& n = nodes_[stack.back()];
         stack.pop_back();
@@ -363,7 +363,7 @@ ClosestPoint::Hit ClosestPoint::query(const double p[3]) const {
     return hit;
 }
 
-std::vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
                                     const BakeSource& source, double max_distance) {
     ISEAM_CHECK(source.mesh != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "bake: no source mesh");
     const Mesh& src = *source.mesh;
@@ -372,9 +372,9 @@ std::vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint3
     if (source.texture)
         ISEAM_CHECK(src.has_uvs(), ISEAM_STATUS_INVALID_MESH, "bake: the textured source mesh has no UVs");
     if (max_distance <= 0) max_distance = 0.02 * diagonal(mesh);
-    const std::vector<TexelPoint> points = bake_points(mesh, filter, width, height);
+    const vector<TexelPoint> points = bake_points(mesh, filter, width, height);
     const ClosestPoint closest(src);
-    std::vector<float> rgba(size_t(width) * height * 4, 0.0f);
+    vector<float> rgba(size_t(width) * height * 4, 0.0f);
     for (const TexelPoint& tp : points) {
         const ClosestPoint::Hit hit = closest.query(tp.point);
         ISEAM_CHECK(hit.distance <= max_distance, ISEAM_STATUS_INVALID_MESH,
@@ -407,7 +407,7 @@ std::vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint3
     return rgba;
 }
 
-void store_rgba(const std::vector<float>& rgba, const ImageView& image) {
+void store_rgba(const vector<float>& rgba, const ImageView& image) {
     const size_t bytes = image.pixel_size() / image.channels;
     for (uint32_t row = 0; row < image.height; ++row)
         for (uint32_t i = 0; i < image.width; ++i) {

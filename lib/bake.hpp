@@ -6,8 +6,7 @@
 
 #include "types.hpp"
 
-#include <string>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -41,7 +40,7 @@ struct TexelPoint {
 // facets takes the one nearest in the L-infinity sense (0 = inside), ties to
 // the lower facet; its point is the closest point of that facet's UV triangle,
 // mapped to 3D by the triangle's barycentric map. Sorted by index.
-std::vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height);
+vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height);
 
 // A source surface for bake_from_source(): triangles (fans of the facets) of
 // mesh, with either a texture looked up bilinearly at the mesh's hardware UVs
@@ -54,18 +53,18 @@ struct BakeSource {
 
 // RGBA floats (4 per texel, W*H*4, memory order) of the baked atlas; texels no
 // facet needs are 0 (alpha too), baked texels have alpha 1.
-std::vector<float> bake_procedural(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+vector<float> bake_procedural(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
                                    const Pattern& pattern);
 // Same from a source surface. max_distance: largest accepted distance from a
 // texel's point to the source surface (world units); <= 0 means 2% of the
 // target mesh's bounding-box diagonal. Farther points fail with
 // INVALID_MESH naming the atlas facet: the source is not the same surface.
-std::vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+vector<float> bake_from_source(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
                                     const BakeSource& source, double max_distance);
 
 // Writes RGBA floats (as above) into image (same size): channels 1 = R,
 // 2 = R + A, 3 = RGB, 4 = RGBA; integers rounded to nearest and clamped.
-void store_rgba(const std::vector<float>& rgba, const ImageView& image);
+void store_rgba(const vector<float>& rgba, const ImageView& image);
 
 // Closest points on a triangle soup (a bounding volume hierarchy).
 class ClosestPoint {
@@ -89,9 +88,9 @@ private:
         uint32_t facet, c[3];
     };
     const Mesh& mesh_;
-    std::vector<Tri> tris_;
-    std::vector<Node> nodes_;
-    uint32_t build(uint32_t first, uint32_t count, std::vector<double>& centroids);
+    vector<Tri> tris_;
+    vector<Node> nodes_;
+    uint32_t build(uint32_t first, uint32_t count, vector<double>& centroids);
 };
 
 }  // namespace iseam

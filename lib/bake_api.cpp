@@ -161,8 +161,8 @@ iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* textur
             diff = parse_pattern(options->diff_pattern, options->frequency, options->pattern_size, &m);
             r.diff = &diff;
         }
-        const std::vector<float> rgb = render(m, tex, r, pic.width, pic.height);
-        std::vector<float> rgba(size_t(pic.width) * pic.height * 4);
+        const vector<float> rgb = render(m, tex, r, pic.width, pic.height);
+        vector<float> rgba(size_t(pic.width) * pic.height * 4);
         for (size_t p = 0; p < size_t(pic.width) * pic.height; ++p) {
             for (int c = 0; c < 3; ++c) rgba[4 * p + c] = rgb[3 * p + c];
             rgba[4 * p + 3] = 1.0f;

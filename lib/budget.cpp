@@ -84,7 +84,7 @@ uint64_t default_memory_budget() {
 
 namespace {
 
-std::string mebibytes(double bytes) {
+string mebibytes(double bytes) {
     const double mib = bytes / 1048576.0;
     return mib < 10 ? format("%.2f MiB", mib) : format("%.0f MiB", std::ceil(mib));
 }

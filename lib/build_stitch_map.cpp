@@ -9,7 +9,7 @@
 namespace iseam {
 
 StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const SeamClasses& seams,
-                                   const std::vector<Xform>& chart_atlas, const FilterGeometry& g) {
+                                   const vector<Xform>& chart_atlas, const FilterGeometry& g) {
     const uint32_t W = width, H = height;
     // Atlas memory index (row * W + column, row 0 the top row) of a chart texel.
     auto memory_of = [&](const ChartTexel& t) {
@@ -21,7 +21,7 @@ StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t
     };
     // Charts never share an atlas texel, so a seam class's distinct chart
     // texels are distinct atlas texels.
-    std::vector<std::pair<uint32_t, uint32_t>> rows;  // (dst, src)
+    vector<std::pair<uint32_t, uint32_t>> rows;  // (dst, src)
     rows.reserve(seams.texel.size() - seams.count());
     for (size_t s = 0; s < seams.count(); ++s) {
         const uint32_t src = memory_of(seams.texel[seams.start[s]]);
@@ -53,7 +53,7 @@ StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t
     try {
         validate_stitch_map(map);
     } catch (const Error& e) {
-        fail(ISEAM_STATUS_INTERNAL_ERROR, std::string("built an invalid stitch map: ") + e.what());
+        fail(ISEAM_STATUS_INTERNAL_ERROR, string("built an invalid stitch map: ") + e.what());
     }
     return map;
 }

@@ -12,6 +12,6 @@ namespace iseam {
 // (Placement); a chart texel placed outside the width x height atlas is an
 // internal error.
 StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const SeamClasses& seams,
-                                   const std::vector<Xform>& chart_atlas, const FilterGeometry& g);
+                                   const vector<Xform>& chart_atlas, const FilterGeometry& g);
 
 }  // namespace iseam

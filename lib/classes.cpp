@@ -97,7 +97,7 @@ double boundary_distance(double px, double py, const P2* corners, uint32_t n) {
 // cheaper.
 class SamePoint {
 public:
-    SamePoint(size_t n, std::vector<std::vector<std::pair<uint32_t, uint32_t>>>& parts, PointSets kind) : dense_(0) {
+    SamePoint(size_t n, vector<vector<std::pair<uint32_t, uint32_t>>>& parts, PointSets kind) : dense_(0) {
         size_t pairs = 0;
         for (const auto& p : parts) pairs += p.size();
         if (pairs == 0) return;
@@ -105,7 +105,7 @@ public:
             dense_ = DisjointSets(n);
             for (auto& p : parts) {
                 for (const auto& [a, b] : p) dense_.unite(a, b);
-                std::vector<std::pair<uint32_t, uint32_t>>().swap(p);
+                vector<std::pair<uint32_t, uint32_t>>().swap(p);
             }
             is_dense_ = true;
             return;
@@ -117,7 +117,7 @@ public:
         DisjointSets sets(ids_.size());
         for (auto& p : parts) {
             for (const auto& [a, b] : p) sets.unite(slot(a), slot(b));
-            std::vector<std::pair<uint32_t, uint32_t>>().swap(p);
+            vector<std::pair<uint32_t, uint32_t>>().swap(p);
         }
         point_.resize(ids_.size());
         for (uint32_t k = 0; k < ids_.size(); ++k) point_[k] = ids_[sets.find(k)];
@@ -135,8 +135,8 @@ private:
     uint32_t slot(uint32_t t) const { return uint32_t(std::lower_bound(ids_.begin(), ids_.end(), t) - ids_.begin()); }
     bool is_dense_ = false;
     DisjointSets dense_;
-    std::vector<uint32_t> ids_, point_;
-    std::vector<uint64_t> has_;
+    vector<uint32_t> ids_, point_;
+    vector<uint64_t> has_;
 };
 
 }  // namespace
@@ -145,12 +145,12 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                         const FilterGeometry& g, unsigned threads, const Progress& progress,
                         PointSets point_sets) {
     const size_t n = tx.size();
-    const std::vector<P2>& corners = frame.corners;
+    const vector<P2>& corners = frame.corners;
     DisjointSets classes(n);
     // Each interior edge's pairs are united as they are found, in parallel
     // per chunk of half-edges: the sets do not depend on the order of unions.
     const size_t nc = m.corner_count(), edge_chunks = chunk_count(nc, 8192, threads);
-    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> on_edge(edge_chunks);  // same-point pairs
+    vector<vector<std::pair<uint32_t, uint32_t>>> on_edge(edge_chunks);  // same-point pairs
     parallel_chunks(
         nc, edge_chunks, threads,
         [&](size_t chunk, size_t begin, size_t end) {
@@ -193,8 +193,8 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     // kTwo ends up set does not depend on the order of the writes.
     constexpr uint32_t kNone = 0x7fffffffu, kTwo = 0x80000000u;  // texel ids are below 2^31
     const size_t nf = m.facet_count(), facet_chunks = chunk_count(nf, 4096, threads);
-    std::vector<uint8_t> inner(n);
-    std::vector<std::atomic<uint32_t>> point(out.count);
+    vector<uint8_t> inner(n);
+    vector<std::atomic<uint32_t>> point(out.count);
     for (auto& p : point) p.store(kNone, std::memory_order_relaxed);
     parallel_chunks(nf, facet_chunks, threads, [&](size_t, size_t begin, size_t end) {
         for (uint32_t f = uint32_t(begin); f < end; ++f)
@@ -208,7 +208,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                 if (!(seen & kTwo) && seen != pt) p.fetch_or(kTwo, std::memory_order_relaxed);
             });
     });
-    std::vector<size_t> constrained(facet_chunks, 0);
+    vector<size_t> constrained(facet_chunks, 0);
     parallel_chunks(n, facet_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
         for (size_t t = begin; t < end; ++t)
             if (inner[t] && (point[out.of[t]].load(std::memory_order_relaxed) & kTwo)) ++constrained[chunk];
@@ -220,7 +220,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     return out;
 }
 
-size_t class_value_texel(const Mesh& m, const std::vector<P2>& corners, const BorderTexels& tx,
+size_t class_value_texel(const Mesh& m, const vector<P2>& corners, const BorderTexels& tx,
                          const FilterGeometry& g, const ClassMember* members, size_t count) {
     const double unit = double(kTexelOne);
     double best = INFINITY;

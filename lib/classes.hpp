@@ -14,11 +14,11 @@ class Labels {
 public:
     uint32_t operator[](size_t i) const { return v_[i].load(std::memory_order_relaxed); }
     size_t size() const { return v_.size(); }
-    void clear() { std::vector<std::atomic<uint32_t>>().swap(v_); }
+    void clear() { vector<std::atomic<uint32_t>>().swap(v_); }
 
 private:
     friend class DisjointSets;
-    std::vector<std::atomic<uint32_t>> v_;
+    vector<std::atomic<uint32_t>> v_;
 };
 
 // Classes of the border texels; every other required texel is a class of its own.
@@ -50,7 +50,7 @@ struct ClassMember {
 // facet's boundary (negative inside), ties by (facet, j, i), i.e. the first
 // best. Returns its index in members. Only classes that reach two atlas
 // texels need one, so the stitch map asks for it class by class.
-size_t class_value_texel(const Mesh& mesh, const std::vector<P2>& corners, const BorderTexels& texels,
+size_t class_value_texel(const Mesh& mesh, const vector<P2>& corners, const BorderTexels& texels,
                          const FilterGeometry& g, const ClassMember* members, size_t count);
 
 // Disjoint sets that several threads may unite at once (find and unite are
@@ -66,7 +66,7 @@ public:
     Labels take_labels(size_t& count);
 
 private:
-    std::vector<std::atomic<uint32_t>> parent_;
+    vector<std::atomic<uint32_t>> parent_;
 };
 
 }  // namespace iseam

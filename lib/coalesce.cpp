@@ -58,7 +58,7 @@ public:
             }
     }
     bool empty() const { return size_ == 0; }
-    void clear() { std::vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
+    void clear() { vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
 
 private:
     struct Slot {
@@ -67,7 +67,7 @@ private:
     };
     static size_t hash(uint64_t k) { return mix(k); }
     void grow() {
-        std::vector<Slot> old;
+        vector<Slot> old;
         old.swap(slots_);
         slots_.assign(std::max<size_t>(16, 2 * old.size()), Slot{0, UINT32_MAX});
         mask_ = slots_.size() - 1;
@@ -75,7 +75,7 @@ private:
         for (const Slot& s : old)
             if (s.value != UINT32_MAX) insert(s.key, s.value);
     }
-    std::vector<Slot> slots_;
+    vector<Slot> slots_;
     size_t size_ = 0, mask_ = 0;
 };
 
@@ -118,7 +118,7 @@ public:
             i = j;
         }
     }
-    void clear() { std::vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
+    void clear() { vector<Slot>().swap(slots_), size_ = 0, mask_ = 0; }
 
 private:
     struct Slot {
@@ -127,7 +127,7 @@ private:
     };
     static size_t hash(uint64_t k) { return mix(k); }
     void grow() {
-        std::vector<Slot> old;
+        vector<Slot> old;
         old.swap(slots_);
         slots_.assign(std::max<size_t>(16, 2 * old.size()), Slot{0, 0, 0});
         mask_ = slots_.size() - 1;
@@ -139,12 +139,12 @@ private:
                         break;
                     }
     }
-    std::vector<Slot> slots_;
+    vector<Slot> slots_;
     size_t size_ = 0, mask_ = 0;
 };
 
 struct Chart {
-    std::vector<uint32_t> facets;
+    vector<uint32_t> facets;
     bool indexed = false;
     // The chart's live texels: border texels that meet an open edge (below)
     // or belong to a facet that is not simple.
@@ -153,7 +153,7 @@ struct Chart {
     struct Node {
         uint32_t facet, next;
     };
-    std::vector<Node> nodes;
+    vector<Node> nodes;
 };
 
 // A chart `small` taken into `big` through small_to_big (none: big = small = UINT32_MAX).
@@ -165,16 +165,17 @@ struct Merge {
 // What one thread needs while it coalesces a region: scratch and the memo of
 // chart pairs that failed to merge.
 struct Worker {
-    std::vector<std::array<P2, 3>> tris, mine;
-    std::vector<std::pair<uint32_t, uint8_t>> closing;
-    std::vector<uint64_t> added;
-    std::set<std::tuple<uint32_t, uint32_t, int, i64, i64>> failed;
+    vector<std::array<P2, 3>> tris, mine;
+    vector<std::pair<uint32_t, uint8_t>> closing;
+    vector<uint64_t> added;
+    using Failed = std::tuple<uint32_t, uint32_t, int, i64, i64>;
+    std::set<Failed, std::less<Failed>, Allocator<Failed>> failed;
 };
 
 class Coalescer {
 public:
     Coalescer(const Mesh& m, const Connectivity& conn, const TexelFrame& frame, const BorderTexels& tx,
-              const Classes& cl, const FilterGeometry& g, const std::vector<uint8_t>& firewall)
+              const Classes& cl, const FilterGeometry& g, const vector<uint8_t>& firewall)
         : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g), firewall_(firewall) {
         const size_t nf = m.facet_count();
         chart_of_.resize(nf);
@@ -234,7 +235,7 @@ public:
         const size_t nf = m_.facet_count();
         out.facet_chart.assign(nf, UINT32_MAX);
         out.facet_xform = xform_;
-        std::vector<uint32_t> dense(nf, UINT32_MAX);
+        vector<uint32_t> dense(nf, UINT32_MAX);
         for (uint32_t f = 0; f < nf; ++f) {
             uint32_t c = chart_of_[f];
             if (dense[c] == UINT32_MAX) dense[c] = uint32_t(out.count++);
@@ -244,7 +245,7 @@ public:
     }
 
 private:
-    void fan(uint32_t f, const Xform& x, std::vector<std::array<P2, 3>>& out) const {
+    void fan(uint32_t f, const Xform& x, vector<std::array<P2, 3>>& out) const {
         out.clear();
         const uint32_t b = m_.facet_offsets[f], e = m_.facet_offsets[f + 1];
         for (uint32_t c = b + 1; c + 1 < e; ++c)
@@ -458,20 +459,20 @@ private:
         Chart().facets.swap(S.facets);
         S.live.clear();
         S.cells.clear();
-        std::vector<Chart::Node>().swap(S.nodes);
+        vector<Chart::Node>().swap(S.nodes);
     }
 
     const Mesh& m_;
     const Connectivity& conn_;
     const TexelFrame& frame_;
-    const std::vector<P2>& corners_;
+    const vector<P2>& corners_;
     const BorderTexels& tx_;
     const Classes& cl_;
     const FilterGeometry& g_;
-    const std::vector<uint8_t>& firewall_;
-    std::vector<uint32_t> chart_of_;
-    std::vector<Xform> xform_;
-    std::vector<Chart> charts_;
+    const vector<uint8_t>& firewall_;
+    vector<uint32_t> chart_of_;
+    vector<Xform> xform_;
+    vector<Chart> charts_;
     i64 cell_size_ = kTexelOne;
 };
 
@@ -486,8 +487,8 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& f
         // the greedy order restricted to a region's edges, and its result, do
         // not depend on the other regions, and regions run in parallel.
         const size_t nc = m.corner_count(), nr = std::max<size_t>(regions.regions, 1);
-        const std::vector<uint8_t>& firewall = regions.firewall;
-        std::vector<uint32_t> start(nr + 1, 0), edges;
+        const vector<uint8_t>& firewall = regions.firewall;
+        vector<uint32_t> start(nr + 1, 0), edges;
         auto region_of = [&](uint32_t c) {
             return regions.facet_region.empty() ? 0u : regions.facet_region[k.corner_facet[c]];
         };
@@ -500,7 +501,7 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& f
         for (size_t r = 0; r < nr; ++r) start[r + 1] += start[r];
         edges.resize(start[nr]);
         {
-            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+            vector<uint32_t> fill(start.begin(), start.end() - 1);
             for (uint32_t c = 0; c < nc; ++c)
                 if (mergeable(c)) edges[fill[region_of(c)]++] = c;
         }
@@ -513,7 +514,7 @@ Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& f
                     // re-queued with their current size, so each edge is tried
                     // once, when it is current.
                     using Entry = std::pair<uint64_t, uint32_t>;
-                    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+                    std::priority_queue<Entry, vector<Entry>, std::greater<Entry>> heap;
                     for (uint32_t e = start[r]; e < start[r + 1]; ++e) heap.push({1, edges[e]});
                     while (!heap.empty()) {
                         auto [key, c] = heap.top();

@@ -9,8 +9,8 @@ namespace iseam {
 
 struct Charts {
     size_t count = 0;
-    std::vector<uint32_t> facet_chart;  // #F, dense ids in order of smallest facet
-    std::vector<Xform> facet_xform;     // #F: facet texel frame -> chart texel frame
+    vector<uint32_t> facet_chart;  // #F, dense ids in order of smallest facet
+    vector<Xform> facet_xform;     // #F: facet texel frame -> chart texel frame
 };
 
 // Greedy: candidate edges are tried smallest merged chart first (ties by edge

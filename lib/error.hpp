@@ -4,16 +4,16 @@
 #pragma once
 
 #include "iseam/iseam.h"
+#include "memory.hpp"
 
 #include <cstring>
 #include <stdexcept>
-#include <string>
 
 namespace iseam {
 
 class Error : public std::runtime_error {
 public:
-    Error(iseam_status status, const std::string& message) : std::runtime_error(message), status_(status) {}
+    Error(iseam_status status, const char* message) : std::runtime_error(message), status_(status) {}
     iseam_status status() const { return status_; }
 
 private:
@@ -22,15 +22,17 @@ private:
 
 // printf-style message formatting.
 #if defined(__MINGW32__)
-std::string format(const char* fmt, ...) __attribute__((format(gnu_printf, 1, 2)));  // C99 formats (%zu)
+string format(const char* fmt, ...) __attribute__((format(gnu_printf, 1, 2)));  // C99 formats (%zu)
 #else
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 #endif
 
-[[noreturn]] void fail(iseam_status status, const std::string& message);
+[[noreturn]] void fail(iseam_status status, const char* message);
+[[noreturn]] inline void fail(iseam_status status, const string& message) { fail(status, message.c_str()); }
+[[noreturn]] inline void fail(iseam_status status, const std::string& message) { fail(status, message.c_str()); }
 
 // Thread-local last error, read by iseam_last_error().
-void set_last_error(const std::string& message);
+void set_last_error(const char* message);
 const char* last_error();
 
 // Runs f() and maps every exception to a status, storing its message:
@@ -47,7 +49,7 @@ iseam_status guarded(F&& f) noexcept {
         set_last_error("out of memory");
         return ISEAM_STATUS_OUT_OF_MEMORY;
     } catch (const std::exception& e) {
-        set_last_error(std::string("internal error: ") + e.what());
+        set_last_error((string("internal error: ") + e.what()).c_str());
         return ISEAM_STATUS_INTERNAL_ERROR;
     } catch (...) {
         set_last_error("internal error: unknown exception");

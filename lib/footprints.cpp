@@ -21,7 +21,7 @@ namespace {
 // Appends the facet's spans in the frame x maps it to: rows stay rows under a
 // half turn; under a quarter turn the facet's columns become rows.
 void convex_required_spans(const FilterGeometry& g, const BorderTexels& tx, uint32_t f, const Xform& x,
-                           std::vector<i64>& lo, std::vector<i64>& hi, std::vector<Span>& out) {
+                           vector<i64>& lo, vector<i64>& hi, vector<Span>& out) {
     const size_t first = out.size();
     auto run_end = [&](uint32_t r) { return tx.runs[r].i + i64(tx.runs[r + 1].start - tx.runs[r].start) - 1; };
     if (x.r % 2 == 0) {
@@ -52,20 +52,20 @@ void convex_required_spans(const FilterGeometry& g, const BorderTexels& tx, uint
 
 }  // namespace
 
-ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners,
-                                 const BorderTexels& tx, const std::vector<uint32_t>& facet_chart,
-                                 const std::vector<Xform>& facet_xform, size_t chart_count, unsigned threads,
+ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners,
+                                 const BorderTexels& tx, const vector<uint32_t>& facet_chart,
+                                 const vector<Xform>& facet_xform, size_t chart_count, unsigned threads,
                                  const Progress& progress) {
     const size_t nf = m.facet_count();
     ChartFootprints out;
     out.chart.assign(chart_count, {});
     out.facet_required.assign(nf, 0);
     // Facets grouped by chart, in facet order within a chart.
-    std::vector<uint32_t> start(chart_count + 1, 0), order(nf);
+    vector<uint32_t> start(chart_count + 1, 0), order(nf);
     for (uint32_t f = 0; f < nf; ++f) ++start[facet_chart[f] + 1];
     for (size_t c = 0; c < chart_count; ++c) start[c + 1] += start[c];
     {
-        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        vector<uint32_t> fill(start.begin(), start.end() - 1);
         for (uint32_t f = 0; f < nf; ++f) order[fill[facet_chart[f]]++] = f;
     }
     // The ends of each span of a border row or column are exact only for
@@ -76,9 +76,9 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& m, const s
     parallel_chunks(
         chart_count, chunk_count(chart_count, 16, threads), threads,
         [&](size_t, size_t begin, size_t end) {
-            std::vector<Span> all, sorted, facet;
-            std::vector<i64> lo, hi;
-            std::vector<uint32_t> row_start;
+            vector<Span> all, sorted, facet;
+            vector<i64> lo, hi;
+            vector<uint32_t> row_start;
             for (size_t c = begin; c < end; ++c) {
                 all.clear();
                 for (uint32_t k = start[c]; k < start[c + 1]; ++k) {
@@ -103,7 +103,7 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& m, const s
                 for (size_t r = 0; r < rows; ++r) row_start[r + 1] += row_start[r];
                 sorted.resize(all.size());
                 {
-                    std::vector<uint32_t> fill(row_start.begin(), row_start.end() - 1);
+                    vector<uint32_t> fill(row_start.begin(), row_start.end() - 1);
                     for (const Span& s : all) sorted[fill[size_t(s.j - j0)]++] = s;
                 }
                 SpanFootprint& fp = out.chart[c];

@@ -9,10 +9,11 @@
 #include "error.hpp"
 #include "map_handles.hpp"
 
-struct iseam_mesh {
+// Handles derive from Allocated: new and delete go through the allocator hook.
+struct iseam_mesh : iseam::Allocated {
     iseam::Mesh mesh;
 };
-struct iseam_atlas {
+struct iseam_atlas : iseam::Allocated {
     iseam::Atlas atlas;
     iseam_stitch_map* map_handle = nullptr;
 };

@@ -8,7 +8,7 @@
 
 namespace iseam {
 
-void Mesh::set_facet_sizes(std::vector<uint32_t> sizes) {
+void Mesh::set_facet_sizes(vector<uint32_t> sizes) {
     facet_sizes = std::move(sizes);
     facet_offsets.assign(facet_sizes.size() + 1, 0);
     for (size_t f = 0; f < facet_sizes.size(); ++f) facet_offsets[f + 1] = facet_offsets[f] + facet_sizes[f];
@@ -46,7 +46,7 @@ Mesh mesh_from_desc(const iseam_mesh_desc& d) {
     ISEAM_CHECK(d.corners, bad, "mesh corners array is NULL");
     check_mesh_counts(d.facet_count, d.vertex_count, 0, "the mesh");
     Mesh m;
-    std::vector<uint32_t> sizes(d.facet_count, 3);
+    vector<uint32_t> sizes(d.facet_count, 3);
     uint64_t total = 3 * uint64_t(d.facet_count);
     if (d.facet_sizes) {
         total = 0;
@@ -111,7 +111,7 @@ Connectivity build_connectivity(const Mesh& m) {
         uint32_t lo, hi, corner;
         bool operator<(const Key& o) const { return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : corner < o.corner; }
     };
-    std::vector<Key> keys(nc);
+    vector<Key> keys(nc);
     for (uint32_t c = 0; c < nc; ++c) {
         uint32_t a = m.corners[c], b = m.corners[k.next[c]];
         keys[c] = {std::min(a, b), std::max(a, b), c};
@@ -140,8 +140,8 @@ Connectivity build_connectivity(const Mesh& m) {
     }
     // Non-manifold vertices: the corners at a vertex must form a single fan.
     // Walk each fan (through opposite/prev) and count fans per vertex.
-    std::vector<uint8_t> seen(nc, 0);
-    std::vector<uint32_t> fans(m.vertex_count(), 0);
+    vector<uint8_t> seen(nc, 0);
+    vector<uint32_t> fans(m.vertex_count(), 0);
     for (uint32_t c = 0; c < nc; ++c) {
         if (seen[c]) continue;
         const uint32_t v = m.corners[c];
@@ -176,25 +176,25 @@ bool split_into_quads(Mesh& m) {
     // One quad per corner, a vertex per facet centroid and per edge midpoint.
     check_mesh_counts(nc, uint64_t(nv) + nc + nf, 4 * uint64_t(nc), "the mesh split into quads");
     // Midpoints by edge (smaller vertex, larger vertex), numbered in order of first use.
-    std::vector<std::pair<uint64_t, uint32_t>> edges(nc);  // (edge key, corner)
+    vector<std::pair<uint64_t, uint32_t>> edges(nc);  // (edge key, corner)
     for (size_t f = 0; f < nf; ++f)
         for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
             const uint32_t a = m.corners[c], b = m.corners[c + 1 < m.facet_offsets[f + 1] ? c + 1 : m.facet_offsets[f]];
             edges[c] = {(uint64_t(std::min(a, b)) << 32) | std::max(a, b), c};
         }
     std::sort(edges.begin(), edges.end());
-    std::vector<uint32_t> midpoint(nc);  // per corner: the midpoint of the edge it starts
+    vector<uint32_t> midpoint(nc);  // per corner: the midpoint of the edge it starts
     {
-        std::vector<uint32_t> first_use;  // per distinct edge, its smallest corner
-        std::vector<uint32_t> edge_of(nc);
+        vector<uint32_t> first_use;  // per distinct edge, its smallest corner
+        vector<uint32_t> edge_of(nc);
         for (size_t k = 0; k < nc; ++k) {
             if (k == 0 || edges[k].first != edges[k - 1].first) first_use.push_back(edges[k].second);
             edge_of[edges[k].second] = uint32_t(first_use.size() - 1);
         }
-        std::vector<uint32_t> order(first_use.size());
+        vector<uint32_t> order(first_use.size());
         for (uint32_t e = 0; e < order.size(); ++e) order[e] = e;
         std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return first_use[x] < first_use[y]; });
-        std::vector<uint32_t> number(order.size());
+        vector<uint32_t> number(order.size());
         for (uint32_t k = 0; k < order.size(); ++k) number[order[k]] = uint32_t(nv + k);
         for (size_t c = 0; c < nc; ++c) midpoint[c] = number[edge_of[c]];
     }
@@ -204,9 +204,9 @@ bool split_into_quads(Mesh& m) {
     q.positions.resize(3 * (nv + edge_count + nf));
     const bool colours = !m.colors.empty();
     if (colours) q.colors = m.colors, q.colors.resize(3 * (nv + edge_count + nf));
-    std::vector<uint8_t> done(edge_count, 0);
+    vector<uint8_t> done(edge_count, 0);
     q.corners.reserve(4 * nc);
-    std::vector<uint32_t> sizes;
+    vector<uint32_t> sizes;
     sizes.reserve(nc);
     for (size_t f = 0; f < nf; ++f) {
         const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1], n = e - b;

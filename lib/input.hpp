@@ -16,10 +16,10 @@ void validate_mesh(const Mesh& mesh);
 // facet corner_facet[c]; opposite[c] is the half-edge of the neighbouring facet
 // on the same edge (running the other way), or -1 on the boundary.
 struct Connectivity {
-    std::vector<uint32_t> corner_facet;  // #corners
-    std::vector<uint32_t> next;          // #corners
-    std::vector<uint32_t> prev;          // #corners
-    std::vector<int32_t> opposite;       // #corners
+    vector<uint32_t> corner_facet;  // #corners
+    vector<uint32_t> next;          // #corners
+    vector<uint32_t> prev;          // #corners
+    vector<int32_t> opposite;       // #corners
     size_t interior_edges = 0;
     size_t boundary_edges = 0;
 };

@@ -33,7 +33,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
+#include "function_ref.hpp"
 #include <numeric>
 
 namespace iseam {
@@ -62,8 +62,8 @@ struct Run {
 // sorted, disjoint and not touching.
 struct RunRows {
     uint32_t w = 0, h = 0;
-    std::vector<uint32_t> start;
-    std::vector<Run> runs;
+    vector<uint32_t> start;
+    vector<Run> runs;
 
     bool operator==(const RunRows& o) const {
         if (w != o.w || h != o.h || start != o.start || runs.size() != o.runs.size()) return false;
@@ -100,7 +100,7 @@ RunRows dilated(const RunRows& s, uint32_t p) {
     RunRows o;
     o.w = s.w + 2 * p, o.h = s.h + 2 * p;
     o.start.assign(size_t(o.h) + 1, 0);
-    std::vector<Run> buf;
+    vector<Run> buf;
     for (uint32_t t = 0; t < o.h; ++t) {
         buf.clear();
         // Source row r covers rows [r, r + 2p] of the grown frame, column c covers [c, c + 2p].
@@ -135,21 +135,21 @@ constexpr uint32_t kErosions[] = {16, 4};
 struct Probe {
     RunRows rows;
     uint32_t dy = 0;
-    std::vector<uint32_t> order;  // non-empty rows, longest run first (ties: lower row)
+    vector<uint32_t> order;  // non-empty rows, longest run first (ties: lower row)
     struct Word {
         uint32_t level, shift;  // read level `level`'s word mask from word `shift` on
         bool two;               // the run starts inside a word: its window also reaches the next word
     };
-    std::vector<Word> word;       // per entry of order, from the row's longest run
+    vector<Word> word;       // per entry of order, from the row's longest run
 };
 
 // One quarter turn of one chart.
 struct Shape {
     RunRows raw;                   // the footprint, at (padding, padding) inside test; empty when padding == 0
-    std::array<std::vector<uint32_t>, kBands> need;  // per band and test row (see kBands)
+    std::array<vector<uint32_t>, kBands> need;  // per band and test row (see kBands)
     std::array<uint32_t, kBands> key{};  // per band: the lowest row with the largest need
     Probe exact;                   // the footprint dilated by the padding: what must be free
-    std::vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
+    vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
     uint32_t raw_w = 0, raw_h = 0;
     int64_t min_i = 0, min_j = 0;  // the turned chart index that lands on raw column 0, row 0
     bool usable = false;           // allowed and not the same shape as a smaller turn
@@ -190,7 +190,7 @@ RunRows and_rows(const RunRows& s, uint32_t gap) {
 Probe probe_of(RunRows rows, uint32_t dy) {
     Probe p;
     p.dy = dy;
-    std::vector<uint32_t> longest(rows.h, 0), count(size_t(rows.w) + 2, 0);
+    vector<uint32_t> longest(rows.h, 0), count(size_t(rows.w) + 2, 0);
     for (uint32_t y = 0; y < rows.h; ++y) {
         for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k)
             longest[y] = std::max(longest[y], rows.runs[k].b - rows.runs[k].a);
@@ -224,7 +224,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     for (int b = 0; b < kBands; ++b) s.need[b].assign(h, 0);
     // band: row y is the AND of test rows y .. y + rows - 1.
     RunRows band;
-    std::vector<std::pair<uint32_t, Probe>> eroded;
+    vector<std::pair<uint32_t, Probe>> eroded;
     for (uint32_t b = 0, rows = 1; b < uint32_t(kBands) && rows <= h; ++b, rows *= 2) {
         const RunRows& cur = b ? band : test;
         for (uint32_t y = 0; y < cur.h; ++y)
@@ -250,12 +250,12 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
 RunRows quarter_turned(const RunRows& s) {
     RunRows o;
     o.w = s.h, o.h = s.w;
-    std::vector<uint32_t> open(s.w, UINT32_MAX);
+    vector<uint32_t> open(s.w, UINT32_MAX);
     struct Piece {
         uint32_t row;
         Run run;
     };
-    std::vector<Piece> pieces;
+    vector<Piece> pieces;
     // x in the runs [pa, pe) but not in [qa, qe): calls fn(x).
     auto minus = [&](const Run* pa, const Run* pe, const Run* qa, const Run* qe, auto fn) {
         for (; pa < pe; ++pa) {
@@ -290,7 +290,7 @@ RunRows quarter_turned(const RunRows& s) {
     for (const Piece& p : pieces) ++o.start[p.row + 1];
     for (uint32_t y = 0; y < o.h; ++y) o.start[y + 1] += o.start[y];
     o.runs.resize(pieces.size());
-    std::vector<uint32_t> fill(o.start.begin(), o.start.end() - 1);
+    vector<uint32_t> fill(o.start.begin(), o.start.end() - 1);
     for (const Piece& p : pieces) o.runs[fill[p.row]++] = p.run;
     return o;
 }
@@ -405,8 +405,8 @@ public:
     // Smallest row >= y whose band b has a free run of at least need (rows
     // past the allocated ones are empty).
     uint32_t next_row(int b, uint32_t y, uint32_t need) const {
-        const std::vector<uint32_t>& f = free_[b];
-        const std::vector<uint32_t>& blocks = blocks_[b];
+        const vector<uint32_t>& f = free_[b];
+        const vector<uint32_t>& blocks = blocks_[b];
         while (y < rows_) {
             if (blocks[y >> 6] < need) {
                 y = (y | 63) + 1;
@@ -626,15 +626,15 @@ private:
 
     uint32_t width_, words_, stride_, levels_, masks_;
     uint32_t rows_ = 0;
-    std::vector<std::vector<u64>> level_;  // [level][row][word]: level 0 = occupancy
-    std::array<std::vector<u64>, kBands> band_;  // b >= 1: [row][word], OR of rows row .. row + 2^b - 1
-    std::array<std::vector<uint32_t>, kBands> free_;    // per band and row: longest free run
-    std::array<std::vector<uint32_t>, kBands> free_at_; // and its first column
-    std::array<std::vector<uint32_t>, kBands> blocks_;  // per band and 64 rows: the largest free_
-    std::vector<std::vector<u64>> open_;  // [level][row][masks_]: bit w set when word w of the level is not all ones
-    std::vector<u64> empty_mask_;  // open_ of an empty row
+    vector<vector<u64>> level_;  // [level][row][word]: level 0 = occupancy
+    std::array<vector<u64>, kBands> band_;  // b >= 1: [row][word], OR of rows row .. row + 2^b - 1
+    std::array<vector<uint32_t>, kBands> free_;    // per band and row: longest free run
+    std::array<vector<uint32_t>, kBands> free_at_; // and its first column
+    std::array<vector<uint32_t>, kBands> blocks_;  // per band and 64 rows: the largest free_
+    vector<vector<u64>> open_;  // [level][row][masks_]: bit w set when word w of the level is not all ones
+    vector<u64> empty_mask_;  // open_ of an empty row
     size_t rows_hint_;
-    mutable std::vector<u64> scratch_;  // leftmost's candidate words
+    mutable vector<u64> scratch_;  // leftmost's candidate words
 };
 
 constexpr uint32_t kHoleRows = 16, kHoleTries = 16;
@@ -649,15 +649,15 @@ struct Strip {
     bool complete = false;
     size_t placed = 0;                    // charts placed (all of them when complete)
     uint32_t used_width = 0, height = 0;  // atlas texels covered by the footprints
-    std::vector<Spot> spot;
+    vector<Spot> spot;
 };
 
 // Packs the charts in order into a strip `width` texels wide. Stops early
 // (complete = false) as soon as hopeless(used width, height) says the result
 // cannot win. `tick` is called after each chart.
-Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& order, uint32_t width,
-                 uint32_t padding, uint32_t levels, uint32_t rows_hint, const std::function<bool(uint32_t, uint32_t)>& hopeless,
-                 const std::function<void()>& tick) {
+Strip pack_strip(const vector<Chart>& charts, const vector<uint32_t>& order, uint32_t width,
+                 uint32_t padding, uint32_t levels, uint32_t rows_hint, FunctionRef<bool(uint32_t, uint32_t)> hopeless,
+                 FunctionRef<void()> tick) {
     Strip out;
     out.spot.resize(charts.size());
     const uint32_t p = padding, wb = width + 2 * p;  // bitmap column = atlas column + p, row likewise
@@ -668,8 +668,8 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
     // texels of the last of them. Without it every small chart would test every
     // near-miss hole of the whole atlas again; sizes only fall, so each block
     // is retried a few times per size class.
-    std::vector<uint64_t> hole_cap;     // per block: charts with more texels skip it
-    std::vector<uint32_t> hole_misses;  // per block: charts in a row that passed over it
+    vector<uint64_t> hole_cap;     // per block: charts with more texels skip it
+    vector<uint32_t> hole_misses;  // per block: charts in a row that passed over it
     uint32_t top = 0;  // atlas rows [0, top) hold every footprint so far
     for (uint32_t c : order) {
         const Chart& ch = charts[c];
@@ -714,8 +714,8 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
             };
             // Lowest y in [y0, y1) where s fits, with its leftmost x; erosion
             // level `level` and finer.
-            std::function<bool(size_t, uint32_t, uint32_t, Spot&)> find = [&](size_t level, uint32_t y0, uint32_t y1,
-                                                                              Spot& at) {
+            // (a generic lambda that receives itself: recursion without std::function)
+            auto find = [&](auto& self, size_t level, uint32_t y0, uint32_t y1, Spot& at) -> bool {
                 if (level == s.eroded.size()) {
                     for (uint32_t y = y0; y < y1 && allowed(y);) {
                         const uint32_t next = band_next(y);
@@ -737,12 +737,12 @@ Strip pack_strip(const std::vector<Chart>& charts, const std::vector<uint32_t>& 
                 const uint32_t rows = s.eroded[level].first;
                 for (uint32_t y = band_next(y0); y < y1 && allowed(y); y = band_next(y + rows)) {
                     if (bm.leftmost(s.eroded[level].second, y, xmax) < 0) continue;
-                    if (find(level + 1, y, uint32_t(std::min<uint64_t>(y1, uint64_t(y) + rows)), at)) return true;
+                    if (self(self, level + 1, y, uint32_t(std::min<uint64_t>(y1, uint64_t(y) + rows)), at)) return true;
                 }
                 return false;
             };
             Spot at;
-            if (find(0, 0, UINT32_MAX, at)) {
+            if (find(find, 0, 0, UINT32_MAX, at)) {
                 const uint64_t e = std::max<uint64_t>(top, uint64_t(at.y) + s.raw_h);
                 if (!found || e < best_e || (e == best_e && (at.y < best.y || (at.y == best.y && at.x < best.x)))) {
                     found = true;
@@ -786,7 +786,7 @@ Size final_size(uint64_t used_w, uint64_t height, const PackOptions& o) {
     return s;
 }
 
-FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions& o, const Progress* progress) {
+FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, const Progress* progress) {
     const bool fixed = o.fixed_width && o.fixed_height;
     ISEAM_CHECK((o.fixed_width == 0) == (o.fixed_height == 0), ISEAM_STATUS_INVALID_ARGUMENT,
                 "packing: fixed_width and fixed_height must be both zero or both nonzero (%u, %u)", o.fixed_width,
@@ -801,7 +801,7 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
 
     FootprintPacking result;
     result.placed.assign(charts.size(), ChartPlacement{});
-    std::vector<uint32_t> order;
+    vector<uint32_t> order;
     uint64_t texels = 0, test_texels = 0;
     uint32_t min_width = 1, longest = 1;
     for (uint32_t c = 0; c < charts.size(); ++c) {
@@ -824,7 +824,7 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     // Two orders: most texels first (ties: the longer side, then the chart
     // index), and largest bounding box first (ties: most texels, then the
     // chart index); the second is tried where trials are cheap.
-    std::vector<uint32_t> by_box = order;
+    vector<uint32_t> by_box = order;
     std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
         if (charts[a].texels != charts[b].texels) return charts[a].texels > charts[b].texels;
         if (charts[a].side != charts[b].side) return charts[a].side > charts[b].side;
@@ -879,7 +879,7 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     Strip best, last;
     Size best_size;
     bool have = false;
-    std::vector<std::pair<uint32_t, const std::vector<uint32_t>*>> tried;
+    vector<std::pair<uint32_t, const vector<uint32_t>*>> tried;
     // Keeps a finished trial if it fits and beats the best so far (earlier
     // trials win ties).
     auto keep = [&](Strip& strip) {
@@ -906,9 +906,9 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
     // (sizes only grow), so keeping the finished ones in trial order picks
     // the same strip as a sequential run.
     bool batch = false;
-    std::vector<std::pair<uint32_t, const std::vector<uint32_t>*>> queued;
+    vector<std::pair<uint32_t, const vector<uint32_t>*>> queued;
     // Packs a strip `width` wide in the order `ord` (or queues it).
-    auto attempt = [&](uint32_t width, const std::vector<uint32_t>& ord) {
+    auto attempt = [&](uint32_t width, const vector<uint32_t>& ord) {
         width = std::max(min_width, std::min(width, lim_w));
         if (std::find(tried.begin(), tried.end(), std::make_pair(width, &ord)) != tried.end()) return;
         tried.emplace_back(width, &ord);
@@ -926,7 +926,7 @@ FootprintPacking pack_charts(const std::vector<Chart>& charts, const PackOptions
         double largest = 0;
         for (const auto& q : queued) largest = std::max(largest, 8 * bitmap_words(q.first, levels_for(q.first)));
         const unsigned threads = largest * std::max(1u, o.threads) <= double(256u << 20) ? o.threads : 1;
-        std::vector<Strip> strips(queued.size());
+        vector<Strip> strips(queued.size());
         const auto bounded = hopeless_against(have, best_size);
         parallel_chunks(
             queued.size(), queued.size(), threads,
@@ -1030,17 +1030,17 @@ SpanFootprint spans_of(const Footprint& texels) {
     return s;
 }
 
-FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
+FootprintPacking pack_footprints(const vector<Footprint>& footprints, const PackOptions& options,
                                  const Progress& progress) {
-    std::vector<SpanFootprint> spans;
+    vector<SpanFootprint> spans;
     spans.reserve(footprints.size());
     for (const Footprint& fp : footprints) spans.push_back(spans_of(fp));
     return pack_footprints(spans, options, progress);
 }
 
-FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, const PackOptions& options,
+FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const PackOptions& options,
                                  const Progress& progress) {
-    std::vector<Chart> charts(footprints.size());
+    vector<Chart> charts(footprints.size());
     const size_t n = footprints.size();
     parallel_chunks(
         n, chunk_count(n, 256, options.threads), options.threads,
@@ -1051,11 +1051,11 @@ FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, c
     return pack_charts(charts, options, &progress);
 }
 
-Packing pack_boxes(const std::vector<Rect>& boxes, uint32_t max_size) {
+Packing pack_boxes(const vector<Rect>& boxes, uint32_t max_size) {
     PackOptions o;
     o.max_size = max_size;
     o.rotate = false;
-    std::vector<Chart> charts(boxes.size());
+    vector<Chart> charts(boxes.size());
     for (size_t c = 0; c < boxes.size(); ++c) {
         const Rect& b = boxes[c];
         if (b.w <= 0 || b.h <= 0) continue;

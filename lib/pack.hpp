@@ -8,7 +8,7 @@
 
 #include <cstdint>
 #include <utility>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -34,7 +34,7 @@ struct ChartPlacement {
 
 struct FootprintPacking {
     uint32_t width = 0, height = 0;
-    std::vector<ChartPlacement> placed;  // per chart
+    vector<ChartPlacement> placed;  // per chart
 };
 
 // Chart texel (i, j) -> atlas texel index under placement p.
@@ -49,9 +49,9 @@ inline std::pair<int64_t, int64_t> place_texel(const ChartPlacement& p, int64_t 
 
 // A chart's footprint: its required texels as merged spans (merge_spans) in
 // the chart's own frame, any origin.
-using SpanFootprint = std::vector<Span>;
+using SpanFootprint = vector<Span>;
 // The same as a list of (i, j) texel indices (duplicates allowed).
-using Footprint = std::vector<std::pair<int32_t, int32_t>>;
+using Footprint = vector<std::pair<int32_t, int32_t>>;
 SpanFootprint spans_of(const Footprint& texels);
 
 // The footprints of charts made of facets (DESIGN §4.7): the union of the
@@ -60,13 +60,13 @@ SpanFootprint spans_of(const Footprint& texels);
 // from the hull of its border texels (texels), on `threads` threads.
 // facet_required[f] counts facet f's own required texels.
 struct ChartFootprints {
-    std::vector<SpanFootprint> chart;     // per chart
-    std::vector<uint64_t> facet_required; // #F
+    vector<SpanFootprint> chart;     // per chart
+    vector<uint64_t> facet_required; // #F
 };
 struct BorderTexels;
-ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners,
-                                 const BorderTexels& texels, const std::vector<uint32_t>& facet_chart,
-                                 const std::vector<Xform>& facet_xform, size_t chart_count, unsigned threads,
+ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, const vector<P2>& corners,
+                                 const BorderTexels& texels, const vector<uint32_t>& facet_chart,
+                                 const vector<Xform>& facet_xform, size_t chart_count, unsigned threads,
                                  const Progress& progress);
 
 // Raster packing of chart footprints (in the spirit of xatlas's bitmap packer).
@@ -93,9 +93,9 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, cons
 // charts do not fit the fixed size (the message gives the area needed and the
 // area available), ISEAM_STATUS_INVALID_ARGUMENT for inconsistent options,
 // ISEAM_STATUS_CANCELLED when the progress callback asks.
-FootprintPacking pack_footprints(const std::vector<SpanFootprint>& footprints, const PackOptions& options,
+FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const PackOptions& options,
                                  const Progress& progress);
-FootprintPacking pack_footprints(const std::vector<Footprint>& footprints, const PackOptions& options,
+FootprintPacking pack_footprints(const vector<Footprint>& footprints, const PackOptions& options,
                                  const Progress& progress);
 
 // --- Boxes: the first packer's interface, kept for its callers. ---
@@ -107,13 +107,13 @@ struct Rect {
 
 struct Packing {
     uint32_t width = 0, height = 0;
-    std::vector<Rect> placed;  // per chart: where its footprint box lands (w, h as given)
+    vector<Rect> placed;  // per chart: where its footprint box lands (w, h as given)
 };
 
 // Packs full w x h boxes with the raster packer above (no turns, no padding,
 // free aspect ratio, no progress reports). Throws ISEAM_STATUS_LIMIT_EXCEEDED,
 // naming the sizes and "maximum size <max_size>", when a side would exceed
 // max_size.
-Packing pack_boxes(const std::vector<Rect>& boxes, uint32_t max_size);
+Packing pack_boxes(const vector<Rect>& boxes, uint32_t max_size);
 
 }  // namespace iseam

@@ -6,7 +6,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <vector>
+#include "function_ref.hpp"
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -23,8 +24,8 @@ size_t chunk_count(size_t n, size_t grain, unsigned threads) {
 }
 
 void parallel_chunks(size_t n, size_t chunks, unsigned threads,
-                     const std::function<void(size_t, size_t, size_t)>& body,
-                     const std::function<void(size_t, size_t)>& tick) {
+                     FunctionRef<void(size_t, size_t, size_t)> body,
+                     FunctionRef<void(size_t, size_t)> tick) {
     if (n == 0 || chunks == 0) return;
     chunks = std::min(chunks, n);
     auto range = [&](size_t c, size_t& b, size_t& e) {
@@ -66,7 +67,7 @@ void parallel_chunks(size_t n, size_t chunks, unsigned threads,
         }
     };
     const unsigned extra = unsigned(std::min<size_t>(chunks, std::max(1u, threads))) - 1;
-    std::vector<std::thread> pool;
+    vector<std::thread> pool;
     pool.reserve(extra);
     try {
         for (unsigned t = 0; t < extra; ++t) pool.emplace_back(work, false);

@@ -4,8 +4,9 @@
 // the result does not depend on which thread ran which chunk.
 #pragma once
 
+#include "function_ref.hpp"
+
 #include <cstddef>
-#include <functional>
 
 namespace iseam {
 
@@ -19,8 +20,8 @@ unsigned thread_count(unsigned threads);
 // lowest chunk that threw (tick's counts as the caller's), is rethrown after
 // every thread has stopped; chunks not started by then are skipped.
 void parallel_chunks(size_t n, size_t chunks, unsigned threads,
-                     const std::function<void(size_t chunk, size_t begin, size_t end)>& body,
-                     const std::function<void(size_t done, size_t chunks)>& tick = {});
+                     FunctionRef<void(size_t chunk, size_t begin, size_t end)> body,
+                     FunctionRef<void(size_t done, size_t chunks)> tick = {});
 
 // Chunks for n items of about `grain` items each, at least 4 per thread so
 // that uneven chunks even out, and at most n.

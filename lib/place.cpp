@@ -39,7 +39,7 @@ Placement place_charts(const Mesh& mesh, const Connectivity& conn, const TexelFr
             out.uvs[2 * c + 1] = (py + half) / double(H);
         }
     }
-    const std::vector<double>& tc = out.texel_coords;
+    const vector<double>& tc = out.texel_coords;
     for (uint32_t c = 0; c < nc; ++c) {
         const int32_t o = conn.opposite[c];
         if (o < 0 || uint32_t(o) < c) continue;

@@ -9,10 +9,10 @@
 namespace iseam {
 
 struct Placement {
-    std::vector<Xform> chart_atlas;     // per chart: chart texel frame -> atlas texel space
-    std::vector<Xform> facet_atlas;     // #F: facet texel frame -> atlas texel space
-    std::vector<double> texel_coords;   // 2 per corner, exact atlas texel space
-    std::vector<double> uvs;            // 2 per corner, hardware convention (DESIGN §2)
+    vector<Xform> chart_atlas;     // per chart: chart texel frame -> atlas texel space
+    vector<Xform> facet_atlas;     // #F: facet texel frame -> atlas texel space
+    vector<double> texel_coords;   // 2 per corner, exact atlas texel space
+    vector<double> uvs;            // 2 per corner, hardware convention (DESIGN §2)
     size_t seam_edges = 0;              // interior edges whose sides sit apart in the atlas
 };
 

@@ -93,7 +93,7 @@ double texel_space(double u, uint32_t size, iseam_filter filter) {
     return texels_on_integers(filter) ? u * size - 0.5 : u * size;
 }
 
-std::vector<float> render(const Mesh& mesh, const ImageView& texture, const RenderOptions& options, uint32_t width,
+vector<float> render(const Mesh& mesh, const ImageView& texture, const RenderOptions& options, uint32_t width,
                           uint32_t height) {
     ISEAM_CHECK(width >= 1 && height >= 1 && width <= 16384 && height <= 16384, ISEAM_STATUS_INVALID_ARGUMENT,
                 "render: picture size %ux%u is out of [1, 16384]", width, height);
@@ -129,8 +129,8 @@ std::vector<float> render(const Mesh& mesh, const ImageView& texture, const Rend
         cam = look_at(centre + distance * dir, centre, {0, 1, 0}, options.fov, height);
     }
 
-    std::vector<float> rgb(size_t(width) * height * 3, options.output_uvs ? 0.0f : 0.2f);
-    std::vector<double> depth(size_t(width) * height, std::numeric_limits<double>::infinity());
+    vector<float> rgb(size_t(width) * height * 3, options.output_uvs ? 0.0f : 0.2f);
+    vector<double> depth(size_t(width) * height, std::numeric_limits<double>::infinity());
     const double near_plane = 1e-4 * radius;
     const double cx = 0.5 * width, cy = 0.5 * height;
     for (size_t f = 0; f < mesh.facet_count(); ++f) {

@@ -6,7 +6,7 @@
 #include "bake.hpp"
 #include "types.hpp"
 
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -27,7 +27,7 @@ double texel_space(double u, uint32_t size, iseam_filter filter);
 
 // Renders mesh (hardware-convention UVs into texture) into RGB floats, W*H*3,
 // memory order (row 0 at the top). Background 0.2 grey.
-std::vector<float> render(const Mesh& mesh, const ImageView& texture, const RenderOptions& options, uint32_t width,
+vector<float> render(const Mesh& mesh, const ImageView& texture, const RenderOptions& options, uint32_t width,
                           uint32_t height);
 
 }  // namespace iseam

@@ -27,7 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -55,13 +55,13 @@ struct InteriorEdge {
 
 // Edges used by exactly two facets, in opposite directions, in the order of
 // (min vertex, max vertex): boundary and non-manifold edges have no two sides.
-std::vector<InteriorEdge> interior_edges(const Mesh& mesh) {
+vector<InteriorEdge> interior_edges(const Mesh& mesh) {
     struct HalfEdge {
         uint64_t key;
         uint32_t corner, next;
         bool forward;
     };
-    std::vector<HalfEdge> half_edges;
+    vector<HalfEdge> half_edges;
     half_edges.reserve(mesh.corner_count());
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
         const uint32_t b = mesh.facet_offsets[f], e = mesh.facet_offsets[f + 1];
@@ -76,7 +76,7 @@ std::vector<InteriorEdge> interior_edges(const Mesh& mesh) {
     std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& p, const HalfEdge& q) {
         return p.key != q.key ? p.key < q.key : p.corner < q.corner;
     });
-    std::vector<InteriorEdge> edges;
+    vector<InteriorEdge> edges;
     for (size_t i = 0; i < half_edges.size();) {
         size_t j = i;
         while (j < half_edges.size() && half_edges[j].key == half_edges[i].key) ++j;

@@ -20,13 +20,13 @@ struct Member {
 // Key is the type of the per-class words of the first pass: 32 bits while
 // every chart texel key fits, else 64.
 template <class Key, class KeyOf>
-std::vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes& cl, const KeyOf& key_of,
+vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes& cl, const KeyOf& key_of,
                                  unsigned threads) {
     // Pass 1, per class: does it reach two chart texels? One word a class
     // holds the key a member wrote first, with kTwo set once another
     // member's differs; the flag does not depend on the order of the writes.
     constexpr Key kTwo = Key(1) << (8 * sizeof(Key) - 1), kUnset = Key(kTwo - 1);
-    std::vector<std::atomic<Key>> reach(cl.count);
+    vector<std::atomic<Key>> reach(cl.count);
     for (auto& r : reach) r.store(kUnset, std::memory_order_relaxed);
     const size_t chunks = chunk_count(facets, 4096, threads);
     parallel_chunks(facets, chunks, threads, [&](size_t, size_t begin, size_t end) {
@@ -41,7 +41,7 @@ std::vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Cl
     });
     // Pass 2: the members of those classes, per chunk of facets (chunks are
     // in id order), concatenated.
-    std::vector<std::vector<Member>> parts(chunks);
+    vector<vector<Member>> parts(chunks);
     parallel_chunks(facets, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
         for (uint32_t f = uint32_t(begin); f < end; ++f)
             tx.for_each(f, [&](uint32_t t, P2 at) {
@@ -49,25 +49,25 @@ std::vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Cl
                 if (reach[c].load(std::memory_order_relaxed) & kTwo) parts[chunk].push_back({key_of(f, at), c, t, f});
             });
     });
-    std::vector<std::atomic<Key>>().swap(reach);
+    vector<std::atomic<Key>>().swap(reach);
     size_t n = 0;
     for (const auto& p : parts) n += p.size();
-    std::vector<Member> members;
+    vector<Member> members;
     members.reserve(n);
-    for (auto& p : parts) members.insert(members.end(), p.begin(), p.end()), std::vector<Member>().swap(p);
+    for (auto& p : parts) members.insert(members.end(), p.begin(), p.end()), vector<Member>().swap(p);
     return members;
 }
 
 }  // namespace
 
-SeamClasses seam_classes(const Mesh& m, const std::vector<P2>& corners, const BorderTexels& tx, const Classes& cl,
+SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderTexels& tx, const Classes& cl,
                          const Charts& charts, const ChartFootprints& footprints, const FilterGeometry& g,
                          unsigned threads, bool wide_keys) {
     const size_t nf = m.facet_count(), nc = charts.count;
     // A key per chart texel: the chart's place in the concatenated bounding
     // boxes of all footprints, then the texel's row-major offset in its box.
-    std::vector<uint64_t> base(nc + 1, 0);
-    std::vector<i64> i0(nc, 0), j0(nc, 0), width(nc, 1);
+    vector<uint64_t> base(nc + 1, 0);
+    vector<i64> i0(nc, 0), j0(nc, 0), width(nc, 1);
     for (size_t c = 0; c < nc; ++c) {
         const SpanFootprint& fp = footprints.chart[c];
         i64 a = INT64_MAX, b = INT64_MIN;
@@ -88,13 +88,13 @@ SeamClasses seam_classes(const Mesh& m, const std::vector<P2>& corners, const Bo
         const uint64_t off = key - base[c];
         return ChartTexel{c, int32_t(i0[c] + i64(off % uint64_t(width[c]))), int32_t(j0[c] + i64(off / uint64_t(width[c])))};
     };
-    std::vector<Member> members = !wide_keys && base[nc] < (uint64_t(1) << 31) - 1
+    vector<Member> members = !wide_keys && base[nc] < (uint64_t(1) << 31) - 1
                                       ? seam_members<uint32_t>(nf, tx, cl, key_of, threads)
                                       : seam_members<uint64_t>(nf, tx, cl, key_of, threads);
     // Grouped by class, in texel id order within a class.
     std::sort(members.begin(), members.end(),
               [](const Member& a, const Member& b) { return a.cls != b.cls ? a.cls < b.cls : a.texel < b.texel; });
-    std::vector<uint32_t> group{0};  // class groups: members[group[k] .. group[k + 1])
+    vector<uint32_t> group{0};  // class groups: members[group[k] .. group[k + 1])
     for (uint32_t k = 1; k <= members.size(); ++k)
         if (k == members.size() || members[k].cls != members[k - 1].cls) group.push_back(k);
 
@@ -103,13 +103,13 @@ SeamClasses seam_classes(const Mesh& m, const std::vector<P2>& corners, const Bo
     // classes, concatenated in order.
     const size_t seams = group.size() - 1, seam_chunks = chunk_count(seams, 4096, threads);
     struct Part {
-        std::vector<uint32_t> sizes;
-        std::vector<ChartTexel> texel;
+        vector<uint32_t> sizes;
+        vector<ChartTexel> texel;
     };
-    std::vector<Part> parts(seam_chunks);
+    vector<Part> parts(seam_chunks);
     parallel_chunks(seams, seam_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
-        std::vector<ClassMember> list;
-        std::vector<uint64_t> keys;
+        vector<ClassMember> list;
+        vector<uint64_t> keys;
         Part& part = parts[chunk];
         for (size_t s = begin; s < end; ++s) {
             list.clear(), keys.clear();

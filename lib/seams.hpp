@@ -18,8 +18,8 @@ struct ChartTexel {
 struct SeamClasses {
     // Per seam class (in class id order): its distinct chart texels, the
     // value texel's first (DESIGN §4.4), the others in (chart, j, i) order.
-    std::vector<uint32_t> start;    // count + 1
-    std::vector<ChartTexel> texel;
+    vector<uint32_t> start;    // count + 1
+    vector<ChartTexel> texel;
     size_t count() const { return start.size() - 1; }
 };
 
@@ -28,7 +28,7 @@ struct SeamClasses {
 // Chart texels are told apart by 32-bit keys while the charts' bounding boxes
 // cover fewer than 2^31 texels, else by 64-bit ones (wide_keys: always; for
 // tests).
-SeamClasses seam_classes(const Mesh& mesh, const std::vector<P2>& corners, const BorderTexels& texels,
+SeamClasses seam_classes(const Mesh& mesh, const vector<P2>& corners, const BorderTexels& texels,
                          const Classes& classes, const Charts& charts, const ChartFootprints& footprints,
                          const FilterGeometry& g, unsigned threads, bool wide_keys = false);
 

@@ -105,7 +105,7 @@ public:
 
 private:
     size_t bucket(uint64_t d) const { return d == last_ ? 0 : size_t(64 - __builtin_clzll(d ^ last_)); }
-    std::vector<Front> buckets_[65];
+    vector<Front> buckets_[65];
     uint64_t last_ = 0;
     size_t size_ = 0;
 };
@@ -123,16 +123,16 @@ struct Arc {
 
 // A weighted graph in CSR form: the arcs of node i are [offsets[i], offsets[i+1]).
 struct Graph {
-    std::vector<uint32_t> offsets;
-    std::vector<Arc> arcs;
-    std::vector<uint8_t> border;  // per node: 1 if it touches the mesh boundary
+    vector<uint32_t> offsets;
+    vector<Arc> arcs;
+    vector<uint8_t> border;  // per node: 1 if it touches the mesh boundary
     size_t nodes() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
 
 // Integer arc lengths in units of 1/4096 of the mean: at least 1 so that every
 // step lengthens a path (needed for connected regions), saturated for wild
 // outliers.
-void quantise(const std::vector<double>& length, Graph& g) {
+void quantise(const vector<double>& length, Graph& g) {
     double total = 0;
     size_t n = 0;
     for (size_t c = 0; c < g.arcs.size(); ++c)
@@ -146,7 +146,7 @@ void quantise(const std::vector<double>& length, Graph& g) {
 
 // The dual graph, one arc per half-edge (kNone on the boundary), and the facet
 // centroids (#F by 3).
-Graph dual_graph(const Mesh& mesh, const Connectivity& conn, std::vector<double>& centroid) {
+Graph dual_graph(const Mesh& mesh, const Connectivity& conn, vector<double>& centroid) {
     const size_t nf = mesh.facet_count(), nc = mesh.corner_count();
     const double* p = mesh.positions.data();
     centroid.assign(3 * nf, 0.0);
@@ -160,7 +160,7 @@ Graph dual_graph(const Mesh& mesh, const Connectivity& conn, std::vector<double>
     g.offsets = mesh.facet_offsets;
     g.arcs.assign(nc, Arc{kNone, 1});
     g.border.assign(nf, 0);
-    std::vector<double> length(nc, 0.0);
+    vector<double> length(nc, 0.0);
     for (uint32_t c = 0; c < nc; ++c) {
         int32_t o = conn.opposite[c];
         if (o < 0) {
@@ -197,7 +197,7 @@ public:
 
     // Inserts seeds as regions seeds(), seeds()+1, ... and lets them take
     // every node where they win (distance, region).
-    void add_seeds(const std::vector<uint32_t>& seeds);
+    void add_seeds(const vector<uint32_t>& seeds);
     // The node farthest from its nearest seed (ties: lowest index; nodes no
     // seed reaches are the farthest).
     uint32_t farthest();
@@ -206,18 +206,18 @@ public:
     size_t seeds() const { return seeds_; }
     uint64_t dist(uint32_t f) const { return node_[f].d; }
     uint32_t region(uint32_t f) const { return node_[f].r; }
-    std::vector<uint32_t> regions() const {
-        std::vector<uint32_t> r(node_.size());
+    vector<uint32_t> regions() const {
+        vector<uint32_t> r(node_.size());
         for (size_t f = 0; f < node_.size(); ++f) r[f] = node_[f].r;
         return r;
     }
 
 private:
     const Graph& graph_;
-    std::vector<Node> node_;
+    vector<Node> node_;
     RadixHeap front_;
-    std::vector<uint32_t> block_far_;  // per block: its farthest node (lowest index on ties)
-    std::vector<uint8_t> block_dirty_;
+    vector<uint32_t> block_far_;  // per block: its farthest node (lowest index on ties)
+    vector<uint8_t> block_dirty_;
     size_t seeds_ = 0;
 };
 
@@ -229,7 +229,7 @@ void Grower::reset() {
     seeds_ = 0;
 }
 
-void Grower::add_seeds(const std::vector<uint32_t>& seeds) {
+void Grower::add_seeds(const vector<uint32_t>& seeds) {
     const uint32_t* offsets = graph_.offsets.data();
     const Arc* arc = graph_.arcs.data();
     Node* node = node_.data();
@@ -279,17 +279,17 @@ uint32_t Grower::farthest() {
 }
 
 struct Components {
-    std::vector<uint32_t> facet_component;  // #F
-    std::vector<uint32_t> lowest;           // per component: its lowest facet index
-    std::vector<uint32_t> size;             // per component: facet count
-    std::vector<uint8_t> closed;            // per component: no boundary edge
+    vector<uint32_t> facet_component;  // #F
+    vector<uint32_t> lowest;           // per component: its lowest facet index
+    vector<uint32_t> size;             // per component: facet count
+    vector<uint8_t> closed;            // per component: no boundary edge
 };
 
 Components connected_components(const Graph& dual) {
     Components cc;
     const size_t nf = dual.nodes();
     cc.facet_component.assign(nf, kNone);
-    std::vector<uint32_t> queue;
+    vector<uint32_t> queue;
     queue.reserve(nf);
     for (uint32_t f0 = 0; f0 < nf; ++f0) {
         if (cc.facet_component[f0] != kNone) continue;
@@ -323,16 +323,16 @@ Components connected_components(const Graph& dual) {
 // lowest index).
 struct Coarse {
     Graph graph;
-    std::vector<uint32_t> facet_cluster;  // #F
-    std::vector<uint32_t> seed_facet;     // per cluster
+    vector<uint32_t> facet_cluster;  // #F
+    vector<uint32_t> seed_facet;     // per cluster
 };
 
-Coarse coarsen(const Graph& dual, const std::vector<double>& centroid, const Components& cc, uint32_t m) {
+Coarse coarsen(const Graph& dual, const vector<double>& centroid, const Components& cc, uint32_t m) {
     const size_t nf = dual.nodes();
     Coarse k;
     k.facet_cluster.assign(nf, kNone);
-    std::vector<uint32_t> members;  // facets, cluster after cluster
-    std::vector<uint32_t> begin;    // per cluster: its first entry in members
+    vector<uint32_t> members;  // facets, cluster after cluster
+    vector<uint32_t> begin;    // per cluster: its first entry in members
     members.reserve(nf);
     for (uint32_t f0 = 0; f0 < nf; ++f0) {
         if (k.facet_cluster[f0] != kNone) continue;
@@ -352,7 +352,7 @@ Coarse coarsen(const Graph& dual, const std::vector<double>& centroid, const Com
     }
     const size_t n = begin.size();
     begin.push_back(uint32_t(members.size()));
-    std::vector<double> pos(3 * n, 0.0);
+    vector<double> pos(3 * n, 0.0);
     k.seed_facet.assign(n, kNone);
     for (size_t i = 0; i < n; ++i) {
         double inv = 1.0 / double(begin[i + 1] - begin[i]);
@@ -367,8 +367,8 @@ Coarse coarsen(const Graph& dual, const std::vector<double>& centroid, const Com
         }
     }
     // Arcs to each touching cluster once, in order of first touch.
-    std::vector<uint32_t> stamp(n, kNone);
-    std::vector<double> length;
+    vector<uint32_t> stamp(n, kNone);
+    vector<double> length;
     k.graph.offsets.assign(1, 0);
     k.graph.border.assign(n, 0);
     for (uint32_t i = 0; i < n; ++i) {
@@ -400,9 +400,9 @@ Coarse coarsen(const Graph& dual, const std::vector<double>& centroid, const Com
 // index. A region without boundary keeps its seed. Farthest-point seeds sit
 // on the surface's extremities and boundaries, where their tiles are halves
 // or quarters; centred seeds give rounder tiles of more even size.
-std::vector<uint32_t> central_seeds(const Graph& g, const Grower& grow, const std::vector<uint32_t>& seeds) {
+vector<uint32_t> central_seeds(const Graph& g, const Grower& grow, const vector<uint32_t>& seeds) {
     const size_t n = g.nodes();
-    std::vector<uint64_t> dist(n, kFar);
+    vector<uint64_t> dist(n, kFar);
     RadixHeap heap;
     for (uint32_t v = 0; v < n; ++v) {
         bool edge = g.border[v] != 0;
@@ -420,8 +420,8 @@ std::vector<uint32_t> central_seeds(const Graph& g, const Grower& grow, const st
             if (d < dist[w]) dist[w] = d, heap.push({d, 0, w});
         }
     }
-    std::vector<uint32_t> centre(seeds);
-    std::vector<uint64_t> best(seeds.size(), 0);
+    vector<uint32_t> centre(seeds);
+    vector<uint64_t> best(seeds.size(), 0);
     for (uint32_t v = 0; v < n; ++v) {
         uint32_t r = grow.region(v);
         if (dist[v] != kFar && dist[v] > best[r]) best[r] = dist[v], centre[r] = v;
@@ -435,19 +435,19 @@ constexpr int kLloydRounds = 3;
 // cc (node_component): the component's node first_node[k] first, then each
 // closed component's node farthest from it, then the node farthest from all
 // seeds until target seeds. Returns the seed nodes in order.
-std::vector<uint32_t> farthest_point_seeds(const Graph& graph, const std::vector<uint32_t>& node_component,
-                                           const std::vector<uint32_t>& first_node, const Components& cc,
+vector<uint32_t> farthest_point_seeds(const Graph& graph, const vector<uint32_t>& node_component,
+                                           const vector<uint32_t>& first_node, const Components& cc,
                                            size_t target, const Progress& progress) {
     Grower grow(graph);
-    std::vector<uint32_t> seeds(first_node);
+    vector<uint32_t> seeds(first_node);
     grow.add_seeds(seeds);
-    std::vector<uint64_t> best(first_node.size(), 0);
-    std::vector<uint32_t> second(first_node.size(), kNone);
+    vector<uint64_t> best(first_node.size(), 0);
+    vector<uint32_t> second(first_node.size(), kNone);
     for (uint32_t v = 0; v < graph.nodes(); ++v) {
         uint32_t k = node_component[v];
         if (cc.closed[k] && grow.dist(v) > best[k]) best[k] = grow.dist(v), second[k] = v;
     }
-    std::vector<uint32_t> batch;
+    vector<uint32_t> batch;
     for (uint32_t v : second)
         if (v != kNone) batch.push_back(v);
     grow.add_seeds(batch);
@@ -472,9 +472,9 @@ class DiskCheck {
 public:
     DiskCheck(const Mesh& mesh, const Connectivity& conn);
     // bad[r] = 1 iff region r is not a disk; returns the count.
-    size_t non_disks(const std::vector<uint32_t>& region, size_t regions, std::vector<uint8_t>& bad);
+    size_t non_disks(const vector<uint32_t>& region, size_t regions, vector<uint8_t>& bad);
     // Does every facet at vertex v other than f lie in region r?
-    bool others_in(uint32_t v, uint32_t f, uint32_t r, const std::vector<uint32_t>& region) const {
+    bool others_in(uint32_t v, uint32_t f, uint32_t r, const vector<uint32_t>& region) const {
         for (uint32_t i = vertex_offsets_[v]; i < vertex_offsets_[v + 1]; ++i) {
             uint32_t g = conn_.corner_facet[vertex_corners_[i]];
             if (g != f && region[g] != r) return false;
@@ -485,9 +485,9 @@ public:
 private:
     const Mesh& mesh_;
     const Connectivity& conn_;
-    std::vector<uint32_t> vertex_offsets_, vertex_corners_;  // corners around each vertex (CSR)
-    std::vector<int64_t> chi_;
-    std::vector<uint32_t> stamp_, fans_, inner_, touched_;
+    vector<uint32_t> vertex_offsets_, vertex_corners_;  // corners around each vertex (CSR)
+    vector<int64_t> chi_;
+    vector<uint32_t> stamp_, fans_, inner_, touched_;
 };
 
 DiskCheck::DiskCheck(const Mesh& mesh, const Connectivity& conn) : mesh_(mesh), conn_(conn) {
@@ -496,13 +496,13 @@ DiskCheck::DiskCheck(const Mesh& mesh, const Connectivity& conn) : mesh_(mesh), 
     for (uint32_t v : mesh.corners) ++vertex_offsets_[v + 1];
     for (size_t v = 0; v < nv; ++v) vertex_offsets_[v + 1] += vertex_offsets_[v];
     vertex_corners_.resize(nc);
-    std::vector<uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
+    vector<uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
     for (uint32_t c = 0; c < nc; ++c) vertex_corners_[fill[mesh.corners[c]]++] = c;
 }
 
-size_t DiskCheck::non_disks(const std::vector<uint32_t>& region, size_t regions, std::vector<uint8_t>& bad) {
-    const std::vector<uint32_t>& cf = conn_.corner_facet;
-    const std::vector<int32_t>& opp = conn_.opposite;
+size_t DiskCheck::non_disks(const vector<uint32_t>& region, size_t regions, vector<uint8_t>& bad) {
+    const vector<uint32_t>& cf = conn_.corner_facet;
+    const vector<int32_t>& opp = conn_.opposite;
     chi_.assign(regions, 0);
     bad.assign(regions, 0);
     stamp_.assign(regions, kNone);
@@ -549,7 +549,7 @@ size_t DiskCheck::non_disks(const std::vector<uint32_t>& region, size_t regions,
 constexpr int kSmoothSweeps = 3;
 
 size_t smooth_boundaries(const Mesh& mesh, const Connectivity& conn, const DiskCheck& topo,
-                         const std::vector<uint8_t>& skip, std::vector<uint32_t>& region) {
+                         const vector<uint8_t>& skip, vector<uint32_t>& region) {
     size_t moves = 0;
     for (int sweep = 0; sweep < kSmoothSweeps; ++sweep) {
         size_t before = moves;
@@ -607,7 +607,7 @@ Segmentation segment_surface(const Mesh& mesh, const Connectivity& conn, const S
     if (!options.enabled) return s;
     progress("segment", 0.0);
 
-    std::vector<double> centroid;
+    vector<double> centroid;
     const Graph dual = dual_graph(mesh, conn, centroid);
     const Components cc = connected_components(dual);
     const size_t ncomp = cc.lowest.size();
@@ -617,11 +617,11 @@ Segmentation segment_surface(const Mesh& mesh, const Connectivity& conn, const S
 
     // Seeds: on clusters of m facets (about 32 clusters per region), or on the
     // dual graph itself when that is small.
-    std::vector<uint32_t> seeds;
+    vector<uint32_t> seeds;
     const size_t m = nf / (32 * target);
     if (m >= 3) {
         Coarse coarse = coarsen(dual, centroid, cc, uint32_t(std::min<size_t>(m, kNone)));
-        std::vector<uint32_t> cluster_component(coarse.graph.nodes()), first(ncomp);
+        vector<uint32_t> cluster_component(coarse.graph.nodes()), first(ncomp);
         for (uint32_t i = 0; i < coarse.graph.nodes(); ++i) cluster_component[i] = cc.facet_component[coarse.seed_facet[i]];
         for (size_t k = 0; k < ncomp; ++k) first[k] = coarse.facet_cluster[cc.lowest[k]];
         progress("segment", 0.1);
@@ -637,10 +637,10 @@ Segmentation segment_surface(const Mesh& mesh, const Connectivity& conn, const S
     progress("segment", 0.8);
 
     DiskCheck check(mesh, conn);
-    std::vector<uint8_t> bad;
-    std::vector<uint32_t> region;
-    std::vector<uint64_t> far_dist;
-    std::vector<uint32_t> far_facet;
+    vector<uint8_t> bad;
+    vector<uint32_t> region;
+    vector<uint64_t> far_dist;
+    vector<uint32_t> far_facet;
     for (;;) {
         region = grow.regions();
         size_t n = check.non_disks(region, grow.seeds(), bad);
@@ -664,9 +664,9 @@ Segmentation segment_surface(const Mesh& mesh, const Connectivity& conn, const S
 
     // Smoothing keeps disks by construction; the check after it is a guard
     // (were it to find a new non-disk region, the unsmoothed regions stand).
-    std::vector<uint32_t> smoothed = region;
+    vector<uint32_t> smoothed = region;
     if (smooth_boundaries(mesh, conn, check, bad, smoothed) > 0) {
-        std::vector<uint8_t> still;
+        vector<uint8_t> still;
         if (check.non_disks(smoothed, grow.seeds(), still) <= s.non_disk_regions) region.swap(smoothed);
     }
     progress("segment", 0.95);

@@ -15,11 +15,11 @@ struct SegmentOptions {
 };
 
 struct Segmentation {
-    std::vector<uint32_t> facet_region;  // #F, region ids in [0, regions)
+    vector<uint32_t> facet_region;  // #F, region ids in [0, regions)
     // #corners (one per half-edge): 1 iff the half-edge is interior and its two
     // facets lie in different regions; symmetric: firewall[c] == firewall[opposite[c]].
     // Boundary half-edges are 0.
-    std::vector<uint8_t> firewall;
+    vector<uint8_t> firewall;
     size_t regions = 0;
     // Regions that are still not topological disks when the fix-up cap is hit
     // (0 in every case we have met; a count for the report, not an error).

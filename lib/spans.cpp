@@ -11,7 +11,7 @@ namespace {
 // v[0..n) are the corners of a convex set (n = 2: a segment, 3: a triangle);
 // meets(ij) is the exact test of texel ij against it.
 template <class Meets>
-void convex_spans(const FilterGeometry& g, const P2* v, int n, Meets meets, std::vector<Span>& out) {
+void convex_spans(const FilterGeometry& g, const P2* v, int n, Meets meets, vector<Span>& out) {
     i64 lo_y = v[0].y, hi_y = v[0].y;
     for (int k = 1; k < n; ++k) lo_y = std::min(lo_y, v[k].y), hi_y = std::max(hi_y, v[k].y);
     const i64 one = kTexelOne, h = g.half_width, o = g.centred ? one / 2 : 0;
@@ -48,21 +48,21 @@ void convex_spans(const FilterGeometry& g, const P2* v, int n, Meets meets, std:
 
 }  // namespace
 
-void triangle_spans(const FilterGeometry& g, P2 a, P2 b, P2 c, std::vector<Span>& out) {
+void triangle_spans(const FilterGeometry& g, P2 a, P2 b, P2 c, vector<Span>& out) {
     const P2 v[3] = {a, b, c};
     convex_spans(g, v, 3, [&](P2 ij) {
         return square_meets_triangle(texel_centre(g, ij.x, ij.y), g.half_width, g.closed, a, b, c);
     }, out);
 }
 
-void segment_spans(const FilterGeometry& g, P2 a, P2 b, std::vector<Span>& out) {
+void segment_spans(const FilterGeometry& g, P2 a, P2 b, vector<Span>& out) {
     const P2 v[2] = {a, b};
     convex_spans(g, v, 2, [&](P2 ij) {
         return square_meets_segment(texel_centre(g, ij.x, ij.y), g.half_width, g.closed, a, b);
     }, out);
 }
 
-void convex_polygon_spans(const FilterGeometry& g, const P2* v, int n, std::vector<Span>& out) {
+void convex_polygon_spans(const FilterGeometry& g, const P2* v, int n, vector<Span>& out) {
     convex_spans(g, v, n, [&](P2 ij) {
         const P2 c = texel_centre(g, ij.x, ij.y);
         for (int k = 1; k + 1 < n; ++k)
@@ -86,7 +86,7 @@ bool is_convex_quad_or_triangle(const P2* v, int n) {
     return true;
 }
 
-void merge_spans(std::vector<Span>& s) {
+void merge_spans(vector<Span>& s) {
     std::sort(s.begin(), s.end(), [](const Span& x, const Span& y) { return x.j < y.j || (x.j == y.j && x.a < y.a); });
     size_t n = 0;
     for (size_t k = 0; k < s.size(); ++k) {

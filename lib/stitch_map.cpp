@@ -40,7 +40,7 @@ void validate_stitch_map(const StitchMap& map) {
         const uint64_t n = uint64_t(w) * h;
         // (dst, wave) pairs sorted by dst: each texel written once, and sources
         // are checked against the wave that writes them.
-        std::vector<std::pair<uint32_t, uint32_t>> written;
+        vector<std::pair<uint32_t, uint32_t>> written;
         for (size_t k = 0; k < level.waves.size(); ++k) {
             const StitchWave& wave = level.waves[k];
             ISEAM_CHECK(wave.offsets.size() == wave.dst.size() + 1, bad,
@@ -84,17 +84,17 @@ void validate_stitch_map(const StitchMap& map) {
 namespace {
 
 struct Writer {
-    std::vector<uint8_t> out;
+    vector<uint8_t> out;
     void u32(uint32_t v) {
         for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i)));
     }
     void u64(uint64_t v) {
         for (int i = 0; i < 8; ++i) out.push_back(uint8_t(v >> (8 * i)));
     }
-    void u32s(const std::vector<uint32_t>& v) {
+    void u32s(const vector<uint32_t>& v) {
         for (uint32_t x : v) u32(x);
     }
-    void f32s(const std::vector<float>& v) {
+    void f32s(const vector<float>& v) {
         for (float x : v) {
             uint32_t bits;
             std::memcpy(&bits, &x, 4);
@@ -118,12 +118,12 @@ struct Reader {
         pos += 4;
         return v;
     }
-    void u32s(std::vector<uint32_t>& v, uint64_t count, const char* what) {
+    void u32s(vector<uint32_t>& v, uint64_t count, const char* what) {
         need(count * 4, what);
         v.resize(count);
         for (auto& x : v) x = u32(what);
     }
-    void f32s(std::vector<float>& v, uint64_t count, const char* what) {
+    void f32s(vector<float>& v, uint64_t count, const char* what) {
         need(count * 4, what);
         v.resize(count);
         for (auto& x : v) {
@@ -137,7 +137,7 @@ const char kMagic[8] = {'I', 'S', 'E', 'A', 'M', 'S', 'M', '\0'};
 
 }  // namespace
 
-std::vector<uint8_t> serialize_stitch_map(const StitchMap& map) {
+vector<uint8_t> serialize_stitch_map(const StitchMap& map) {
     Writer w;
     w.out.insert(w.out.end(), kMagic, kMagic + 8);
     w.u32(kStitchMapVersion);

@@ -11,7 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -23,7 +23,7 @@ constexpr uint32_t kStitchMapVersion = 1;
 // written by its own or a later wave). Throws ISEAM_STATUS_INVALID_STITCH_MAP.
 void validate_stitch_map(const StitchMap& map);
 
-std::vector<uint8_t> serialize_stitch_map(const StitchMap& map);
+vector<uint8_t> serialize_stitch_map(const StitchMap& map);
 // Parses and validates; never reads past data + size.
 StitchMap deserialize_stitch_map(const uint8_t* data, size_t size);
 

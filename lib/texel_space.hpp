@@ -5,7 +5,7 @@
 
 #include "transitions.hpp"
 
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -39,8 +39,8 @@ P2 apply_index(const FilterGeometry& g, const Xform& x, P2 ij);
 
 // The GPP at base scale k in texel space, computed once for every later stage.
 struct TexelFrame {
-    std::vector<P2> corners;       // per corner: fixed GPP coordinates times 2k (units 2^-21 texel)
-    std::vector<Xform> transition; // per corner (half-edge): the GPP transition as a texel-space map
+    vector<P2> corners;       // per corner: fixed GPP coordinates times 2k (units 2^-21 texel)
+    vector<Xform> transition; // per corner (half-edge): the GPP transition as a texel-space map
 };
 
 // Facet corners stay within this many texels of the origin of their frame.

@@ -30,7 +30,7 @@ uint32_t BorderTexels::facet_of(size_t t) const {
     return uint32_t(std::upper_bound(first.begin(), first.end(), uint32_t(t)) - first.begin() - 1);
 }
 
-bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
+bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f, P2 ij) {
     const P2 c = texel_centre(g, ij.x, ij.y);
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     for (uint32_t k = b + 1; k + 1 < e; ++k)
@@ -38,7 +38,7 @@ bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P
     return false;
 }
 
-bool texel_meets_facet(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f, P2 ij) {
+bool texel_meets_facet(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f, P2 ij) {
     const P2 c = texel_centre(g, ij.x, ij.y);
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     for (uint32_t k = b + 1; k + 1 < e; ++k)
@@ -46,7 +46,7 @@ bool texel_meets_facet(const FilterGeometry& g, const Mesh& m, const std::vector
     return false;
 }
 
-bool facet_is_simple(const Mesh& m, const std::vector<P2>& corners, uint32_t f) {
+bool facet_is_simple(const Mesh& m, const vector<P2>& corners, uint32_t f) {
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     if (e - b < 3) return false;
     const P2 o = corners[b], first = corners[b + 1];
@@ -69,7 +69,7 @@ namespace {
 
 // A facet's texels must stay few enough to enumerate (the same bound as the
 // candidate box of a per-texel scan).
-void check_facet_extent(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f) {
+void check_facet_extent(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f) {
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     P2 lo = corners[b], hi = corners[b];
     for (uint32_t c = b; c < e; ++c) {
@@ -85,8 +85,8 @@ void check_facet_extent(const FilterGeometry& g, const Mesh& m, const std::vecto
 
 }  // namespace
 
-void facet_required_spans(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f,
-                          const Xform& x, std::vector<Span>& out) {
+void facet_required_spans(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f,
+                          const Xform& x, vector<Span>& out) {
     out.clear();
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     if (e - b <= 4) {
@@ -114,8 +114,8 @@ struct EdgeSpan {
     uint8_t edges;
 };
 
-void facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vector<P2>& corners, uint32_t f,
-                        bool simple, std::vector<Span>& scratch, std::vector<EdgeSpan>& out) {
+void facet_border_spans(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f,
+                        bool simple, vector<Span>& scratch, vector<EdgeSpan>& out) {
     out.clear();
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
     if (!simple) {
@@ -136,7 +136,7 @@ void facet_border_spans(const FilterGeometry& g, const Mesh& m, const std::vecto
 // Calls run(j, a, b) for each maximal run a..b of the union of every row's
 // spans, in (j, a) order.
 template <class RunFn>
-void union_runs(const std::vector<EdgeSpan>& spans, RunFn&& run) {
+void union_runs(const vector<EdgeSpan>& spans, RunFn&& run) {
     for (size_t k = 0; k < spans.size();) {
         const i64 j = spans[k].s.j;
         i64 a = spans[k].s.a, b = spans[k].s.b;
@@ -151,7 +151,7 @@ void union_runs(const std::vector<EdgeSpan>& spans, RunFn&& run) {
 
 }  // namespace
 
-BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const FilterGeometry& g, unsigned threads,
+BorderTexels border_texels(const Mesh& m, const vector<P2>& corners, const FilterGeometry& g, unsigned threads,
                            const Progress& progress) {
     const size_t nf = m.facet_count();
     BorderTexels t;
@@ -162,18 +162,18 @@ BorderTexels border_texels(const Mesh& m, const std::vector<P2>& corners, const 
     // texel) and edge bits; then concatenated in chunk order.
     struct Part {
         size_t begin = 0;
-        std::vector<BorderTexels::Run> runs;
-        std::vector<uint8_t> edges;
+        vector<BorderTexels::Run> runs;
+        vector<uint8_t> edges;
     };
     const size_t chunks = chunk_count(nf, 4096, threads);
-    std::vector<Part> parts(chunks);
+    vector<Part> parts(chunks);
     parallel_chunks(
         nf, chunks, threads,
         [&](size_t chunk, size_t begin, size_t end) {
             Part& part = parts[chunk];
             part.begin = begin;
-            std::vector<Span> scratch;
-            std::vector<EdgeSpan> spans;
+            vector<Span> scratch;
+            vector<EdgeSpan> spans;
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
                 check_facet_extent(g, m, corners, f);
                 t.simple[f] = facet_is_simple(m, corners, f);

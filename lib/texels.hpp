@@ -26,17 +26,17 @@ struct BorderTexels {
         int32_t i, j;
         uint32_t start;
     };
-    std::vector<Run> runs;                // per facet, in (j, i) order, then the sentinel
-    std::vector<uint32_t> run_first;      // #F + 1: runs of facet f are [run_first[f], run_first[f+1])
-    std::vector<uint32_t> first;          // #F + 1: texels of facet f are [first[f], first[f+1])
+    vector<Run> runs;                // per facet, in (j, i) order, then the sentinel
+    vector<uint32_t> run_first;      // #F + 1: runs of facet f are [run_first[f], run_first[f+1])
+    vector<uint32_t> first;          // #F + 1: texels of facet f are [first[f], first[f+1])
     // Per texel: the facet edges its influence area meets: bit k for the edge
     // from corner k to corner k+1 of its facet (k < 7); bit 7 for any edge
     // from corner 7 on.
-    std::vector<uint8_t> edges;
+    vector<uint8_t> edges;
     // Per facet: 1 when its corner fan is a simple polygon whose boundary is
     // its edges (see facet_is_simple). A facet that is not keeps all its
     // required texels here (they are all "border"; their edge bits may be 0).
-    std::vector<uint8_t> simple;
+    vector<uint8_t> simple;
 
     size_t size() const { return edges.size(); }
     uint32_t facet_of(size_t t) const;  // binary search in first
@@ -57,26 +57,26 @@ struct BorderTexels {
 inline uint8_t edge_bit(uint32_t k) { return uint8_t(1u << std::min(k, 7u)); }
 
 // Is the centre of texel (i, j) inside the closed facet f (the texel is "inner")?
-bool centre_in_facet(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners, uint32_t f, P2 ij);
+bool centre_in_facet(const FilterGeometry& g, const Mesh& mesh, const vector<P2>& corners, uint32_t f, P2 ij);
 
 // Does the influence square of texel (i, j) meet the closed facet f?
-bool texel_meets_facet(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners, uint32_t f, P2 ij);
+bool texel_meets_facet(const FilterGeometry& g, const Mesh& mesh, const vector<P2>& corners, uint32_t f, P2 ij);
 
 // Is the fan of facet f's corners (c0 c_k c_k+1) a simple polygon bounded by
 // its own edges: every fan triangle of one strict orientation, and the fan
 // turning less than a full turn about c0? Then a texel whose influence square
 // meets the facet but none of its edges lies in its interior (the coalescer's
 // overlap test relies on it). Triangles always are, unless degenerate.
-bool facet_is_simple(const Mesh& mesh, const std::vector<P2>& corners, uint32_t f);
+bool facet_is_simple(const Mesh& mesh, const vector<P2>& corners, uint32_t f);
 
 // The required texels of facet f (influence square meets the closed facet) as
 // merged spans in (j, i) order, with the facet's corners mapped by x: the
 // texels of the facet as it sits in a chart frame.
-void facet_required_spans(const FilterGeometry& g, const Mesh& mesh, const std::vector<P2>& corners, uint32_t f,
-                          const Xform& x, std::vector<Span>& out);
+void facet_required_spans(const FilterGeometry& g, const Mesh& mesh, const vector<P2>& corners, uint32_t f,
+                          const Xform& x, vector<Span>& out);
 
 // Border texels of every facet, on `threads` threads (byte-identical for any count).
-BorderTexels border_texels(const Mesh& mesh, const std::vector<P2>& corners, const FilterGeometry& g,
+BorderTexels border_texels(const Mesh& mesh, const vector<P2>& corners, const FilterGeometry& g,
                            unsigned threads, const Progress& progress);
 
 }  // namespace iseam

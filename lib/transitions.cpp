@@ -59,7 +59,7 @@ Gpp compute_gpp(const Mesh& m, const Connectivity& k, double tol) {
                     k.corner_facet[c], m.corners[c], m.uvs[2 * c], m.uvs[2 * c + 1]);
 
     // 1. Rotation of every non-degenerate interior edge from its direction.
-    std::vector<uint32_t> degenerate;
+    vector<uint32_t> degenerate;
     for (uint32_t c = 0; c < nc; ++c) {
         const int32_t o = k.opposite[c];
         if (o < 0 || uint32_t(o) < c) continue;
@@ -138,7 +138,7 @@ Gpp compute_gpp(const Mesh& m, const Connectivity& k, double tol) {
         return P2{i64(std::llround(m.uvs[2 * c] * double(kFixedOne))),
                   i64(std::llround(m.uvs[2 * c + 1] * double(kFixedOne)))};
     };
-    std::vector<uint8_t> done(nc, 0);
+    vector<uint8_t> done(nc, 0);
     for (uint32_t c0 = 0; c0 < nc; ++c0) {
         if (done[c0]) continue;
         const uint32_t v = m.corners[c0];

@@ -24,10 +24,10 @@ struct GppStats {
 struct Gpp {
     // Per half-edge (corner) c with opposite o: maps facet(c)'s frame onto
     // facet(o)'s. Identity on boundary half-edges.
-    std::vector<Transition> transition;
+    vector<Transition> transition;
     // Welded corner coordinates, 2 per corner, units of 2^-20 grid units:
     // transition[c] maps the corners of c's edge exactly onto those of o.
-    std::vector<P2> fixed_uv;
+    vector<P2> fixed_uv;
     GppStats stats;
 };
 

@@ -2,6 +2,11 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Runtime tests
+# Crafted maps and random images, shared by the runtime tests.
+add_library(iseam_crafted STATIC support/crafted.c)
+target_include_directories(iseam_crafted PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(iseam_crafted PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(iseam_crafted PUBLIC PkgConfig::CMOCKA)
 add_executable(test_stitch_reference test_stitch_reference.c)
 target_link_libraries(test_stitch_reference PRIVATE iseam::iseam PkgConfig::CMOCKA m)
 add_test(NAME stitch_reference COMMAND test_stitch_reference)
@@ -14,8 +19,15 @@ add_executable(test_opencl test_opencl.c)
 target_include_directories(test_opencl PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_definitions(test_opencl PRIVATE CL_TARGET_OPENCL_VERSION=120)
 # The library's objects and the test-only entry points (not in libiseam.so).
-target_link_libraries(test_opencl PRIVATE iseam_testing iseam_objects OpenCL::OpenCL PkgConfig::CMOCKA m)
+target_link_libraries(test_opencl PRIVATE iseam_testing iseam_objects iseam_crafted OpenCL::OpenCL PkgConfig::CMOCKA m)
 add_test(NAME opencl COMMAND test_opencl)
+# Partial re-stitch against a full stitch, reference and (where a device
+# exists) OpenCL.
+add_executable(test_region test_region.c)
+target_include_directories(test_region PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_link_libraries(test_region PRIVATE iseam::iseam iseam_crafted iseam_models PkgConfig::CMOCKA m)
+add_test(NAME region COMMAND test_region)
+set_tests_properties(region PROPERTIES TIMEOUT 300)
 set_tests_properties(opencl PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 set(ISEAM_EMPTY_ICD_DIR ${CMAKE_CURRENT_BINARY_DIR}/empty_icd_vendors)
 file(MAKE_DIRECTORY ${ISEAM_EMPTY_ICD_DIR})
@@ -227,3 +239,14 @@ set_tests_properties(subproject PROPERTIES LABELS "install" TIMEOUT 900)
 # (builds the library again: about a minute; skipped without a package index).
 add_test(NAME pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_pip.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(pip PROPERTIES LABELS "install" SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The allocator hook (iseam_set_allocator): a counting allocator balances over
+# build, stitch and runtime; with one build thread nothing reaches the global
+# operator new, which this test replaces (so it links the shared library,
+# whose operator new calls the executable's definition then interposes).
+add_executable(test_allocator test_allocator.cpp)
+target_include_directories(test_allocator PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_options(test_allocator PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_allocator PRIVATE iseam::iseam iseam_models PkgConfig::CMOCKA)
+add_test(NAME allocator COMMAND test_allocator)
+set_tests_properties(allocator PROPERTIES TIMEOUT 300)

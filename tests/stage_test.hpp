@@ -30,6 +30,6 @@ inline iseam::Error expect_error(const std::function<void()>& f) {
     return iseam::Error(ISEAM_STATUS_OK, "");
 }
 
-inline bool contains(const std::string& haystack, const char* needle) { return haystack.find(needle) != std::string::npos; }
+inline bool contains(const iseam::string& haystack, const char* needle) { return haystack.find(needle) != iseam::string::npos; }
 
 inline iseam::Mesh mesh_of(const model_mesh& m) { return iseam::mesh_from_desc(model_desc(&m)); }

@@ -33,15 +33,15 @@ static Stages run(Mesh mesh, iseam_filter filter, uint32_t k, PointSets point_se
 }
 
 // (i, j) of every border texel, by id.
-static std::vector<P2> positions(const BorderTexels& tx) {
-    std::vector<P2> out(tx.size());
+static iseam::vector<P2> positions(const BorderTexels& tx) {
+    iseam::vector<P2> out(tx.size());
     for (uint32_t f = 0; f + 1 < tx.first.size(); ++f) tx.for_each(f, [&](uint32_t t, P2 ij) { out[t] = ij; });
     return out;
 }
 
 // Is each border texel inner (centre inside its facet)?
-static std::vector<uint8_t> inner_texels(const Stages& s) {
-    std::vector<uint8_t> out(s.texels.size());
+static iseam::vector<uint8_t> inner_texels(const Stages& s) {
+    iseam::vector<uint8_t> out(s.texels.size());
     for (uint32_t f = 0; f < s.mesh.facet_count(); ++f)
         s.texels.for_each(f, [&](uint32_t t, P2 ij) { out[t] = centre_in_facet(s.g, s.mesh, s.frame.corners, f, ij); });
     return out;
@@ -68,7 +68,7 @@ static void required_texels_of_a_grid_cell_follow_the_influence_width(void** sta
     const size_t inner[4] = {4, 8, 4, 9};
     for (int f = 0; f < 4; ++f) {
         Stages s = run(unit_cell(), filters[f], 2);
-        std::vector<Span> spans;
+        iseam::vector<Span> spans;
         facet_required_spans(s.g, s.mesh, s.frame.corners, 0, Xform{}, spans);
         assert_int_equal(span_texels(spans), required[f]);
         assert_int_equal(s.texels.size(), border[f]);
@@ -94,7 +94,7 @@ static void constrained_counts_match_a_plain_recount(void** state) {
                 for (PointSets sets : {PointSets::sparse, PointSets::dense}) {
                     Stages s = run(mesh_of(*mm), filter, k, sets);
                     const size_t n = s.texels.size();
-                    const std::vector<P2> at = positions(s.texels);
+                    const iseam::vector<P2> at = positions(s.texels);
                     DisjointSets points(n);
                     size_t pairs = 0;
                     for (uint32_t c = 0; c < s.mesh.corner_count(); ++c) {
@@ -112,8 +112,8 @@ static void constrained_counts_match_a_plain_recount(void** state) {
                         }
                     }
                     with_pairs += pairs > 0;
-                    const std::vector<uint8_t> inner = inner_texels(s);
-                    std::vector<std::vector<uint32_t>> class_points(s.classes.count);
+                    const iseam::vector<uint8_t> inner = inner_texels(s);
+                    iseam::vector<iseam::vector<uint32_t>> class_points(s.classes.count);
                     for (uint32_t t = 0; t < n; ++t)
                         if (inner[t]) class_points[s.classes.of[t]].push_back(points.find(t));
                     size_t classes = 0, texels = 0;
@@ -178,12 +178,12 @@ static void only_texels_meeting_an_edge_are_stored(void** state) {
     model_mesh m;
     assert_int_equal(model_torus(4, 4, &m), 0);
     Stages s = run(mesh_of(m), ISEAM_FILTER_BILINEAR, 8);
-    std::vector<size_t> size(s.classes.count, 0);
+    iseam::vector<size_t> size(s.classes.count, 0);
     for (uint32_t t = 0; t < s.texels.size(); ++t) ++size[s.classes.of[t]];
     // Cells are [8a, 8a+8]: a texel strictly inside a cell meets no edge and
     // is not stored; every stored one lies on a cell line and, on a closed
     // surface, shares its class with its images.
-    const std::vector<P2> at = positions(s.texels);
+    const iseam::vector<P2> at = positions(s.texels);
     for (uint32_t t = 0; t < s.texels.size(); ++t) {
         P2 ij = at[t];
         assert_true(ij.x % 8 == 0 || ij.y % 8 == 0);
@@ -197,10 +197,10 @@ static void only_texels_meeting_an_edge_are_stored(void** state) {
 // Texel space polygons that stress the rasteriser: corners on the texel grid,
 // on half texels and anywhere; convex and dart-shaped quads, flipped ones,
 // slivers, collinear ones, pentagons and a self-overlapping fan.
-static Mesh random_polygons(uint64_t seed, std::vector<P2>& corners) {
+static Mesh random_polygons(uint64_t seed, iseam::vector<P2>& corners) {
     std::mt19937_64 rng(seed);
     Mesh m;
-    std::vector<uint32_t> sizes;
+    iseam::vector<uint32_t> sizes;
     auto coord = [&](i64 centre) {
         const i64 step = (rng() % 3 == 0) ? kTexelOne : (rng() % 2 ? kTexelOne / 2 : 1);
         return centre + i64(rng() % uint64_t(8 * kTexelOne / step)) * step - 4 * kTexelOne;
@@ -208,7 +208,7 @@ static Mesh random_polygons(uint64_t seed, std::vector<P2>& corners) {
     for (int f = 0; f < 400; ++f) {
         const i64 cx = i64(rng() % 64) * kTexelOne - 32 * kTexelOne, cy = i64(rng() % 64) * kTexelOne;
         const int kind = int(rng() % 6);
-        std::vector<P2> p;
+        iseam::vector<P2> p;
         if (kind == 0) {  // dart: reflex corner first or second
             p = {{cx, cy}, {cx + 4 * kTexelOne, cy - 3 * kTexelOne}, {cx + kTexelOne, cy}, {cx + 4 * kTexelOne, cy + 3 * kTexelOne}};
             if (rng() % 2) std::rotate(p.begin(), p.begin() + 1, p.end());
@@ -240,20 +240,20 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
     Progress none(nullptr, nullptr);
     size_t simple = 0, not_simple = 0;
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-        std::vector<P2> corners;
+        iseam::vector<P2> corners;
         const Mesh m = random_polygons(seed, corners);
         for (iseam_filter filter : filters) {
             const FilterGeometry g = filter_geometry(filter);
             const BorderTexels bt = border_texels(m, corners, g, 3, none);
-            std::vector<Span> spans;
+            iseam::vector<Span> spans;
             for (uint32_t f = 0; f < m.facet_count(); ++f) {
                 const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
                 const bool is_simple = facet_is_simple(m, corners, f);
                 assert_int_equal(bt.simple[f], is_simple);
                 (is_simple ? simple : not_simple) += 1;
                 // Brute force over a box a texel wider than the facet's reach.
-                std::vector<P2> required, border;
-                std::vector<uint8_t> border_edges;
+                iseam::vector<P2> required, border;
+                iseam::vector<uint8_t> border_edges;
                 P2 lo = corners[b], hi = corners[b];
                 for (uint32_t c = b; c < e; ++c)
                     lo.x = std::min(lo.x, corners[c].x), lo.y = std::min(lo.y, corners[c].y),
@@ -270,7 +270,7 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                         if (bits || !is_simple) border.push_back({i, j}), border_edges.push_back(is_simple ? bits : 0);
                     }
                 facet_required_spans(g, m, corners, f, Xform{}, spans);
-                std::vector<P2> from_spans;
+                iseam::vector<P2> from_spans;
                 for (const Span& s : spans)
                     for (i64 i = s.a; i <= s.b; ++i) from_spans.push_back({i, s.j});
                 assert_int_equal(from_spans.size(), required.size());
@@ -286,7 +286,7 @@ static void spans_match_a_texel_by_texel_scan(void** state) {
                 // the turned texels.
                 const Xform x{int(f % 4), i64(f % 7) - 3, 5};
                 facet_required_spans(g, m, corners, f, x, spans);
-                std::vector<P2> turned;
+                iseam::vector<P2> turned;
                 for (P2 p : required) turned.push_back(apply_index(g, x, p));
                 std::sort(turned.begin(), turned.end(), [](P2 a, P2 c) { return a.y < c.y || (a.y == c.y && a.x < c.x); });
                 from_spans.clear();
@@ -309,17 +309,17 @@ static void footprints_from_border_runs_match_the_rasterised_polygons(void** sta
                                      ISEAM_FILTER_BICUBIC};
     Progress none(nullptr, nullptr);
     for (uint64_t seed = 1; seed <= 2; ++seed) {
-        std::vector<P2> corners;
+        iseam::vector<P2> corners;
         const Mesh m = random_polygons(seed, corners);
         const size_t nf = m.facet_count();
-        std::vector<uint32_t> chart(nf);
-        std::vector<Xform> xform(nf);
+        iseam::vector<uint32_t> chart(nf);
+        iseam::vector<Xform> xform(nf);
         for (uint32_t f = 0; f < nf; ++f) chart[f] = f, xform[f] = Xform{int((f + seed) % 4), i64(f % 5) - 2, i64(f % 3)};
         for (iseam_filter filter : filters) {
             const FilterGeometry g = filter_geometry(filter);
             const BorderTexels bt = border_texels(m, corners, g, 2, none);
             const ChartFootprints fp = chart_footprints(g, m, corners, bt, chart, xform, nf, 2, none);
-            std::vector<Span> spans;
+            iseam::vector<Span> spans;
             for (uint32_t f = 0; f < nf; ++f) {
                 facet_required_spans(g, m, corners, f, xform[f], spans);
                 assert_true(fp.chart[f] == spans);
@@ -332,7 +332,7 @@ static void footprints_from_border_runs_match_the_rasterised_polygons(void** sta
 static void simple_facets_are_fans_bounded_by_their_edges(void** state) {
     (void)state;
     const i64 u = kTexelOne;
-    auto check = [](std::vector<P2> p, bool expected) {
+    auto check = [](iseam::vector<P2> p, bool expected) {
         Mesh m;
         for (size_t k = 0; k < p.size(); ++k) m.corners.push_back(uint32_t(k));
         m.set_facet_sizes({uint32_t(p.size())});
@@ -345,7 +345,7 @@ static void simple_facets_are_fans_bounded_by_their_edges(void** state) {
     check({{4 * u, -3 * u}, {u, 0}, {4 * u, 3 * u}, {0, 0}}, false);  // the same dart from a convex corner
     check({{0, 0}, {2 * u, 0}, {2 * u, 2 * u}, {u, 3 * u}, {0, 2 * u}}, true);  // pentagon
     // A fan of seven corners a little more than a full turn around the first.
-    std::vector<P2> wrap{{0, 0}};
+    iseam::vector<P2> wrap{{0, 0}};
     for (int k = 0; k < 7; ++k)
         wrap.push_back({i64(std::cos(0.3 + k * 1.2) * 5 * double(u)), i64(std::sin(0.3 + k * 1.2) * 5 * double(u))});
     check(wrap, false);
@@ -383,13 +383,13 @@ static void value_texel_is_an_inner_member_when_the_class_has_one(void** state) 
     model_mesh m;
     assert_int_equal(model_cube_sphere(2, &m), 0);
     Stages s = run(mesh_of(m), ISEAM_FILTER_BIQUADRATIC, 2);
-    const std::vector<uint8_t> inner = inner_texels(s);
-    std::vector<std::vector<ClassMember>> members(s.classes.count);
+    const iseam::vector<uint8_t> inner = inner_texels(s);
+    iseam::vector<iseam::vector<ClassMember>> members(s.classes.count);
     for (uint32_t f = 0; f < s.mesh.facet_count(); ++f)
         s.texels.for_each(f, [&](uint32_t t, P2) { members[s.classes.of[t]].push_back({t, f}); });
     size_t with_inner = 0;
     for (size_t cl = 0; cl < s.classes.count; ++cl) {
-        const std::vector<ClassMember>& list = members[cl];
+        const iseam::vector<ClassMember>& list = members[cl];
         const size_t v = class_value_texel(s.mesh, s.frame.corners, s.texels, s.g, list.data(), list.size());
         assert_true(v < list.size());
         bool has_inner = false;

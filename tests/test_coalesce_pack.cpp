@@ -13,7 +13,7 @@ using namespace iseam;
 
 static void packed_boxes_never_overlap_and_fit_the_atlas(void** state) {
     (void)state;
-    std::vector<Rect> boxes;
+    iseam::vector<Rect> boxes;
     uint64_t s = 3;
     for (int i = 0; i < 300; ++i) {
         s = s * 6364136223846793005ull + 1442695040888963407ull;
@@ -36,7 +36,7 @@ static void packed_boxes_never_overlap_and_fit_the_atlas(void** state) {
 
 static void packing_beyond_the_maximum_size_is_an_error(void** state) {
     (void)state;
-    std::vector<Rect> boxes(100, Rect{0, 0, 10, 10});
+    iseam::vector<Rect> boxes(100, Rect{0, 0, 10, 10});
     Error e = expect_error([&] { pack_boxes(boxes, 64); });
     assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
     assert_true(contains(e.what(), "maximum size 64"));
@@ -122,7 +122,7 @@ static void builds_are_byte_identical(void** state) {
     Atlas a = build(mesh_of(r), ISEAM_FILTER_BIQUADRATIC, 2), b = build(mesh_of(r), ISEAM_FILTER_BIQUADRATIC, 2);
     assert_int_equal(a.texel_coords.size(), b.texel_coords.size());
     assert_memory_equal(a.texel_coords.data(), b.texel_coords.data(), a.texel_coords.size() * sizeof(double));
-    std::vector<uint8_t> sa = serialize_stitch_map(a.stitch_map), sb = serialize_stitch_map(b.stitch_map);
+    iseam::vector<uint8_t> sa = serialize_stitch_map(a.stitch_map), sb = serialize_stitch_map(b.stitch_map);
     assert_int_equal(sa.size(), sb.size());
     assert_memory_equal(sa.data(), sb.data(), sa.size());
     model_free(&m), model_free(&r);
@@ -145,7 +145,7 @@ static void charts_never_cross_a_firewall(void** state) {
     so.facets_per_region = 40;
     Segmentation seg = segment_surface(quads, conn, so, Progress(nullptr, nullptr));
     assert_int_equal(seg.regions, a.report.regions);
-    std::vector<uint32_t> chart_region(a.report.charts, UINT32_MAX);
+    iseam::vector<uint32_t> chart_region(a.report.charts, UINT32_MAX);
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
         uint32_t& r = chart_region[a.facet_chart[f]];
         if (r == UINT32_MAX) r = seg.facet_region[f];

@@ -28,7 +28,7 @@ Footprint blob(Lcg& g, int radius) {
     struct Disc {
         int x, y, r;
     };
-    std::vector<Disc> add;
+    iseam::vector<Disc> add;
     int x = 0, y = 0;
     for (int k = 0, n = 1 + int(g.next() % 4); k < n; ++k) {
         const int r = std::max(1, radius / 2 + int(g.next() % uint32_t(radius / 2 + 1)));
@@ -49,9 +49,9 @@ Footprint blob(Lcg& g, int radius) {
     return fp;
 }
 
-std::vector<Footprint> blobs(uint64_t seed, int count, int max_radius) {
+iseam::vector<Footprint> blobs(uint64_t seed, int count, int max_radius) {
     Lcg g{seed};
-    std::vector<Footprint> out;
+    iseam::vector<Footprint> out;
     for (int c = 0; c < count; ++c) out.push_back(blob(g, 1 + int(g.next() % uint32_t(max_radius))));
     return out;
 }
@@ -67,9 +67,9 @@ std::pair<int64_t, int64_t> turned(int r, int64_t i, int64_t j) {
 
 // Every texel inside the atlas, no texel shared, and place_texel agrees with
 // R^r + (dx, dy); returns the owner of each atlas texel (-1: free).
-std::vector<int> check_packing(const std::vector<Footprint>& fps, const FootprintPacking& p) {
+iseam::vector<int> check_packing(const iseam::vector<Footprint>& fps, const FootprintPacking& p) {
     assert_int_equal(p.placed.size(), fps.size());
-    std::vector<int> owner(size_t(p.width) * p.height, -1);
+    iseam::vector<int> owner(size_t(p.width) * p.height, -1);
     for (size_t c = 0; c < fps.size(); ++c) {
         const ChartPlacement& pl = p.placed[c];
         assert_true(pl.r >= 0 && pl.r < 4);
@@ -86,7 +86,7 @@ std::vector<int> check_packing(const std::vector<Footprint>& fps, const Footprin
     return owner;
 }
 
-uint64_t texel_count(const std::vector<Footprint>& fps) {
+uint64_t texel_count(const iseam::vector<Footprint>& fps) {
     uint64_t n = 0;
     for (const Footprint& f : fps) n += f.size();
     return n;
@@ -106,7 +106,7 @@ Footprint ell(int w, int h, int ox, int oy) {
 
 static void footprints_never_overlap_and_stay_inside(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(11, 300, 14);
+    const iseam::vector<Footprint> fps = blobs(11, 300, 14);
     const FootprintPacking p = pack_footprints(fps, PackOptions(), quiet);
     check_packing(fps, p);
     // The exact texel sets interlock: far better than their bounding boxes would.
@@ -117,7 +117,7 @@ static void footprints_never_overlap_and_stay_inside(void** state) {
 static void every_quarter_turn_is_used_and_maps_by_r(void** state) {
     (void)state;
     // Many asymmetric shapes: all four turns show up, each checked texel by texel.
-    std::vector<Footprint> fps = blobs(5, 400, 9);
+    iseam::vector<Footprint> fps = blobs(5, 400, 9);
     Lcg g{99};
     for (int c = 0; c < 100; ++c) fps.push_back(ell(2 + int(g.next() % 12), 2 + int(g.next() % 12), -50, 7));
     const FootprintPacking p = pack_footprints(fps, PackOptions(), quiet);
@@ -130,7 +130,7 @@ static void every_quarter_turn_is_used_and_maps_by_r(void** state) {
 static void a_chart_too_long_for_the_width_is_turned(void** state) {
     (void)state;
     // 10 x 3 L in a fixed 3 x 10 atlas: only a quarter turn (r = 1 or 3) fits.
-    const std::vector<Footprint> fps{ell(10, 3, -4, 20)};
+    const iseam::vector<Footprint> fps{ell(10, 3, -4, 20)};
     PackOptions o;
     o.fixed_width = 3, o.fixed_height = 10;
     const FootprintPacking p = pack_footprints(fps, o, quiet);
@@ -154,17 +154,17 @@ static void small_charts_go_into_holes(void** state) {
             if (i < 2 || i > 6 || j < 2 || j > 6) ring.push_back({i, j});
     for (int j = 0; j < 5; ++j)
         for (int i = 0; i < 5; ++i) square.push_back({i - 3, j + 100});
-    const std::vector<Footprint> fps{square, ring};
+    const iseam::vector<Footprint> fps{square, ring};
     PackOptions o;
     o.fixed_width = o.fixed_height = 9;
     const FootprintPacking p = pack_footprints(fps, o, quiet);
-    const std::vector<int> owner = check_packing(fps, p);
+    const iseam::vector<int> owner = check_packing(fps, p);
     assert_true(std::count(owner.begin(), owner.end(), -1) == 0);
 }
 
 static void fixed_size_overflow_is_an_error(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(3, 60, 10);
+    const iseam::vector<Footprint> fps = blobs(3, 60, 10);
     const uint64_t n = texel_count(fps);
     PackOptions o;
     // Less area than the footprints cover.
@@ -189,14 +189,14 @@ static void fixed_size_overflow_is_an_error(void** state) {
 
 static void exceeding_the_maximum_size_is_an_error(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(4, 200, 12);
+    const iseam::vector<Footprint> fps = blobs(4, 200, 12);
     PackOptions o;
     o.max_size = 64;
     Error e = expect_error([&] { pack_footprints(fps, o, quiet); });
     assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
     assert_true(contains(e.what(), "maximum size 64"));
     // One chart longer than the maximum in every turn, naming the chart.
-    std::vector<Footprint> one{ell(3, 3, 0, 0), ell(100, 2, 0, 0)};
+    iseam::vector<Footprint> one{ell(3, 3, 0, 0), ell(100, 2, 0, 0)};
     e = expect_error([&] { pack_footprints(one, o, quiet); });
     assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
     assert_true(contains(e.what(), "chart 1"));
@@ -209,7 +209,7 @@ static void exceeding_the_maximum_size_is_an_error(void** state) {
 
 static void power_of_two_and_square_are_honoured(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(8, 150, 12);
+    const iseam::vector<Footprint> fps = blobs(8, 150, 12);
     PackOptions o;
     o.power_of_two = true;
     FootprintPacking p = pack_footprints(fps, o, quiet);
@@ -228,11 +228,11 @@ static void power_of_two_and_square_are_honoured(void** state) {
 
 static void padding_keeps_free_texels_between_charts(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(21, 120, 8);
+    const iseam::vector<Footprint> fps = blobs(21, 120, 8);
     PackOptions o;
     o.padding = 2;
     const FootprintPacking p = pack_footprints(fps, o, quiet);
-    const std::vector<int> owner = check_packing(fps, p);
+    const iseam::vector<int> owner = check_packing(fps, p);
     // Any two texels of different charts are at least padding + 1 apart (Chebyshev).
     const int d = int(o.padding);
     bool touching = false;
@@ -249,7 +249,7 @@ static void padding_keeps_free_texels_between_charts(void** state) {
     assert_false(touching);
     // Without padding the same charts do touch somewhere (the test above could fail).
     const FootprintPacking q = pack_footprints(fps, PackOptions(), quiet);
-    const std::vector<int> tight = check_packing(fps, q);
+    const iseam::vector<int> tight = check_packing(fps, q);
     bool neighbours = false;
     for (uint32_t y = 0; y < q.height && !neighbours; ++y)
         for (uint32_t x = 0; x + 1 < q.width; ++x) {
@@ -261,7 +261,7 @@ static void padding_keeps_free_texels_between_charts(void** state) {
 
 static void packing_is_deterministic(void** state) {
     (void)state;
-    const std::vector<Footprint> fps = blobs(17, 250, 12);
+    const iseam::vector<Footprint> fps = blobs(17, 250, 12);
     const FootprintPacking a = pack_footprints(fps, PackOptions(), quiet);
     const FootprintPacking b = pack_footprints(fps, PackOptions(), quiet);
     assert_int_equal(a.width, b.width);
@@ -275,10 +275,10 @@ static void packing_is_deterministic(void** state) {
 
 static void empty_footprints_and_no_charts(void** state) {
     (void)state;
-    FootprintPacking p = pack_footprints(std::vector<Footprint>{}, PackOptions(), quiet);
+    FootprintPacking p = pack_footprints(iseam::vector<Footprint>{}, PackOptions(), quiet);
     assert_true(p.width >= 1 && p.height >= 1);
     assert_int_equal(p.placed.size(), 0);
-    const std::vector<Footprint> fps{Footprint{}, ell(4, 2, 5, 5), Footprint{}};
+    const iseam::vector<Footprint> fps{Footprint{}, ell(4, 2, 5, 5), Footprint{}};
     p = pack_footprints(fps, PackOptions(), quiet);
     check_packing(fps, p);
     assert_int_equal(p.placed[0].r, 0);
@@ -291,10 +291,10 @@ static void duplicate_texels_are_merged(void** state) {
     Footprint twice = ell(6, 4, -9, -9);
     twice.push_back(twice[2]);
     twice.push_back(twice[0]);
-    const std::vector<Footprint> fps{twice, ell(5, 5, 3, 3)};
+    const iseam::vector<Footprint> fps{twice, ell(5, 5, 3, 3)};
     const FootprintPacking p = pack_footprints(fps, PackOptions(), quiet);
     // The distinct texels of both charts: inside and disjoint.
-    std::vector<Footprint> distinct = fps;
+    iseam::vector<Footprint> distinct = fps;
     distinct[0].resize(distinct[0].size() - 2);
     check_packing(distinct, p);
     // The merged chart is no larger: a 6 x 5 and a 5 x 5 L fit 11 x 5 or better.
@@ -304,7 +304,7 @@ static void duplicate_texels_are_merged(void** state) {
 static int cancel_packing(void* user, const char* stage, double fraction) {
     (void)fraction;
     ++*static_cast<int*>(user);
-    return std::string(stage) == "pack";
+    return iseam::string(stage) == "pack";
 }
 
 static void progress_can_cancel_packing(void** state) {
@@ -319,7 +319,7 @@ static void progress_can_cancel_packing(void** state) {
 static void boxes_pack_without_overlap(void** state) {
     (void)state;
     // The box interface (pack_boxes) on the same packer: 200 boxes, some negative corners.
-    std::vector<Rect> boxes;
+    iseam::vector<Rect> boxes;
     Lcg g{7};
     for (int i = 0; i < 200; ++i)
         boxes.push_back({int64_t(g.next() % 20) - 10, -3, 1 + int64_t(g.next() % 30), 1 + int64_t(g.next() % 20)});

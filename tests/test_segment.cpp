@@ -45,7 +45,7 @@ Mesh join(const Mesh& a, const Mesh& b) {
     Mesh m;
     m.positions = a.positions;
     m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
-    std::vector<uint32_t> sizes = a.facet_sizes;
+    iseam::vector<uint32_t> sizes = a.facet_sizes;
     sizes.insert(sizes.end(), b.facet_sizes.begin(), b.facet_sizes.end());
     m.set_facet_sizes(sizes);
     m.corners = a.corners;
@@ -56,9 +56,9 @@ Mesh join(const Mesh& a, const Mesh& b) {
 // Number of connected pieces of region r (edge adjacency).
 size_t pieces(const Surface& s, const Segmentation& seg, uint32_t r) {
     const size_t nf = s.mesh.facet_count();
-    std::vector<uint8_t> seen(nf, 0);
+    iseam::vector<uint8_t> seen(nf, 0);
     size_t count = 0;
-    std::vector<uint32_t> stack;
+    iseam::vector<uint32_t> stack;
     for (uint32_t f0 = 0; f0 < nf; ++f0) {
         if (seg.facet_region[f0] != r || seen[f0]) continue;
         ++count;
@@ -82,9 +82,9 @@ size_t pieces(const Surface& s, const Segmentation& seg, uint32_t r) {
 bool is_disk(const Surface& s, const Segmentation& seg, uint32_t r) {
     if (pieces(s, seg, r) != 1) return false;
     const Mesh& m = s.mesh;
-    std::vector<uint32_t> vertices;
-    std::vector<std::pair<uint32_t, uint32_t>> edges;
-    std::vector<std::pair<uint32_t, uint32_t>> boundary;  // (from, to) vertex
+    iseam::vector<uint32_t> vertices;
+    iseam::vector<std::pair<uint32_t, uint32_t>> edges;
+    iseam::vector<std::pair<uint32_t, uint32_t>> boundary;  // (from, to) vertex
     size_t faces = 0;
     for (uint32_t f = 0; f < m.facet_count(); ++f) {
         if (seg.facet_region[f] != r) continue;
@@ -144,8 +144,8 @@ void assert_firewalls_match_regions(const Surface& s, const Segmentation& seg) {
     if (seg.regions > 1) assert_true(walls > 0);
 }
 
-std::vector<size_t> region_sizes(const Segmentation& seg) {
-    std::vector<size_t> n(seg.regions, 0);
+iseam::vector<size_t> region_sizes(const Segmentation& seg) {
+    iseam::vector<size_t> n(seg.regions, 0);
     for (uint32_t r : seg.facet_region) ++n[r];
     return n;
 }
@@ -253,7 +253,7 @@ static void regions_are_compact(void** state) {
     assert_int_equal(model_grid(48, 48, &m), 0);
     Surface s = surface_of(m);
     Segmentation seg = segment(s, 16);
-    std::vector<size_t> n = region_sizes(seg);
+    iseam::vector<size_t> n = region_sizes(seg);
     double mean = double(s.mesh.facet_count()) / double(seg.regions);
     assert_true(double(*std::max_element(n.begin(), n.end())) <= 2.5 * mean);
     assert_true(double(*std::min_element(n.begin(), n.end())) >= 0.25 * mean);
@@ -342,7 +342,7 @@ static void small_components_get_one_region_each_and_closed_ones_two(void** stat
     assert_all_disks(t3, s3);
     assert_firewalls_match_regions(t3, s3);
     const size_t grid_end = 1600, big_end = 1600 + 864;
-    std::vector<int> component_of(s3.regions, -1);
+    iseam::vector<int> component_of(s3.regions, -1);
     for (uint32_t f = 0; f < t3.mesh.facet_count(); ++f) {
         int k = f < grid_end ? 0 : f < big_end ? 1 : 2;
         int& seen = component_of[s3.facet_region[f]];
@@ -365,7 +365,7 @@ static void small_components_get_one_region_each_and_closed_ones_two(void** stat
 
 static int cancel_at_once(void* user, const char* stage, double fraction) {
     (void)fraction;
-    *static_cast<bool*>(user) = std::string(stage) == "segment";
+    *static_cast<bool*>(user) = iseam::string(stage) == "segment";
     return 1;
 }
 

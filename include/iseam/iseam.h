@@ -50,6 +50,13 @@
  *    build's memory budget (iseam_build_options.max_memory) are checked before
  *    the work they bound, with a message giving the figure. Allocations that
  *    fail anyway give ISEAM_STATUS_OUT_OF_MEMORY, never an abort.
+ *
+ * 7. Memory: everything the library allocates (containers, handles, blobs)
+ *    comes from iseam_set_allocator()'s functions, malloc and free by
+ *    default. Outside it: the C++ runtime's exception objects and messages on
+ *    a failing call, each worker thread's start-up block and stack, the
+ *    OpenCL driver's own memory, and OpenMesh's and OpenImageIO's inside the
+ *    file readers and writers (docs/embedding.md).
  */
 #ifndef ISEAM_H
 #define ISEAM_H
@@ -111,6 +118,18 @@ ISEAM_API const char* iseam_status_name(iseam_status status);
 
 /* Free a blob returned by the library (iseam_atlas_report_json ...). NULL is fine. */
 ISEAM_API void iseam_free(void* blob);
+
+/* The allocator hook for engines (section 7): allocate returns size bytes
+ * aligned like malloc's, or NULL (the call then fails with
+ * ISEAM_STATUS_OUT_OF_MEMORY); deallocate frees what allocate returned. Both
+ * NULL restore malloc and free. Global: call it before any other iseam
+ * function, or when every handle is destroyed and every blob freed
+ * (otherwise ISEAM_STATUS_INVALID_ARGUMENT, nothing changes), and not while
+ * another thread uses the library. The functions may be called from any
+ * thread that calls the library, several at once. */
+typedef void* (*iseam_allocate_fn)(size_t size);
+typedef void (*iseam_deallocate_fn)(void* ptr);
+ISEAM_API iseam_status iseam_set_allocator(iseam_allocate_fn allocate, iseam_deallocate_fn deallocate);
 
 /* ---------------------------------------------------------------- filters */
 
@@ -376,6 +395,27 @@ ISEAM_API void iseam_stitch_options_init(iseam_stitch_options* options);
 ISEAM_API iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
                                               const iseam_stitch_options* options);
 
+/* A rectangle of texels in memory coordinates: columns [x, x + width), rows
+ * [y, y + height), row 0 the top row as in iseam_image. */
+typedef struct iseam_rect {
+    uint32_t x, y, width, height;
+} iseam_rect;
+
+/* Partial re-stitch, for textures that change a little at a time (painting,
+ * decals): the image was stitched with this level of the map, then texels
+ * inside rects[0..rect_count) changed. Applies only the rows those changes
+ * make stale -- rows with a source or the destination in a rectangle, and,
+ * wave by wave, rows reading what such a row rewrote -- and leaves the image
+ * byte for byte as iseam_stitch_map_apply() of the whole image would. The
+ * rows are found through an index of the level (rows by 32x32 tile, readers
+ * by row), built on the first call for a level and kept by the handle; a
+ * call then costs in proportion to the rows near the rectangles. A rectangle
+ * not inside the image is ISEAM_STATUS_INVALID_ARGUMENT (image untouched);
+ * empty rectangles and rect_count 0 do nothing. */
+ISEAM_API iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t level,
+                                                     const iseam_image* image, const iseam_rect* rects,
+                                                     size_t rect_count, const iseam_stitch_options* options);
+
 /* --------------------------------------------------------------- sampling */
 
 /* The library's sampler (DESIGN §2) at texel-space point (x, y), where texel
@@ -634,6 +674,14 @@ ISEAM_API void iseam_device_map_destroy(iseam_device_map* map);
  * ISEAM_STATUS_DEVICE_ERROR the image may be partly stitched. */
 ISEAM_API iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
                                            const iseam_image* image, const iseam_stitch_options* options);
+
+/* Partial re-stitch on the device, like iseam_stitch_map_apply_region(): the
+ * selected rows are gathered on the host (a device map keeps a host copy of
+ * its rows for this, the size of the .ism) and run with the same kernels, so
+ * the result is bit-identical to a full iseam_runtime_apply(). */
+ISEAM_API iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_device_map* map,
+                                                  uint32_t level, const iseam_image* image, const iseam_rect* rects,
+                                                  size_t rect_count, const iseam_stitch_options* options);
 
 /* An image in an application-owned cl_mem buffer (borrowed). */
 typedef struct iseam_cl_image {

@@ -95,7 +95,8 @@ std::vector<double> accessor_values(const tinygltf::Model& model, int index, int
 
 }  // namespace
 
-Mesh read_gltf(const std::string& path) {
+Mesh read_gltf(const string& path_in) {
+    const std::string path(path_in.c_str());  // tinygltf speaks std::string
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
     tinygltf::Model model;
@@ -114,7 +115,7 @@ Mesh read_gltf(const std::string& path) {
     for (size_t mi = 0; mi < model.meshes.size(); ++mi)
         for (size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
             const tinygltf::Primitive& prim = model.meshes[mi].primitives[pi];
-            const std::string where = format("%s: mesh %zu primitive %zu", path.c_str(), mi, pi);
+            const std::string where = format("%s: mesh %zu primitive %zu", path.c_str(), mi, pi).c_str();
             ISEAM_CHECK(prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1, ISEAM_STATUS_INVALID_MESH,
                         "%s: mode %d; only triangles (mode 4) are read", where.c_str(), prim.mode);
             const auto pos = prim.attributes.find("POSITION");
@@ -160,12 +161,13 @@ Mesh read_gltf(const std::string& path) {
     ISEAM_CHECK(!m.corners.empty(), ISEAM_STATUS_INVALID_MESH, "%s: no triangles", path.c_str());
     ISEAM_CHECK(!(any_uv && any_without_uv), ISEAM_STATUS_INVALID_MESH,
                 "%s: some primitives have TEXCOORD_0 and some do not", path.c_str());
-    m.set_facet_sizes(std::vector<uint32_t>(m.corners.size() / 3, 3));
-    m.uvs = std::move(uvs);
+    m.set_facet_sizes(vector<uint32_t>(m.corners.size() / 3, 3));
+    m.uvs.assign(uvs.begin(), uvs.end());
     return m;
 }
 
-void write_gltf(const std::string& path, const Mesh& mesh, iseam_filter filter, const std::string& texture_path) {
+void write_gltf(const string& path_in, const Mesh& mesh, iseam_filter filter, const string& texture_in) {
+    const std::string path(path_in.c_str()), texture_path(texture_in.c_str());  // tinygltf speaks std::string
     ISEAM_CHECK(mesh.has_uvs(), ISEAM_STATUS_INVALID_ARGUMENT, "%s: glTF export needs a mesh with UVs", path.c_str());
     const bool binary = ends_with(path, ".glb");
     ISEAM_CHECK(binary || ends_with(path, ".gltf"), ISEAM_STATUS_INVALID_ARGUMENT,
@@ -282,9 +284,9 @@ void write_gltf(const std::string& path, const Mesh& mesh, iseam_filter filter, 
     model.scenes.push_back(scene);
     model.defaultScene = 0;
 
-    AtomicFile file(path);
+    AtomicFile file(path_in);
     tinygltf::TinyGLTF writer;
-    ISEAM_CHECK(writer.WriteGltfSceneToFile(&model, file.temporary(), true, true, !binary, binary),
+    ISEAM_CHECK(writer.WriteGltfSceneToFile(&model, std::string(file.temporary().c_str()), true, true, !binary, binary),
                 ISEAM_STATUS_IO_ERROR, "%s: cannot write: the glTF writer failed", path.c_str());
     file.commit();
 }

@@ -5,7 +5,7 @@
 #include "iseam/iseam.h"
 #include "types.hpp"
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam::io {
 
@@ -17,7 +17,7 @@ namespace iseam::io {
 // TEXCOORD_0 anywhere: uvs empty (a build then splits the triangles into
 // quads). Throws ISEAM_STATUS_IO_ERROR or INVALID_MESH naming the file, mesh
 // and primitive.
-Mesh read_gltf(const std::string& path);
+Mesh read_gltf(const string& path);
 
 // Writes mesh (per-corner UVs required) as glTF 2.0: .glb (one binary file)
 // or .gltf (JSON, buffers embedded as data URIs). Polygons become triangle
@@ -27,6 +27,6 @@ Mesh read_gltf(const std::string& path);
 // B-spline filters need the shaders of examples/glsl, which the sampler's
 // extras say). Written to a temporary file and renamed: nothing is left on
 // failure.
-void write_gltf(const std::string& path, const Mesh& mesh, iseam_filter filter, const std::string& texture_path);
+void write_gltf(const string& path, const Mesh& mesh, iseam_filter filter, const string& texture_path);
 
 }  // namespace iseam::io

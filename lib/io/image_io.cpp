@@ -71,16 +71,16 @@ const Capability kCapabilities[] = {
 
 const char* const kLossyFormats[] = {"jpeg", "webp", "hdr", "jpeg2000", "heif", "gif"};
 
-std::string extension_of(const std::string& path) {
+string extension_of(const string& path) {
     const size_t slash = path.find_last_of('/');
     const size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash) || dot + 1 == path.size()) return "";
+    if (dot == string::npos || (slash != string::npos && dot < slash) || dot + 1 == path.size()) return "";
     return path.substr(dot);
 }
 
 }  // namespace
 
-Image read_image(const std::string& path) {
+Image read_image(const string& path) {
     struct stat st;
     if (::stat(path.c_str(), &st) != 0)
         fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot open: %s", path.c_str(), std::strerror(errno)));
@@ -88,9 +88,9 @@ Image read_image(const std::string& path) {
 
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
+    auto in = OIIO::ImageInput::open(path.c_str(), &config);
     if (!in) {
-        std::string why = OIIO::geterror();
+        string why = OIIO::geterror().c_str();
         fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot read image: %s", path.c_str(),
                                            why.empty() ? "unknown format or unreadable" : why.c_str()));
     }
@@ -113,7 +113,7 @@ Image read_image(const std::string& path) {
     img.pixels.resize(size_t(img.width) * img.height * pixel);
     const bool ok = in->read_image(0, 0, 0, int(img.channels), type_of(img.format), img.pixels.data());
     if (!ok) {
-        std::string why = in->geterror();
+        string why = in->geterror().c_str();
         in->close();
         fail(ISEAM_STATUS_IO_ERROR,
              format("%s: cannot read image: %s", path.c_str(), why.empty() ? "read failed" : why.c_str()));
@@ -122,22 +122,22 @@ Image read_image(const std::string& path) {
     return img;
 }
 
-void write_image(const std::string& path, const ImageView& image) {
-    const std::string ext = extension_of(path);
+void write_image(const string& path, const ImageView& image) {
+    const string ext = extension_of(path);
     ISEAM_CHECK(!ext.empty(), ISEAM_STATUS_INVALID_ARGUMENT,
                 "%s: no file extension to choose the image format by (e.g. .png, .tif, .exr)", path.c_str());
     // OpenImageIO picks the writer by extension, which the temporary name keeps.
     AtomicFile file(path);
-    const std::string& tmp = file.temporary();
+    const string& tmp = file.temporary();
 
-    auto out = OIIO::ImageOutput::create(tmp);
+    auto out = OIIO::ImageOutput::create(tmp.c_str());
     if (!out) {
         OIIO::geterror();
         fail(ISEAM_STATUS_INVALID_ARGUMENT,
              format("%s: no image writer for '%s' files (use .png, .tif, .exr, .tga, .sgi, .bmp or .pnm)",
                     path.c_str(), ext.c_str()));
     }
-    const std::string fmt = out->format_name();
+    const string fmt = out->format_name();
     for (const char* lossy : kLossyFormats)
         ISEAM_CHECK(fmt != lossy, ISEAM_STATUS_INVALID_ARGUMENT,
                     "%s: %s is lossy or drops channels, which would undo the stitching; use .png, .tif or .exr",
@@ -160,11 +160,11 @@ void write_image(const std::string& path, const ImageView& image) {
     OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), type_of(image.format));
     spec.attribute("oiio:UnassociatedAlpha", 1);
     auto failed = [&](const char* what) {
-        std::string why = out->geterror();
+        string why = out->geterror().c_str();
         out.reset();
         fail(ISEAM_STATUS_IO_ERROR, format("%s: %s: %s", path.c_str(), what, why.empty() ? std::strerror(errno) : why.c_str()));
     };
-    if (!out->open(tmp, spec)) failed("cannot open for writing");
+    if (!out->open(tmp.c_str(), spec)) failed("cannot open for writing");
     const size_t pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * image.pixel_size();
     if (!out->write_image(type_of(image.format), image.data, OIIO::AutoStride, OIIO::stride_t(pitch)))
         failed("write failed");

@@ -43,19 +43,19 @@ namespace {
 
 // ------------------------------------------------------------------ helpers
 
-std::string lower(std::string s) {
+string lower(string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
     return s;
 }
 
-bool ends_with(const std::string& s, const char* suffix) {
+bool ends_with(const string& s, const char* suffix) {
     const size_t n = std::strlen(suffix);
     return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
 // Fails with ISEAM_STATUS_IO_ERROR unless path names a readable regular file,
 // so that "missing" and "a directory" are told apart from "malformed".
-void require_readable_file(const std::string& path) {
+void require_readable_file(const string& path) {
     struct stat st;
     if (::stat(path.c_str(), &st) != 0)
         fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot open: %s", path.c_str(), std::strerror(errno)));
@@ -63,8 +63,8 @@ void require_readable_file(const std::string& path) {
 }
 
 // Printable token for error messages: at most 40 bytes, control bytes as '?'.
-std::string show(std::string_view token) {
-    std::string s(token.substr(0, 40));
+string show(std::string_view token) {
+    string s(token.substr(0, 40));
     for (char& c : s)
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
     if (token.size() > 40) s += "...";
@@ -78,7 +78,7 @@ std::string show(std::string_view token) {
 // survive, so binary data can be recognised instead of being cut short.
 class LineReader {
 public:
-    explicit LineReader(const std::string& path) : path_(path) {
+    explicit LineReader(const string& path) : path_(path) {
         require_readable_file(path);
         file_ = gzopen(path.c_str(), "rb");
         if (!file_) fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot open: %s", path.c_str(), std::strerror(errno)));
@@ -139,9 +139,9 @@ private:
         end_ += size_t(n);
     }
 
-    std::string path_;
+    string path_;
     gzFile file_ = nullptr;
-    std::vector<char> buf_;
+    vector<char> buf_;
     size_t begin_ = 0, end_ = 0;
     bool eof_ = false;
 };
@@ -176,7 +176,7 @@ bool ignored_statement(std::string_view k) {
 
 class ObjParser {
 public:
-    explicit ObjParser(const std::string& path) : path_(path) {}
+    explicit ObjParser(const string& path) : path_(path) {}
 
     Mesh parse() {
         LineReader reader(path_);
@@ -210,7 +210,7 @@ public:
     }
 
 private:
-    [[noreturn]] void error(const std::string& what) const {
+    [[noreturn]] void error(const string& what) const {
         fail(ISEAM_STATUS_INVALID_MESH, format("%s:%zu: %s", path_.c_str(), line_no_, what.c_str()));
     }
 
@@ -350,12 +350,12 @@ private:
         }
     }
 
-    std::string path_;
+    string path_;
     size_t line_no_ = 0;
-    std::vector<double> positions_, texcoords_;
-    std::vector<float> colors_;  // 3 per vertex given as "v x y z r g b"
+    vector<double> positions_, texcoords_;
+    vector<float> colors_;  // 3 per vertex given as "v x y z r g b"
     double rgb_[3] = {0, 0, 0};
-    std::vector<uint32_t> corners_, corner_uv_, facet_sizes_;
+    vector<uint32_t> corners_, corner_uv_, facet_sizes_;
     size_t normal_count_ = 0;
     size_t faces_with_uv_ = 0, first_line_with_uv_ = 0, first_line_without_uv_ = 0;
 };
@@ -367,10 +367,10 @@ struct HeaderCounts {
     uint64_t vertices = 0, faces = 0;
 };
 
-std::vector<unsigned char> read_prefix(const std::string& path, size_t limit) {
+vector<unsigned char> read_prefix(const string& path, size_t limit) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) fail(ISEAM_STATUS_IO_ERROR, format("%s: cannot open: %s", path.c_str(), std::strerror(errno)));
-    std::vector<unsigned char> data(limit);
+    vector<unsigned char> data(limit);
     const size_t n = std::fread(data.data(), 1, limit, f);
     const bool bad = std::ferror(f) != 0;
     std::fclose(f);
@@ -382,9 +382,9 @@ std::vector<unsigned char> read_prefix(const std::string& path, size_t limit) {
 // Whitespace tokens of a text header, '#' comments skipped, with the byte
 // offset just past each token.
 struct HeaderTokens {
-    const std::vector<unsigned char>& data;
+    const vector<unsigned char>& data;
     size_t pos = 0;
-    bool next(std::string* token) {
+    bool next(string* token) {
         for (;;) {
             while (pos < data.size() && std::isspace(data[pos])) ++pos;
             if (pos < data.size() && data[pos] == '#') {
@@ -401,7 +401,7 @@ struct HeaderTokens {
     }
 };
 
-bool parse_count(const std::string& s, uint64_t* out) {
+bool parse_count(const string& s, uint64_t* out) {
     if (s.empty() || s.size() > 12) return false;
     uint64_t v = 0;
     for (char c : s) {
@@ -415,13 +415,13 @@ bool parse_count(const std::string& s, uint64_t* out) {
 // OFF: "[ST][C][N][4][n]OFF", optional dimension (nOFF), then "V F E" in text,
 // or after "OFF BINARY" as three 32-bit integers, little-endian as OpenMesh
 // writes and reads them.
-HeaderCounts off_counts(const std::string& path) {
-    const std::vector<unsigned char> data = read_prefix(path, 1 << 16);
+HeaderCounts off_counts(const string& path) {
+    const vector<unsigned char> data = read_prefix(path, 1 << 16);
     HeaderTokens tok{data};
-    std::string kw, t;
+    string kw, t;
     ISEAM_CHECK(tok.next(&kw) && ends_with(kw, "OFF"), ISEAM_STATUS_INVALID_MESH,
                 "%s:1: not an OFF file (no OFF keyword)", path.c_str());
-    if (kw.find('n') != std::string::npos) tok.next(&t);  // dimension
+    if (kw.find('n') != string::npos) tok.next(&t);  // dimension
     HeaderCounts c;
     const size_t save = tok.pos;
     if (tok.next(&t) && t == "BINARY") {
@@ -438,7 +438,7 @@ HeaderCounts off_counts(const std::string& path) {
         return c;
     }
     tok.pos = save;
-    std::string v, f;
+    string v, f;
     ISEAM_CHECK(tok.next(&v) && tok.next(&f) && parse_count(v, &c.vertices) && parse_count(f, &c.faces),
                 ISEAM_STATUS_INVALID_MESH, "%s: malformed OFF header (expected vertex and face counts)",
                 path.c_str());
@@ -447,8 +447,8 @@ HeaderCounts off_counts(const std::string& path) {
 
 // OM: "OM", mesh kind, version, then u32 vertex, face and edge counts
 // (little-endian, as OpenMesh writes them on every common host).
-HeaderCounts om_counts(const std::string& path) {
-    const std::vector<unsigned char> data = read_prefix(path, 16);
+HeaderCounts om_counts(const string& path) {
+    const vector<unsigned char> data = read_prefix(path, 16);
     ISEAM_CHECK(data.size() >= 16 && data[0] == 'O' && data[1] == 'M', ISEAM_STATUS_INVALID_MESH,
                 "%s: not an OM file (bad magic or truncated header)", path.c_str());
     auto le32 = [&](size_t q) {
@@ -483,17 +483,17 @@ public:
         ImporterT<OMesh>::set_texcoord(h, t);
         mark(halfedge_has_uv, h.idx());
     }
-    std::vector<char> vertex_has_uv, halfedge_has_uv;
+    vector<char> vertex_has_uv, halfedge_has_uv;
 
 private:
-    static void mark(std::vector<char>& flags, int i) {
+    static void mark(vector<char>& flags, int i) {
         if (i < 0) return;
         if (size_t(i) >= flags.size()) flags.resize(size_t(i) + 1, 0);
         flags[size_t(i)] = 1;
     }
 };
 
-bool flag(const std::vector<char>& flags, int i) { return i >= 0 && size_t(i) < flags.size() && flags[size_t(i)]; }
+bool flag(const vector<char>& flags, int i) { return i >= 0 && size_t(i) < flags.size() && flags[size_t(i)]; }
 
 // OpenMesh's reader registry and its console streams are process-wide.
 std::mutex g_openmesh_mutex;
@@ -519,7 +519,7 @@ private:
     bool err_, log_, out_;
 };
 
-Mesh read_openmesh(const std::string& path, const std::string& ext) {
+Mesh read_openmesh(const string& path, const string& ext) {
     require_readable_file(path);
     const HeaderCounts header = ext == ".off" ? off_counts(path) : om_counts(path);
     ISEAM_CHECK(header.faces > 0, ISEAM_STATUS_INVALID_MESH, "%s: no faces (the header declares %llu vertices, 0 faces)",
@@ -534,7 +534,7 @@ Mesh read_openmesh(const std::string& path, const std::string& ext) {
     {
         std::lock_guard<std::mutex> lock(g_openmesh_mutex);
         QuietOpenMesh quiet;
-        ok = OpenMesh::IO::IOManager().read(path, importer, opt);
+        ok = OpenMesh::IO::IOManager().read(std::string(path.c_str()), importer, opt);
     }
     ISEAM_CHECK(ok, ISEAM_STATUS_INVALID_MESH, "%s: OpenMesh could not read the file (malformed or truncated)",
                 path.c_str());
@@ -566,7 +566,7 @@ Mesh read_openmesh(const std::string& path, const std::string& ext) {
     // Per-corner (half-edge) coordinates win; per-vertex ones are the fallback.
     const bool face_uv = !importer.halfedge_has_uv.empty();
     const bool vertex_uv = !face_uv && !importer.vertex_has_uv.empty();
-    std::vector<uint32_t> sizes;
+    vector<uint32_t> sizes;
     sizes.reserve(nf);
     mesh.corners.reserve(om.n_halfedges() / 2 + nf);
     for (size_t f = 0; f < nf; ++f) {
@@ -641,14 +641,14 @@ public:
 
 private:
     std::FILE* f_;
-    std::string buf_;
+    string buf_;
     int error_ = 0;
 };
 
 }  // namespace
 
-Mesh read_mesh(const std::string& path) {
-    const std::string name = lower(path);
+Mesh read_mesh(const string& path) {
+    const string name = lower(path);
     if (ends_with(name, ".obj") || ends_with(name, ".obj.gz")) return ObjParser(path).parse();
     if (ends_with(name, ".gltf") || ends_with(name, ".glb")) return read_gltf(path);
     if (ends_with(name, ".ply")) return read_ply(path);
@@ -656,8 +656,8 @@ Mesh read_mesh(const std::string& path) {
         if (ends_with(name, ext)) return read_openmesh(path, ext);
     const size_t slash = path.find_last_of('/');
     const size_t dot = path.find_last_of('.');
-    const std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash)
-                                ? std::string("(none)")
+    const string ext = dot == string::npos || (slash != string::npos && dot < slash)
+                                ? string("(none)")
                                 : path.substr(dot);
     fail(ISEAM_STATUS_INVALID_ARGUMENT,
          format("%s: unknown mesh format, extension %s (expected .obj, .obj.gz, .ply, .off, .om, .gltf or .glb)",
@@ -665,7 +665,7 @@ Mesh read_mesh(const std::string& path) {
                 ext.c_str()));
 }
 
-void write_obj(const std::string& path, const Mesh& mesh) {
+void write_obj(const string& path, const Mesh& mesh) {
     AtomicFile file(path);
     errno = 0;
     std::FILE* f = std::fopen(file.temporary().c_str(), "wb");

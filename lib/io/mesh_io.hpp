@@ -3,7 +3,7 @@
 
 #include "types.hpp"
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam::io {
 
@@ -14,11 +14,11 @@ namespace iseam::io {
 // Throws ISEAM_STATUS_IO_ERROR (missing, unreadable) or ISEAM_STATUS_INVALID_MESH
 // ("file:line: what"). A file with faces but no UVs gives mesh.uvs empty.
 // .gltf and .glb go to read_gltf (io/gltf_io.hpp).
-Mesh read_mesh(const std::string& path);
+Mesh read_mesh(const string& path);
 
 // OBJ with positions, one vt per corner and f v/vt; every number the
 // shortest decimal that reads back as the same double.
 // Written to path + a temporary suffix and renamed; nothing is left on failure.
-void write_obj(const std::string& path, const Mesh& mesh);
+void write_obj(const string& path, const Mesh& mesh);
 
 }  // namespace iseam::io

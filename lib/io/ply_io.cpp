@@ -1,36 +1,38 @@
 // PLY, every variant the library reads (see ply_io.hpp).
 #include "io/ply_io.hpp"
 
+#include "atomic_file.hpp"
 #include "error.hpp"
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace iseam::io {
 
+using istringstream = std::basic_istringstream<char, std::char_traits<char>, Allocator<char>>;
+
 namespace {
 
 struct Property {
-    std::string name, type;       // scalar type, or the item type of a list
-    std::string count_type;       // empty: not a list
+    string name, type;       // scalar type, or the item type of a list
+    string count_type;       // empty: not a list
 };
 
 struct Element {
-    std::string name;
+    string name;
     uint64_t count = 0;
-    std::vector<Property> properties;
+    vector<Property> properties;
 };
 
 struct Header {
     enum Format { Ascii, Little, Big } format = Ascii;
-    std::vector<Element> elements;
+    vector<Element> elements;
     size_t data_start = 0;  // byte offset of the first element
 };
 
-int type_size(const std::string& t) {
+int type_size(const string& t) {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
     if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
     if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
@@ -38,38 +40,38 @@ int type_size(const std::string& t) {
     return 0;
 }
 
-Header parse_header(const std::string& path, const std::string& data) {
+Header parse_header(const string& path, const string& data) {
     Header h;
     size_t pos = 0, line_no = 0;
-    auto next_line = [&](std::string& line) {
+    auto next_line = [&](string& line) {
         if (pos >= data.size()) return false;
         const size_t end = data.find('\n', pos);
-        line = data.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        line = data.substr(pos, end == string::npos ? string::npos : end - pos);
         if (!line.empty() && line.back() == '\r') line.pop_back();
-        pos = end == std::string::npos ? data.size() : end + 1;
+        pos = end == string::npos ? data.size() : end + 1;
         ++line_no;
         return true;
     };
-    std::string line;
+    string line;
     ISEAM_CHECK(next_line(line) && line == "ply", ISEAM_STATUS_INVALID_MESH, "%s:1: not a PLY file (no 'ply' magic)",
                 path.c_str());
     while (next_line(line)) {
-        std::istringstream in(line);
-        std::string word;
+        istringstream in(line);
+        string word;
         in >> word;
         if (word == "end_header") {
             h.data_start = pos;
             return h;
         }
         if (word == "format") {
-            std::string f;
+            string f;
             in >> f;
             ISEAM_CHECK(f == "ascii" || f == "binary_little_endian" || f == "binary_big_endian",
                         ISEAM_STATUS_INVALID_MESH, "%s:%zu: unknown PLY format '%s'", path.c_str(), line_no, f.c_str());
             h.format = f == "ascii" ? Header::Ascii : f == "binary_little_endian" ? Header::Little : Header::Big;
         } else if (word == "element") {
             Element e;
-            std::string count;
+            string count;
             in >> e.name >> count;
             char* end = nullptr;
             errno = 0;
@@ -86,7 +88,7 @@ Header parse_header(const std::string& path, const std::string& data) {
             ISEAM_CHECK(!h.elements.empty(), ISEAM_STATUS_INVALID_MESH, "%s:%zu: property before any element",
                         path.c_str(), line_no);
             Property p;
-            std::string t;
+            string t;
             in >> t;
             if (t == "list") in >> p.count_type >> p.type >> p.name;
             else p.type = t, in >> p.name;
@@ -102,9 +104,9 @@ Header parse_header(const std::string& path, const std::string& data) {
 // Values in file order, whatever the format.
 class Values {
 public:
-    Values(const std::string& path, const std::string& data, const Header& h)
+    Values(const string& path, const string& data, const Header& h)
         : path_(path), data_(data), format_(h.format), pos_(h.data_start), text_(data.substr(h.data_start)) {}
-    double next(const std::string& type, const char* what) {
+    double next(const string& type, const char* what) {
         if (format_ == Header::Ascii) {
             double v;
             text_ >> v;
@@ -139,23 +141,20 @@ public:
     }
 
 private:
-    const std::string& path_;
-    const std::string& data_;
+    const string& path_;
+    const string& data_;
     Header::Format format_;
     size_t pos_;
-    std::istringstream text_;
+    istringstream text_;
 };
 
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    ISEAM_CHECK(in.good(), ISEAM_STATUS_IO_ERROR, "%s: cannot open: %s", path.c_str(), std::strerror(errno));
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+string read_all(const string& path) {
+    const vector<uint8_t> bytes = read_whole_file(path.c_str());
+    return string(bytes.begin(), bytes.end());
 }
 
 // The vertex property names of a UV pair, as PLY writers spell them.
-int vertex_uv_axis(const std::string& name) {
+int vertex_uv_axis(const string& name) {
     static const char* const u[] = {"u", "s", "texture_u", "texture_s"};
     static const char* const v[] = {"v", "t", "texture_v", "texture_t"};
     for (int k = 0; k < 4; ++k) {
@@ -167,13 +166,13 @@ int vertex_uv_axis(const std::string& name) {
 
 }  // namespace
 
-Mesh read_ply(const std::string& path) {
-    const std::string data = read_all(path);
+Mesh read_ply(const string& path) {
+    const string data = read_all(path);
     const Header h = parse_header(path, data);
     Values values(path, data, h);
     Mesh m;
-    std::vector<uint32_t> sizes;
-    std::vector<double> vertex_uvs;  // 2 per vertex, when the vertices carry them
+    vector<uint32_t> sizes;
+    vector<double> vertex_uvs;  // 2 per vertex, when the vertices carry them
     bool face_uvs = false, vertex_has_uv = false;
     for (const Element& e : h.elements)
         for (const Property& p : e.properties) {
@@ -187,14 +186,14 @@ Mesh read_ply(const std::string& path) {
         for (uint64_t i = 0; i < e.count && !e.properties.empty(); ++i) {
             double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
             int have = 0, have_uv = 0;
-            std::vector<double> indices, texcoords;
-            const std::string what = format("%s %llu", e.name.c_str(), (unsigned long long)i);
+            vector<double> indices, texcoords;
+            const string what = format("%s %llu", e.name.c_str(), (unsigned long long)i);
             for (const Property& p : e.properties) {
                 if (!p.count_type.empty()) {
                     const double n = values.next(p.count_type, what.c_str());
                     ISEAM_CHECK(n >= 0 && n <= 1e6, ISEAM_STATUS_INVALID_MESH, "%s: %s: list of %g items",
                                 path.c_str(), what.c_str(), n);
-                    std::vector<double> items(static_cast<size_t>(n));
+                    vector<double> items(static_cast<size_t>(n));
                     for (double& v : items) v = values.next(p.type, what.c_str());
                     if (face && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = std::move(items);
                     else if (face && p.name == "texcoord") texcoords = std::move(items);

@@ -10,10 +10,10 @@
 
 #include "types.hpp"
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam::io {
 
-Mesh read_ply(const std::string& path);
+Mesh read_ply(const string& path);
 
 }  // namespace iseam::io

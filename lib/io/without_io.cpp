@@ -12,7 +12,7 @@ namespace iseam::io {
 
 namespace {
 
-[[noreturn]] void unsupported(const std::string& path, const char* what) {
+[[noreturn]] void unsupported(const string& path, const char* what) {
     fail(ISEAM_STATUS_UNSUPPORTED,
          format("%s: %s needs the file formats, which this build of iseam leaves out (ISEAM_WITH_IO=OFF); rebuild "
                 "with -DISEAM_WITH_IO=ON, or read the file yourself and pass arrays (iseam_atlas_build, iseam_image)",
@@ -21,13 +21,13 @@ namespace {
 
 }  // namespace
 
-Mesh read_mesh(const std::string& path) { unsupported(path, "reading a mesh"); }
-void write_obj(const std::string& path, const Mesh&) { unsupported(path, "writing OBJ"); }
-Mesh read_gltf(const std::string& path) { unsupported(path, "reading glTF"); }
-void write_gltf(const std::string& path, const Mesh&, iseam_filter, const std::string&) {
+Mesh read_mesh(const string& path) { unsupported(path, "reading a mesh"); }
+void write_obj(const string& path, const Mesh&) { unsupported(path, "writing OBJ"); }
+Mesh read_gltf(const string& path) { unsupported(path, "reading glTF"); }
+void write_gltf(const string& path, const Mesh&, iseam_filter, const string&) {
     unsupported(path, "writing glTF");
 }
-Image read_image(const std::string& path) { unsupported(path, "reading an image"); }
-void write_image(const std::string& path, const ImageView&) { unsupported(path, "writing an image"); }
+Image read_image(const string& path) { unsupported(path, "reading an image"); }
+void write_image(const string& path, const ImageView&) { unsupported(path, "writing an image"); }
 
 }  // namespace iseam::io

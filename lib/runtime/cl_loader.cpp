@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 #include <mutex>
-#include <vector>
+#include "memory.hpp"
 #if defined(_WIN32)
 #ifndef NOMINMAX
 #define NOMINMAX
@@ -22,10 +22,10 @@ namespace {
 struct Loaded {
     Api api;
     bool ok = false;
-    std::string why;
+    string why;
 };
 
-void* open_library(const char* name, std::string& error) {
+void* open_library(const char* name, string& error) {
 #if defined(_WIN32)
     HMODULE h = LoadLibraryA(name);
     if (!h) error = format("error %lu", (unsigned long)GetLastError());
@@ -50,7 +50,7 @@ void* symbol(void* library, const char* name) {
 
 Loaded load() {
     Loaded out;
-    std::vector<std::string> names;
+    vector<string> names;
     if (const char* env = std::getenv("ISEAM_OPENCL_LIBRARY"); env && *env) {
         names.push_back(env);
     } else {
@@ -63,9 +63,9 @@ Loaded load() {
 #endif
     }
     void* library = nullptr;
-    std::string tried;
-    for (const std::string& name : names) {
-        std::string error;
+    string tried;
+    for (const string& name : names) {
+        string error;
         library = open_library(name.c_str(), error);
         if (library) break;
         tried += format("%s%s (%s)", tried.empty() ? "" : ", ", name.c_str(), error.c_str());
@@ -89,7 +89,7 @@ Loaded load() {
 
 }  // namespace
 
-const Api* load_api(std::string* why) {
+const Api* load_api(string* why) {
     static std::once_flag once;
     static Loaded loaded;
     std::call_once(once, [] { loaded = load(); });
@@ -98,7 +98,7 @@ const Api* load_api(std::string* why) {
 }
 
 const Api& cl() {
-    std::string why;
+    string why;
     const Api* api = load_api(&why);
     ISEAM_CHECK(api != nullptr, ISEAM_STATUS_NO_DEVICE,
                 "no OpenCL device: %s; install an OpenCL driver and its loader (e.g. pocl-opencl-icd and "

@@ -8,7 +8,7 @@
 
 #include "runtime/opencl.hpp"
 
-#include <string>
+#include "memory.hpp"
 
 namespace iseam {
 namespace opencl {
@@ -31,7 +31,7 @@ struct Api {
 
 // The loaded API (loaded once, thread-safe), or nullptr when no loader was
 // found or one lacks an entry point: *why then says which and where it looked.
-const Api* load_api(std::string* why = nullptr);
+const Api* load_api(string* why = nullptr);
 
 // load_api(), or ISEAM_STATUS_NO_DEVICE with that message.
 const Api& cl();

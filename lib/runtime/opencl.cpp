@@ -81,25 +81,25 @@ void check(cl_int e, const char* what) {
                 "OpenCL error %d (%s) in %s", int(e), error_name(e), what);
 }
 
-std::string device_string(cl_device_id d, cl_device_info what) {
+string device_string(cl_device_id d, cl_device_info what) {
     size_t n = 0;
     if (cl().clGetDeviceInfo(d, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
-    std::string s(n, '\0');
+    string s(n, '\0');
     if (cl().clGetDeviceInfo(d, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
     s.resize(std::strlen(s.c_str()));
     return s;
 }
 
-std::string platform_string(cl_platform_id p, cl_platform_info what) {
+string platform_string(cl_platform_id p, cl_platform_info what) {
     size_t n = 0;
     if (cl().clGetPlatformInfo(p, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return "";
-    std::string s(n, '\0');
+    string s(n, '\0');
     if (cl().clGetPlatformInfo(p, what, n, &s[0], nullptr) != CL_SUCCESS) return "";
     s.resize(std::strlen(s.c_str()));
     return s;
 }
 
-std::string lower(std::string s) {
+string lower(string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
     return s;
 }
@@ -123,11 +123,12 @@ struct CacheEntry {
 };
 
 std::mutex g_cache_mutex;
-std::map<std::pair<cl_context, cl_device_id>, CacheEntry> g_cache;
+using CacheKey = std::pair<cl_context, cl_device_id>;
+std::map<CacheKey, CacheEntry, std::less<CacheKey>, Allocator<std::pair<const CacheKey, CacheEntry>>> g_cache;
 std::atomic<uint64_t> g_builds{0};
 
-std::string program_source() {
-    std::string s;
+string program_source() {
+    string s;
     for (size_t i = 0; i < kClSourceCount; ++i) {
         s += "/* ---- ";
         s += kClSources[i].name;
@@ -140,27 +141,27 @@ std::string program_source() {
 
 // "-cl-std=CL1.2" where the device's OpenCL C is 1.2 or later; 1.1 devices
 // compile the kernels without it (they use nothing newer).
-std::string build_options(cl_device_id device) {
-    const std::string v = device_string(device, CL_DEVICE_OPENCL_C_VERSION);  // "OpenCL C 1.2 ..."
+string build_options(cl_device_id device) {
+    const string v = device_string(device, CL_DEVICE_OPENCL_C_VERSION);  // "OpenCL C 1.2 ..."
     int major = 1, minor = 0;
     if (std::sscanf(v.c_str(), "OpenCL C %d.%d", &major, &minor) != 2) return "";
     return (major > 1 || minor >= 2) ? "-cl-std=CL1.2" : "";
 }
 
 // Builds source for one device; on failure throws with the build log.
-cl_program build_program(cl_context context, cl_device_id device, const std::string& source,
-                         const std::string& device_name) {
+cl_program build_program(cl_context context, cl_device_id device, const string& source,
+                         const string& device_name) {
     const char* text = source.c_str();
     const size_t size = source.size();
     cl_int e = CL_SUCCESS;
     cl_program program = cl().clCreateProgramWithSource(context, 1, &text, &size, &e);
     check(e, "clCreateProgramWithSource");
-    const std::string options = build_options(device);
+    const string options = build_options(device);
     e = cl().clBuildProgram(program, 1, &device, options.c_str(), nullptr, nullptr);
     g_builds.fetch_add(1);
     if (e != CL_SUCCESS) {
         size_t n = 0;
-        std::string log;
+        string log;
         if (cl().clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n) == CL_SUCCESS && n > 0) {
             log.resize(n);
             cl().clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, n, &log[0], nullptr);
@@ -174,17 +175,16 @@ cl_program build_program(cl_context context, cl_device_id device, const std::str
 }
 
 // The program and conversion table for (context, device), built on first use.
-CacheEntry acquire_program(cl_context context, cl_device_id device, const std::string& device_name, bool* reused) {
+CacheEntry acquire_program(cl_context context, cl_device_id device, const string& device_name, bool* reused) {
     std::lock_guard<std::mutex> lock(g_cache_mutex);
     CacheEntry& entry = g_cache[{context, device}];
     *reused = entry.program != nullptr;
     if (!entry.program) {
         try {
             entry.program = build_program(context, device, program_source(), device_name);
-            const std::vector<float>& table = conversion_table();
             cl_int e = CL_SUCCESS;
-            entry.lut = cl().clCreateBuffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, table.size() * sizeof(float),
-                                       const_cast<float*>(table.data()), &e);
+            entry.lut = cl().clCreateBuffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, kLutSize * sizeof(float),
+                                       const_cast<float*>(conversion_table()), &e);
             check(e, "clCreateBuffer(conversion table)");
         } catch (...) {
             if (entry.program) cl().clReleaseProgram(entry.program);
@@ -239,8 +239,8 @@ Device describe_device(cl_device_id d) {
     return dev;
 }
 
-std::vector<Device> list_devices(cl_int* platform_error) {
-    std::vector<Device> out;
+vector<Device> list_devices(cl_int* platform_error) {
+    vector<Device> out;
     if (!load_api()) {  // no loader: no platform
         if (platform_error) *platform_error = CL_INVALID_PLATFORM;
         return out;
@@ -249,12 +249,12 @@ std::vector<Device> list_devices(cl_int* platform_error) {
     cl_int e = cl().clGetPlatformIDs(0, nullptr, &np);
     if (platform_error) *platform_error = e;
     if (e != CL_SUCCESS || np == 0) return out;
-    std::vector<cl_platform_id> platforms(np);
+    vector<cl_platform_id> platforms(np);
     if (cl().clGetPlatformIDs(np, platforms.data(), nullptr) != CL_SUCCESS) return out;
     for (cl_platform_id p : platforms) {
         cl_uint nd = 0;
         if (cl().clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
-        std::vector<cl_device_id> devices(nd);
+        vector<cl_device_id> devices(nd);
         if (cl().clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, nd, devices.data(), nullptr) != CL_SUCCESS) continue;
         for (cl_device_id d : devices) {
             Device dev = describe_device(d);
@@ -269,12 +269,12 @@ std::vector<Device> list_devices(cl_int* platform_error) {
 Device select_device(const Selection& sel) {
     cl();  // NO_DEVICE naming the loader when there is none
     cl_int platform_error = CL_SUCCESS;
-    const std::vector<Device> all = list_devices(&platform_error);
+    const vector<Device> all = list_devices(&platform_error);
     ISEAM_CHECK(!all.empty(), ISEAM_STATUS_NO_DEVICE,
                 "no OpenCL device: no platform or device found (clGetPlatformIDs: %d, %s); install an OpenCL "
                 "driver (e.g. pocl-opencl-icd) or use the reference path (iseam_stitch_map_apply)",
                 int(platform_error), error_name(platform_error));
-    std::string found;
+    string found;
     for (const Device& d : all)
         found += format("%s[%u] %s (%s, %s)", found.empty() ? "" : "; ", d.index, d.name.c_str(),
                         d.platform_name.c_str(), type_name(d.type));
@@ -283,11 +283,11 @@ Device select_device(const Selection& sel) {
                     "no OpenCL device with index %d; %zu found: %s", int(sel.index), all.size(), found.c_str());
         return all[size_t(sel.index)];
     }
-    std::vector<const Device*> named;
-    const std::string want = lower(sel.name);
+    vector<const Device*> named;
+    const string want = lower(sel.name);
     for (const Device& d : all)
-        if (want.empty() || lower(d.name).find(want) != std::string::npos ||
-            lower(d.platform_name).find(want) != std::string::npos)
+        if (want.empty() || lower(d.name).find(want) != string::npos ||
+            lower(d.platform_name).find(want) != string::npos)
             named.push_back(&d);
     auto first_of = [&](iseam_device_type t) -> const Device* {
         for (const Device* d : named)
@@ -436,7 +436,7 @@ Runtime::~Runtime() {
     if (context_) cl().clReleaseContext(context_);
 }
 
-DeviceMap* Runtime::upload(const StitchMap& map) const {
+DeviceMap* Runtime::upload(const StitchMap& map, bool keep_host) const {
     auto out = std::make_unique<DeviceMap>();
     check(cl().clRetainContext(context_), "clRetainContext");
     out->context = context_;
@@ -445,8 +445,8 @@ DeviceMap* Runtime::upload(const StitchMap& map) const {
         DeviceLevel dl;
         dl.width = level.width;
         dl.height = level.height;
-        std::vector<uint32_t> words;
-        auto append = [&](const std::vector<uint32_t>& v) {
+        vector<uint32_t> words;
+        auto append = [&](const vector<uint32_t>& v) {
             const size_t base = words.size();
             words.insert(words.end(), v.begin(), v.end());
             return base;
@@ -487,6 +487,7 @@ DeviceMap* Runtime::upload(const StitchMap& map) const {
         }
         out->levels.push_back(std::move(dl));
     }
+    if (keep_host) out->host = map;
     return out.release();
 }
 
@@ -640,7 +641,7 @@ void Runtime::set_launch_shape(uint32_t rows_per_item, size_t local_size) {
     local_size_ = local_size;
 }
 
-void Runtime::build_for_test(const std::string& source) const {
+void Runtime::build_for_test(const string& source) const {
     cl_program p = build_program(context_, device_.device, source, device_.name);
     cl().clReleaseProgram(p);
 }

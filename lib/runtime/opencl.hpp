@@ -9,11 +9,11 @@
 #endif
 #include <CL/cl.h>
 
+#include "runtime/regions.hpp"
 #include "types.hpp"
 
 #include <cstdint>
-#include <string>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 namespace opencl {
@@ -23,7 +23,7 @@ struct Device {
     cl_device_id device = nullptr;
     uint32_t index = 0;  // in list_devices() order
     iseam_device_type type = ISEAM_DEVICE_ANY;
-    std::string name, platform_name, version;
+    string name, platform_name, version;
     uint32_t compute_units = 0;
     uint64_t global_memory = 0;
 };
@@ -31,7 +31,7 @@ struct Device {
 // Every device of every platform, platform order then device order. Empty
 // when there is no platform; *platform_error (if given) then gets the error
 // clGetPlatformIDs returned (e.g. -1001, CL_PLATFORM_NOT_FOUND_KHR).
-std::vector<Device> list_devices(cl_int* platform_error = nullptr);
+vector<Device> list_devices(cl_int* platform_error = nullptr);
 
 // Info of one device handle (index left 0; callers fill it when known).
 Device describe_device(cl_device_id device);
@@ -39,7 +39,7 @@ Device describe_device(cl_device_id device);
 struct Selection {
     iseam_device_type type = ISEAM_DEVICE_DEFAULT;
     int32_t index = -1;
-    std::string name;  // substring, case-insensitive; empty = any
+    string name;  // substring, case-insensitive; empty = any
 };
 
 // The chosen device; throws ISEAM_STATUS_NO_DEVICE naming what was found.
@@ -59,11 +59,13 @@ struct DeviceLevel {
     uint32_t width = 0, height = 0;
     cl_mem buffer = nullptr;  // null when the level has no rows
     uint32_t words = 0;
-    std::vector<DeviceWave> waves;
+    vector<DeviceWave> waves;
 };
-struct DeviceMap {
+struct DeviceMap : Allocated {
     cl_context context = nullptr;  // retained
-    std::vector<DeviceLevel> levels;
+    vector<DeviceLevel> levels;
+    StitchMap host;             // the rows, for partial re-stitch (empty for a selection's own upload)
+    RegionIndexCache regions;
     DeviceMap() = default;
     DeviceMap(const DeviceMap&) = delete;
     DeviceMap& operator=(const DeviceMap&) = delete;
@@ -80,7 +82,7 @@ struct ImageGeometry {
     size_t span() const;  // bytes from row 0 to the end of the last pixel
 };
 
-class Runtime {
+class Runtime : public Allocated {
 public:
     // On the device `selection` picks, with our own context and queue.
     explicit Runtime(const Selection& selection);
@@ -92,8 +94,9 @@ public:
 
     // Uploads every level. The map is not validated here (maps from the C API
     // already are); the kernels range-check every index anyway. Owned by the
-    // caller.
-    DeviceMap* upload(const StitchMap& map) const;
+    // caller. keep_host: the device map keeps a copy of map for partial
+    // re-stitch (row selection happens on the host).
+    DeviceMap* upload(const StitchMap& map, bool keep_host = true) const;
 
     // Host memory: wraps it in a CL_MEM_USE_HOST_PTR buffer (no copy on CPU
     // devices), runs the waves and waits until the image holds the result.
@@ -107,7 +110,7 @@ public:
 
     // Builds `source` on this runtime's context and device and throws with
     // the build log on failure (for tests of the error path).
-    void build_for_test(const std::string& source) const;
+    void build_for_test(const string& source) const;
 
     const Device& device() const { return device_; }
     cl_context context() const { return context_; }

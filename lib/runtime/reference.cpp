@@ -36,8 +36,12 @@ namespace {
 // float once, into the table, so both stitch paths see identical numbers.
 double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
-std::vector<float> make_table() {
-    std::vector<float> t(kLutSize);
+struct Table {
+    float t[kLutSize];
+    Table();
+};
+
+Table::Table() {
     for (uint32_t v = 0; v < 256; ++v) {
         t[kLutUnorm8 + v] = float(v) / 255.0f;
         t[kLutSrgbDecode + v] = float(srgb_to_linear(v / 255.0));
@@ -45,14 +49,13 @@ std::vector<float> make_table() {
     t[kLutSrgbEncode] = -std::numeric_limits<float>::infinity();
     for (uint32_t n = 1; n < 256; ++n) t[kLutSrgbEncode + n] = float(srgb_to_linear((n - 0.5) / 255.0));
     for (uint32_t v = 0; v < 65536; ++v) t[kLutUnorm16 + v] = float(v) / 65535.0f;
-    return t;
 }
 
 }  // namespace
 
-const std::vector<float>& conversion_table() {
-    static const std::vector<float> table = make_table();
-    return table;
+const float* conversion_table() {
+    static const Table table;
+    return table.t;
 }
 
 namespace {
@@ -153,6 +156,10 @@ void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& ima
     ISEAM_CHECK(image.width == lv.width && image.height == lv.height, ISEAM_STATUS_SIZE_MISMATCH,
                 "stitch: image is %ux%u but level %u of the stitch map is %ux%u", image.width, image.height, level,
                 lv.width, lv.height);
+    stitch_level_reference(lv, image, srgb);
+}
+
+void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb) {
     const size_t cb = format_bytes(image.format);
     ISEAM_CHECK(cb != 0 && image.channels >= 1 && image.channels <= 4 && image.data != nullptr,
                 ISEAM_STATUS_INVALID_ARGUMENT, "stitch: invalid image (format %d, %u channels)", int(image.format),
@@ -163,7 +170,7 @@ void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& ima
                 "stitch: row pitch %zu is smaller than a row (%zu bytes)", pitch, pixel * image.width);
 
     const Converter conv{image.format, image.channels, srgb && image.format == ISEAM_FORMAT_UINT8,
-                         conversion_table().data()};
+                         conversion_table()};
     const uint32_t w = image.width;
     const bool tight = pitch == pixel * w;  // no division per texel
     auto at = [&](uint32_t index) {

@@ -12,5 +12,8 @@ namespace iseam {
 // (integer formats). srgb: uint8 values are decoded to linear before and
 // encoded after weighted rows. image must have the level's size (checked).
 void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& image, bool srgb);
+// The same for one level, whose size the caller has checked (partial
+// re-stitch runs it on the selected rows).
+void stitch_level_reference(const StitchLevel& level, const ImageView& image, bool srgb);
 
 }  // namespace iseam

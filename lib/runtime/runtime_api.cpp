@@ -16,7 +16,7 @@ using namespace iseam;
 namespace {
 
 
-void copy_string(char* out, size_t capacity, const std::string& s) {
+void copy_string(char* out, size_t capacity, const string& s) {
     const size_t n = std::min(capacity - 1, s.size());
     std::memcpy(out, s.data(), n);
     out[n] = '\0';
@@ -64,7 +64,7 @@ iseam_status iseam_device_get_info(size_t index, iseam_device_info* out) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(out != nullptr);
         check_struct_size(*out, "iseam_device_info");
-        const std::vector<opencl::Device> all = opencl::list_devices();
+        const vector<opencl::Device> all = opencl::list_devices();
         ISEAM_CHECK(index < all.size(), ISEAM_STATUS_INVALID_ARGUMENT, "device index %zu: %zu OpenCL devices found",
                     index, all.size());
         fill_device_info(all[index], out);
@@ -145,6 +145,27 @@ iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map*
         const bool srgb = srgb_of(options);
         const ImageView v = view_of(image);
         runtime->rt->apply_host(*map->map, level, v, srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                        const iseam_image* image, const iseam_rect* rects, size_t rect_count,
+                                        const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr);
+        const bool srgb = srgb_of(options);
+        const ImageView v = view_of(image);
+        const StitchMap& host = map->map->host;
+        const StitchLevel& l = checked_level(host, level, v);
+        const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_region");
+        StitchMap selection;
+        selection.filter = host.filter;
+        selection.width = l.width;
+        selection.height = l.height;
+        selection.levels.push_back(select_rows(l, map->map->regions.get(host, level).select(l, r)));
+        if (selection.levels[0].waves.empty()) return;
+        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection, false));
+        runtime->rt->apply_host(*device, 0, v, srgb);
     });
 }
 

@@ -6,9 +6,10 @@
 
 #include <memory>
 
-struct iseam_runtime {
+// Handles and what they own derive from Allocated (the allocator hook).
+struct iseam_runtime : iseam::Allocated {
     std::unique_ptr<iseam::opencl::Runtime> rt;
 };
-struct iseam_device_map {
+struct iseam_device_map : iseam::Allocated {
     std::unique_ptr<iseam::opencl::DeviceMap> map;
 };

@@ -6,7 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include "memory.hpp"
 
 namespace iseam {
 
@@ -18,9 +18,10 @@ constexpr size_t kLutSrgbEncode = 512;    // 256: entry n (1..255) = linear valu
 constexpr size_t kLutUnorm16 = 768;       // 65536: v / 65535.0f
 constexpr size_t kLutSize = 768 + 65536;
 
-// The table, computed once (thread-safe static initialisation); defined in
-// runtime/reference.cpp.
-const std::vector<float>& conversion_table();
+// The table (kLutSize floats), computed once (thread-safe static
+// initialisation) into static storage, not the heap: nothing of it is live
+// between calls (the allocator hook); defined in runtime/reference.cpp.
+const float* conversion_table();
 
 // Linear float -> sRGB code: the number of thresholds n in 1..255 with
 // x >= lut[kLutSrgbEncode + n], found by the binary search the kernel uses.

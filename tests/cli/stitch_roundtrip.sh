@@ -46,6 +46,22 @@ for case in bilinear:2e-6 nearest:0; do
     [ "$RC" -ne 0 ] && [ ! -e "$filter/bad.glb" ] || fail "export of a non-image texture: rc $RC"
     grep -q "PNG or JPEG" err.txt || fail "export error does not say what is wrong: $(cat err.txt)"
 
+    # --region: rectangles that cover the whole image select every row, so
+    # from the painted image they give the full stitch (on both paths).
+    half=$((h / 2))
+    for device in cpu auto; do
+        run stitch "$filter/atlas.ism" "$filter/painted.png" -o "$filter/region.png" --device "$device" \
+            --region "0,0,$w,$half" --region "0,$half,$w,$((h - half))"
+        [ "$RC" -eq 0 ] || fail "stitch --region ($device): $(cat err.txt)"
+        cmp -s "$filter/stitched.png" "$filter/region.png" || fail "$filter: --region over the whole image ($device) differs from a full stitch"
+    done
+    run stitch "$filter/atlas.ism" "$filter/painted.png" -o "$filter/bad-region.png" --region "0,0,$((w + 1)),1"
+    [ "$RC" -ne 0 ] && [ ! -e "$filter/bad-region.png" ] || fail "--region outside the image: rc $RC"
+    grep -q "not inside the ${w}x${h} image" err.txt || fail "--region outside: unclear message: $(cat err.txt)"
+    run stitch "$filter/atlas.ism" "$filter/painted.png" -o "$filter/bad-region.png" --region 1,2,3
+    [ "$RC" -eq 2 ] && [ ! -e "$filter/bad-region.png" ] || fail "--region 1,2,3: rc $RC"
+    grep -q "expects X,Y,W,H" err.txt || fail "--region 1,2,3: unclear message: $(cat err.txt)"
+
     run stitch "$filter/atlas.ism" "$filter/stitched.png" -o "$filter/twice.png"
     [ "$RC" -eq 0 ] || fail "second stitch: $(cat err.txt)"
     cmp -s "$filter/stitched.png" "$filter/twice.png" || fail "$filter: a second stitch changed the image"

@@ -41,6 +41,9 @@ RuntimeRef = _opaque("iseam_runtime")
 DeviceMapRef = _opaque("iseam_device_map")
 
 ProgressFn = CFUNCTYPE(c_int, c_void_p, c_char_p, c_double)
+# iseam_set_allocator's functions (for embedders; Python keeps malloc/free).
+AllocateFn = CFUNCTYPE(c_void_p, c_size_t)
+DeallocateFn = CFUNCTYPE(None, c_void_p)
 
 
 class MeshDesc(Structure):
@@ -110,6 +113,10 @@ class Image(Structure):
         ("format", c_enum),
         ("row_pitch", c_size_t),
     ]
+
+
+class Rect(Structure):
+    _fields_ = [("x", c_uint32), ("y", c_uint32), ("width", c_uint32), ("height", c_uint32)]
 
 
 class StitchOptions(Structure):
@@ -230,6 +237,7 @@ FUNCTIONS = {
     "iseam_last_error": (c_char_p, []),
     "iseam_status_name": (c_char_p, [c_status]),
     "iseam_free": (None, [c_void_p]),
+    "iseam_set_allocator": (_STATUS, [AllocateFn, DeallocateFn]),
     # filters
     "iseam_filter_name": (c_char_p, [c_enum]),
     "iseam_filter_parse": (_STATUS, [c_char_p, POINTER(c_enum)]),
@@ -275,6 +283,8 @@ FUNCTIONS = {
     # stitching
     "iseam_stitch_options_init": (None, [POINTER(StitchOptions)]),
     "iseam_stitch_map_apply": (_STATUS, [StitchMapRef, c_uint32, POINTER(Image), POINTER(StitchOptions)]),
+    "iseam_stitch_map_apply_region": (_STATUS, [StitchMapRef, c_uint32, POINTER(Image), POINTER(Rect), c_size_t,
+                                                POINTER(StitchOptions)]),
     # sampling
     "iseam_sample": (_STATUS, [POINTER(Image), c_enum, c_double, c_double, POINTER(c_float)]),
     # seam metric
@@ -303,6 +313,8 @@ FUNCTIONS = {
     "iseam_runtime_upload": (_STATUS, [RuntimeRef, StitchMapRef, POINTER(DeviceMapRef)]),
     "iseam_device_map_destroy": (None, [DeviceMapRef]),
     "iseam_runtime_apply": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(Image), POINTER(StitchOptions)]),
+    "iseam_runtime_apply_region": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(Image), POINTER(Rect),
+                                             c_size_t, POINTER(StitchOptions)]),
     "iseam_runtime_apply_cl_buffer": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(ClImage),
                                                 POINTER(StitchOptions)]),
     "iseam_runtime_finish": (_STATUS, [RuntimeRef]),
@@ -334,6 +346,7 @@ STRUCTS = {
     "iseam_wave_view": WaveView,
     "iseam_image": Image,
     "iseam_stitch_options": StitchOptions,
+    "iseam_rect": Rect,
     "iseam_seam_error_options": SeamErrorOptions,
     "iseam_seam_error_result": SeamErrorResult,
     "iseam_device_info": DeviceInfo,

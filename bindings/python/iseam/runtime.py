@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from .ffi import (ClImage, DeviceInfo, DeviceMapRef, ObjectRef, RuntimeInfo, RuntimeRef, init_struct, lib)
 from .images import DTYPE_OF_FORMAT, FORMAT_OF_DTYPE, Format
-from .stitch import StitchMap, _u32, stitch_into, stitch_options
+from .stitch import StitchMap, _u32, as_rects, stitch_into, stitch_options
 
 
 class DeviceType(enum.IntEnum):
@@ -164,14 +164,20 @@ class Runtime(ObjectRef):
             dmap = self._uploads[stitch_map] = self.upload(stitch_map)
         return dmap
 
-    def apply(self, stitch_map, image, level=0, out=None, srgb=False):
+    def apply(self, stitch_map, image, level=0, out=None, srgb=False, region=None, regions=None):
         """Like StitchMap.apply(), on the device: returns when the result is in
         host memory. stitch_map: a DeviceMap, or a StitchMap (uploaded on first
-        use and kept for as long as the StitchMap lives)."""
+        use and kept for as long as the StitchMap lives). region / regions:
+        partial re-stitch, as in StitchMap.apply()."""
         dmap = self._device_map(stitch_map)
         rt, dptr = self._ptr, dmap._ptr
+        rects = as_rects(region, regions)
+        if rects is None:
+            return stitch_into(image, out, level, srgb, dmap.level_size,
+                               lambda lvl, view, opts: lib.iseam_runtime_apply(rt, dptr, lvl, view, opts))
         return stitch_into(image, out, level, srgb, dmap.level_size,
-                           lambda lvl, view, opts: lib.iseam_runtime_apply(rt, dptr, lvl, view, opts))
+                           lambda lvl, view, opts: lib.iseam_runtime_apply_region(rt, dptr, lvl, view, rects[0],
+                                                                                  rects[1], opts))
 
     def apply_cl_buffer(self, stitch_map, buffer, width, height, channels, format, *, offset=0, row_pitch=0,
                         level=0, srgb=False):

@@ -7,8 +7,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .ffi import (StitchMapInfo, StitchMapRef, WaveView, ObjectRef, address_of, as_uint, borrowed_array, fsencode,
-                  init_struct, lib)
+from .ffi import (Rect, StitchMapInfo, StitchMapRef, WaveView, ObjectRef, address_of, as_uint, borrowed_array,
+                  fsencode, init_struct, lib)
 from .filters import Filter, as_filter
 from .images import image_format, image_view
 
@@ -154,7 +154,7 @@ class StitchMap(ObjectRef):
         return [self.wave(level, i) for i in range(self.level_waves(level))]
 
     # ------------------------------------------------------------- applying
-    def apply(self, image, level=0, out=None, srgb=False, runtime=None):
+    def apply(self, image, level=0, out=None, srgb=False, runtime=None, region=None, regions=None):
         """Stitches `image` (H x W x C or H x W; uint8, uint16, float16 or
         float32) and returns the result.
 
@@ -168,12 +168,23 @@ class StitchMap(ObjectRef):
 
         runtime: an iseam.Runtime to stitch with OpenCL (same result, bit for
         bit); the map is uploaded to it once and reused. Default: the C++
-        reference path on this thread."""
+        reference path on this thread.
+
+        region=(x, y, width, height) or regions=[...]: partial re-stitch. The
+        image was stitched with this map before and changed only inside these
+        rectangles (x a column, y a row counted from the top, like the array's
+        indices); only the rows the change makes stale are applied, and the
+        result equals a full stitch, byte for byte."""
         if runtime is not None:
-            return runtime.apply(self, image, level=level, out=out, srgb=srgb)
+            return runtime.apply(self, image, level=level, out=out, srgb=srgb, region=region, regions=regions)
         ptr = self._ptr
+        rects = as_rects(region, regions)
+        if rects is None:
+            return stitch_into(image, out, level, srgb, self.level_size,
+                               lambda lvl, view, opts: lib.iseam_stitch_map_apply(ptr, lvl, view, opts))
         return stitch_into(image, out, level, srgb, self.level_size,
-                           lambda lvl, view, opts: lib.iseam_stitch_map_apply(ptr, lvl, view, opts))
+                           lambda lvl, view, opts: lib.iseam_stitch_map_apply_region(ptr, lvl, view, rects[0],
+                                                                                     rects[1], opts))
 
     def __repr__(self):
         if self.closed:
@@ -185,6 +196,25 @@ class StitchMap(ObjectRef):
 
 def _u32(value, name):
     return as_uint(value, name)
+
+
+def as_rects(region, regions):
+    """apply()'s region / regions as a ctypes array of iseam_rect, or None for
+    a full stitch."""
+    if region is not None and regions is not None:
+        raise TypeError("give region or regions, not both")
+    if region is not None:
+        regions = [region]
+    if regions is None:
+        return None
+    rects = (Rect * max(1, len(regions)))()
+    for i, r in enumerate(regions):
+        try:
+            x, y, w, h = r
+        except (TypeError, ValueError):
+            raise TypeError(f"region {r!r}: expected (x, y, width, height)") from None
+        rects[i] = Rect(_u32(x, "x"), _u32(y, "y"), _u32(w, "width"), _u32(h, "height"))
+    return (rects, len(regions))
 
 
 _STITCH_OPTIONS = {}

@@ -38,6 +38,7 @@ def base_ctype(name):
         "unsigned": ctypes.c_uint, "uint32_t": ctypes.c_uint32, "uint64_t": ctypes.c_uint64, "int32_t": ctypes.c_int32,
         "size_t": ctypes.c_size_t, "iseam_status": ctypes.c_int, "iseam_filter": ctypes.c_int,
         "iseam_format": ctypes.c_int, "iseam_device_type": ctypes.c_int, "iseam_progress_fn": ffi.ProgressFn,
+        "iseam_allocate_fn": ffi.AllocateFn, "iseam_deallocate_fn": ffi.DeallocateFn,
     }
     if name in scalars:
         return scalars[name]

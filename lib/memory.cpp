@@ -1,0 +1,54 @@
+#include "memory.hpp"
+
+#include "error.hpp"
+
+#include <atomic>
+#include <cstdlib>
+
+namespace iseam {
+namespace {
+
+std::atomic<iseam_allocate_fn> g_allocate{nullptr};      // NULL: std::malloc
+std::atomic<iseam_deallocate_fn> g_deallocate{nullptr};  // NULL: std::free
+// Blocks allocated and not yet freed: the hook may change only at zero, so
+// that no block is freed by another allocator than the one that made it.
+std::atomic<long long> g_live{0};
+
+}  // namespace
+
+void* allocate(size_t bytes) {
+    if (bytes == 0) bytes = 1;  // malloc(0) may return NULL
+    const iseam_allocate_fn hook = g_allocate.load(std::memory_order_acquire);
+    void* p = hook ? hook(bytes) : std::malloc(bytes);
+    if (!p) throw std::bad_alloc();
+    g_live.fetch_add(1, std::memory_order_relaxed);
+    return p;
+}
+
+void deallocate(void* p) noexcept {
+    if (!p) return;
+    g_live.fetch_sub(1, std::memory_order_relaxed);
+    const iseam_deallocate_fn hook = g_deallocate.load(std::memory_order_acquire);
+    if (hook)
+        hook(p);
+    else
+        std::free(p);
+}
+
+}  // namespace iseam
+
+using namespace iseam;
+
+extern "C" iseam_status iseam_set_allocator(iseam_allocate_fn allocate_fn, iseam_deallocate_fn deallocate_fn) {
+    return guarded([&] {
+        ISEAM_CHECK((allocate_fn == nullptr) == (deallocate_fn == nullptr), ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_set_allocator: give both functions, or both NULL for malloc and free");
+        const long long live = g_live.load();
+        ISEAM_CHECK(live == 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_set_allocator: %lld blocks of the current allocator are still in use (destroy every "
+                    "handle and free every blob first, or set the allocator before the first other call)",
+                    live);
+        g_allocate.store(allocate_fn, std::memory_order_release);
+        g_deallocate.store(deallocate_fn, std::memory_order_release);
+    });
+}
