@@ -619,9 +619,12 @@ static uint64_t rows_with_dst_in(const iseam_stitch_map* map, uint32_t width, co
 }
 
 /* Full stitch (median of 9) vs an S x S rectangle at 15 random places
- * (median, each call timed alone) on both paths; "first" is the first region
- * call on a fresh handle, which builds the level's index. */
-static void bench_region(iseam_runtime* rt, const char* label, const iseam_stitch_map* map, uint32_t s) {
+ * (median, each call timed alone), on the host (iseam_stitch_map_apply_region;
+ * iseam_runtime_apply_region is the same code) and on the device for an image
+ * in a cl_mem buffer (iseam_runtime_apply_cl_buffer_region + finish); "first"
+ * is the first region call on a fresh handle, which builds the level's index. */
+static void bench_region(iseam_runtime* rt, cl_context ctx, const char* label, const iseam_stitch_map* map,
+                         uint32_t s) {
     iseam_stitch_map_info mi;
     mi.struct_size = sizeof mi;
     CHECK(iseam_stitch_map_get_info(map, &mi));
@@ -630,7 +633,11 @@ static void bench_region(iseam_runtime* rt, const char* label, const iseam_stitc
     uint8_t* pixels = image_alloc(bytes);
     for (size_t i = 0; i < bytes; ++i) pixels[i] = (uint8_t)rng();
     iseam_image img = {pixels, w, h, 4, ISEAM_FORMAT_UINT8, 0};
-    /* a fresh copy of the map, so that its index is not built yet */
+    cl_int e;
+    cl_mem buffer = clCreateBuffer(ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, bytes, pixels, &e);
+    CL_CHECK(e);
+    iseam_cl_image ci = {buffer, 0, w, h, 4, ISEAM_FORMAT_UINT8, 0};
+    /* fresh copies of the map, so that their indices are not built yet */
     void* blob = NULL;
     size_t blob_size = 0;
     CHECK(iseam_stitch_map_save_memory(map, &blob, &blob_size));
@@ -639,7 +646,8 @@ static void bench_region(iseam_runtime* rt, const char* label, const iseam_stitc
     iseam_free(blob);
     iseam_device_map* dmap = NULL;
     CHECK(iseam_runtime_upload(rt, fresh, &dmap));
-    CHECK(iseam_runtime_apply(rt, dmap, 0, &img, NULL)); /* warm the kernels */
+    CHECK(iseam_runtime_apply_cl_buffer(rt, dmap, 0, &ci, NULL)); /* warm the kernels */
+    CHECK(iseam_runtime_finish(rt));
 
     double full_ref[9], full_cl[9], part_ref[15], part_cl[15], rows[15];
     for (int i = 0; i < 9; ++i) {
@@ -647,29 +655,38 @@ static void bench_region(iseam_runtime* rt, const char* label, const iseam_stitc
         CHECK(iseam_stitch_map_apply(fresh, 0, &img, NULL));
         full_ref[i] = now() - t0;
         t0 = now();
-        CHECK(iseam_runtime_apply(rt, dmap, 0, &img, NULL));
+        CHECK(iseam_runtime_apply_cl_buffer(rt, dmap, 0, &ci, NULL));
+        CHECK(iseam_runtime_finish(rt));
         full_cl[i] = now() - t0;
     }
-    double first_ref = 0, first_cl = 0;
+    iseam_rect places[15];
     for (int i = 0; i < 15; ++i) {
         const iseam_rect r = {rng() % (w - side + 1), rng() % (h - side + 1), side, side};
-        double t0 = now();
-        CHECK(iseam_stitch_map_apply_region(fresh, 0, &img, &r, 1, NULL));
-        part_ref[i] = now() - t0;
-        t0 = now();
-        CHECK(iseam_runtime_apply_region(rt, dmap, 0, &img, &r, 1, NULL));
-        part_cl[i] = now() - t0;
-        if (i == 0) first_ref = part_ref[0], first_cl = part_cl[0];
+        places[i] = r;
         rows[i] = (double)rows_with_dst_in(fresh, w, &r);
     }
-    /* the first call of each path built its index: time a second call at the same place */
+    /* each path on its own, as a paint tool calls one per frame */
+    for (int i = 0; i < 15; ++i) {
+        const double t0 = now();
+        CHECK(iseam_stitch_map_apply_region(fresh, 0, &img, &places[i], 1, NULL));
+        part_ref[i] = now() - t0;
+    }
+    for (int i = 0; i < 15; ++i) {
+        const double t0 = now();
+        CHECK(iseam_runtime_apply_cl_buffer_region(rt, dmap, 0, &ci, &places[i], 1, NULL));
+        CHECK(iseam_runtime_finish(rt));
+        part_cl[i] = now() - t0;
+    }
+    const double first_ref = part_ref[0], first_cl = part_cl[0];
+    /* the first call of each path built its index: the median is of the others */
     const double fr = median(full_ref, 9), fc = median(full_cl, 9);
     const double pr = median(part_ref + 1, 14), pc = median(part_cl + 1, 14);
-    printf("%-9s %-10s %9u %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label, mi.rows,
-           median(rows, 15), fr * 1e3, first_ref * 1e3, pr * 1e3, 100.0 * pr / fr, fc * 1e3, first_cl * 1e3,
-           pc * 1e3, 100.0 * pc / fc);
+    printf("%-9s %-10s %9llu %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label,
+           (unsigned long long)mi.rows, median(rows, 15), fr * 1e3, first_ref * 1e3, pr * 1e3, 100.0 * pr / fr,
+           fc * 1e3, first_cl * 1e3, pc * 1e3, 100.0 * pc / fc);
     iseam_device_map_destroy(dmap);
     iseam_stitch_map_destroy(fresh);
+    CL_CHECK(clReleaseMemObject(buffer));
     free(pixels);
 }
 
@@ -681,10 +698,12 @@ static int region_table(int argc, char** argv, uint32_t s) {
     CHECK(iseam_runtime_get_info(rt, &info));
     printf("device: %s (%s); RGBA8 images; an %ux%u dirty rectangle at 15 random places, medians; full: whole\n"
            "stitch (median of 9); first: the first region call on a fresh map, which builds the level's index;\n"
-           "region: later calls; %%: region / full; dst rows: rows whose destination is in the rectangle\n\n",
+           "region: later calls; %%: region / full; dst rows: rows whose destination is in the rectangle;\n"
+           "host: iseam_stitch_map_apply[_region] (iseam_runtime_apply_region runs the same code); CL buffer:\n"
+           "iseam_runtime_apply_cl_buffer[_region] + finish on an image in a cl_mem\n\n",
            info.device.name, info.device.platform, s, s);
-    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "ref full",
-           "first", "region", "%", "CL full", "first", "region", "%");
+    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "host",
+           "first", "region", "%", "CL buf", "first", "region", "%");
     printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms", "ms",
            "ms", "");
     for (int i = 1; i < argc; ++i) {
@@ -698,7 +717,7 @@ static int region_table(int argc, char** argv, uint32_t s) {
             char label[40];
             snprintf(label, sizeof label, "cube%u:%u", n, k);
             printf("%ux%u\n", mi.width, mi.height);
-            bench_region(rt, label, map, s);
+            bench_region(rt, info.context, label, map, s);
             iseam_stitch_map_destroy(map);
         }
         if (!strcmp(argv[i], "--map") && i + 1 < argc) {
@@ -709,7 +728,7 @@ static int region_table(int argc, char** argv, uint32_t s) {
             CHECK(iseam_stitch_map_get_info(map, &mi));
             const char* name = strrchr(argv[i + 1], '/');
             printf("%ux%u  %s\n", mi.width, mi.height, argv[i + 1]);
-            bench_region(rt, name ? name + 1 : argv[i + 1], map, s);
+            bench_region(rt, info.context, name ? name + 1 : argv[i + 1], map, s);
             iseam_stitch_map_destroy(map);
         }
         if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
@@ -721,7 +740,7 @@ static int region_table(int argc, char** argv, uint32_t s) {
                     uint64_t rows = 0;
                     iseam_stitch_map* map = chart_map(size, 40, weighted, &rows);
                     printf("%ux%u\n", size, size);
-                    bench_region(rt, weighted ? "weighted" : "copies", map, s);
+                    bench_region(rt, info.context, weighted ? "weighted" : "copies", map, s);
                     iseam_stitch_map_destroy(map);
                 }
             }

@@ -12,6 +12,7 @@
 #include "io/image_io.hpp"
 #include "io/gltf_io.hpp"
 #include "io/mesh_io.hpp"
+#include "memory.hpp"
 #include "runtime/reference.hpp"
 #include "sampler.hpp"
 #include "seam_metric.hpp"
@@ -20,7 +21,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include "memory.hpp"
 
 using namespace iseam;
 
@@ -478,7 +478,8 @@ iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t
         const ImageView v = view_of(image);
         const StitchLevel& l = checked_level(map->map, level, v);
         const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_stitch_map_apply_region");
-        stitch_level_reference(select_rows(l, map->regions.get(map->map, level).select(l, r)), v, options->srgb != 0);
+        const vector<WaveRows> rows = map->regions.get(map->map, level).select(l, r);
+        stitch_level_reference(l, v, options->srgb != 0, &rows);
     });
 }
 

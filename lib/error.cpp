@@ -1,8 +1,8 @@
 #include "error.hpp"
+#include "memory.hpp"
 
 #include <cstdarg>
 #include <cstdio>
-#include "memory.hpp"
 
 namespace iseam {
 

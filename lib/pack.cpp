@@ -27,13 +27,14 @@
 // lowest-leftmost one; the one heuristic step is the hole memory of pack_strip.
 #include "pack.hpp"
 
+#include "bits.hpp"
 #include "error.hpp"
+#include "function_ref.hpp"
 #include "parallel.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include "function_ref.hpp"
 #include <numeric>
 
 namespace iseam {
@@ -44,7 +45,7 @@ using u64 = uint64_t;
 
 constexpr u64 kAll = ~u64(0);
 
-inline uint32_t floor_log2(uint32_t v) { return 31u - uint32_t(__builtin_clz(v)); }
+inline uint32_t floor_log2(uint32_t v) { return 31u - uint32_t(count_leading_zeros(v)); }
 
 inline uint64_t next_pow2(uint64_t v) {
     uint64_t p = 1;
@@ -462,7 +463,7 @@ public:
         }
         for (uint32_t m = 0; m < masks_; ++m) {
             for (u64 c = cand[m]; c; c &= c - 1) {
-                const uint32_t base = 64 * (64 * m + uint32_t(__builtin_ctzll(c)));
+                const uint32_t base = 64 * (64 * m + uint32_t(count_trailing_zeros(c)));
                 u64 f = 0;  // bit x - base: column x collides
                 if (base + 63 > xmax) f = kAll << (xmax - base + 1);
                 for (size_t n = 0; n < pr.order.size() && f != kAll; ++n) {
@@ -487,7 +488,7 @@ public:
                         }
                     }
                 }
-                if (f != kAll) return int64_t(base) + __builtin_ctzll(~f);
+                if (f != kAll) return int64_t(base) + count_trailing_zeros(~f);
             }
         }
         return -1;
@@ -611,12 +612,12 @@ private:
             while (pos < 64) {
                 const u64 s = v >> pos;
                 if (!(s & 1)) {
-                    const uint32_t z = s ? uint32_t(__builtin_ctzll(s)) : 64 - pos;
+                    const uint32_t z = s ? uint32_t(count_trailing_zeros(s)) : 64 - pos;
                     cur += z, pos += z;
                 } else {
                     if (cur > best) best = cur, at = 64 * w + pos - cur;
                     cur = 0;
-                    pos += uint32_t(__builtin_ctzll(~s));
+                    pos += uint32_t(count_trailing_zeros(~s));
                 }
             }
         }

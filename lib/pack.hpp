@@ -3,12 +3,12 @@
 // without overlap.
 #pragma once
 
+#include "memory.hpp"
 #include "progress.hpp"
 #include "spans.hpp"
 
 #include <cstdint>
 #include <utility>
-#include "memory.hpp"
 
 namespace iseam {
 

@@ -1,13 +1,13 @@
 // The build's thread pool.
 #include "parallel.hpp"
+#include "function_ref.hpp"
+#include "memory.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
-#include "function_ref.hpp"
-#include "memory.hpp"
 
 namespace iseam {
 

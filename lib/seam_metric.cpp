@@ -22,12 +22,12 @@
 #include "seam_metric.hpp"
 
 #include "error.hpp"
+#include "memory.hpp"
 #include "sampler.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include "memory.hpp"
 
 namespace iseam {
 

@@ -48,6 +48,7 @@
 // a few linear passes; 600K facets take about 0.3 s of CPU here.
 #include "segment.hpp"
 
+#include "bits.hpp"
 #include "error.hpp"
 
 #include <algorithm>
@@ -104,7 +105,7 @@ public:
     }
 
 private:
-    size_t bucket(uint64_t d) const { return d == last_ ? 0 : size_t(64 - __builtin_clzll(d ^ last_)); }
+    size_t bucket(uint64_t d) const { return d == last_ ? 0 : size_t(64 - count_leading_zeros(uint64_t(d ^ last_))); }
     vector<Front> buckets_[65];
     uint64_t last_ = 0;
     size_t size_ = 0;

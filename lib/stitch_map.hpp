@@ -7,11 +7,11 @@
 //   u64 checksum: FNV-1a 64 of every byte before it.
 #pragma once
 
+#include "memory.hpp"
 #include "types.hpp"
 
 #include <cstddef>
 #include <cstdint>
-#include "memory.hpp"
 
 namespace iseam {
 

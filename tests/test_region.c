@@ -15,11 +15,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef CL_TARGET_OPENCL_VERSION
+#define CL_TARGET_OPENCL_VERSION 120
+#endif
+#include <CL/cl.h>
+
 #include "crafted.h"
 #include "iseam/iseam.h"
 #include "models.h"
 
 static iseam_runtime* g_runtime = NULL; /* NULL: no OpenCL device, reference only */
+static cl_context g_context;
+static cl_command_queue g_queue;
+
 
 static const iseam_format kFormats[4] = {ISEAM_FORMAT_UINT8, ISEAM_FORMAT_UINT16, ISEAM_FORMAT_HALF,
                                          ISEAM_FORMAT_FLOAT32};
@@ -27,6 +35,22 @@ static const iseam_format kFormats[4] = {ISEAM_FORMAT_UINT8, ISEAM_FORMAT_UINT16
 static void expect_ok(iseam_status s, const char* what) {
     if (s != ISEAM_STATUS_OK) print_error("%s: %s (%s)\n", what, iseam_status_name(s), iseam_last_error());
     assert_int_equal(s, ISEAM_STATUS_OK);
+}
+
+/* The region stitch of `bytes` (an image like img) in a cl_mem buffer of the
+ * runtime's context, read back into out. */
+static void region_in_cl_buffer(const iseam_device_map* dmap, uint32_t level, const host_image* img, const uint8_t* bytes,
+                             const iseam_rect* rects, size_t n, const iseam_stitch_options* o, uint8_t* out) {
+    cl_int e = CL_SUCCESS;
+    cl_mem buffer = clCreateBuffer(g_context, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, img->size, (void*)bytes, &e);
+    assert_int_equal(e, CL_SUCCESS);
+    iseam_cl_image ci = {buffer, 0, img->image.width, img->image.height, img->image.channels, img->image.format,
+                         img->image.row_pitch};
+    expect_ok(iseam_runtime_apply_cl_buffer_region(g_runtime, dmap, level, &ci, rects, n, o),
+              "iseam_runtime_apply_cl_buffer_region");
+    expect_ok(iseam_runtime_finish(g_runtime), "iseam_runtime_finish");
+    assert_int_equal(clEnqueueReadBuffer(g_queue, buffer, CL_TRUE, 0, img->size, out, 0, NULL, NULL), CL_SUCCESS);
+    clReleaseMemObject(buffer);
 }
 
 /* Cases where the full stitch of the changed image rewrote some texel (the
@@ -111,8 +135,14 @@ static void check_region(const iseam_stitch_map* map, const iseam_device_map* dm
         memcpy(part, changed.bytes, img->size);
         expect_ok(iseam_runtime_apply_region(g_runtime, dmap, level, &pi, rects, n, &o), "iseam_runtime_apply_region");
         if (memcmp(full, part, img->size) != 0) {
-            print_error("OpenCL: level %u format %d channels %u srgb %d: region differs from a full stitch\n", level,
-                        (int)img->image.format, img->image.channels, srgb);
+            print_error("runtime, host image: level %u format %d channels %u srgb %d: region differs from a full "
+                        "stitch\n", level, (int)img->image.format, img->image.channels, srgb);
+            fail();
+        }
+        region_in_cl_buffer(dmap, level, img, changed.bytes, rects, n, &o, part);
+        if (memcmp(full, part, img->size) != 0) {
+            print_error("OpenCL buffer: level %u format %d channels %u srgb %d: region differs from a full stitch\n",
+                        level, (int)img->image.format, img->image.channels, srgb);
             fail();
         }
     }
@@ -274,6 +304,18 @@ static void bad_rectangles_are_refused_and_the_image_untouched(void** state) {
         if (dmap)
             assert_int_equal(iseam_runtime_apply_region(g_runtime, dmap, 0, &img.image, &outside[i], 1, NULL),
                              ISEAM_STATUS_INVALID_ARGUMENT);
+        if (dmap) {
+            cl_int e = CL_SUCCESS;
+            cl_mem buffer = clCreateBuffer(g_context, CL_MEM_READ_WRITE, img.size, NULL, &e);
+            assert_int_equal(e, CL_SUCCESS);
+            iseam_cl_image ci = {buffer, 0, 20, 10, 3, ISEAM_FORMAT_UINT8, 0};
+            assert_int_equal(iseam_runtime_apply_cl_buffer_region(g_runtime, dmap, 0, &ci, &outside[i], 1, NULL),
+                             ISEAM_STATUS_INVALID_ARGUMENT);
+            ci.width = 21;
+            assert_int_equal(iseam_runtime_apply_cl_buffer_region(g_runtime, dmap, 0, &ci, NULL, 0, NULL),
+                             ISEAM_STATUS_SIZE_MISMATCH);
+            clReleaseMemObject(buffer);
+        }
     }
     assert_int_equal(iseam_stitch_map_apply_region(cm.map, 0, &img.image, NULL, 2, NULL),
                      ISEAM_STATUS_INVALID_ARGUMENT);
@@ -303,9 +345,14 @@ static void bad_rectangles_are_refused_and_the_image_untouched(void** state) {
 
 int main(void) {
     size_t devices = 0;
-    if (iseam_device_count(&devices) == ISEAM_STATUS_OK && devices > 0)
+    if (iseam_device_count(&devices) == ISEAM_STATUS_OK && devices > 0) {
         expect_ok(iseam_runtime_create(NULL, &g_runtime), "iseam_runtime_create");
-    else
+        iseam_runtime_info info;
+        info.struct_size = sizeof info;
+        expect_ok(iseam_runtime_get_info(g_runtime, &info), "iseam_runtime_get_info");
+        g_context = (cl_context)info.context;
+        g_queue = (cl_command_queue)info.command_queue;
+    } else
         printf("no OpenCL device: the reference path only\n");
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(crafted_maps_random_rectangles),

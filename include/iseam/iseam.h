@@ -675,10 +675,13 @@ ISEAM_API void iseam_device_map_destroy(iseam_device_map* map);
 ISEAM_API iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
                                            const iseam_image* image, const iseam_stitch_options* options);
 
-/* Partial re-stitch on the device, like iseam_stitch_map_apply_region(): the
- * selected rows are gathered on the host (a device map keeps a host copy of
- * its rows for this, the size of the .ism) and run with the same kernels, so
- * the result is bit-identical to a full iseam_runtime_apply(). */
+/* Partial re-stitch of an image in host memory, as iseam_stitch_map_apply_region()
+ * (bit-identical to a full iseam_runtime_apply()). The rows are selected
+ * from a host copy of the map that the device map keeps (the size of the
+ * .ism) and, being few, are applied on the host with the arithmetic the
+ * kernels reproduce: sending a whole image to a device and back for them
+ * would cost more than the rows. For images that live on the device, see
+ * iseam_runtime_apply_cl_buffer_region(). */
 ISEAM_API iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_device_map* map,
                                                   uint32_t level, const iseam_image* image, const iseam_rect* rects,
                                                   size_t rect_count, const iseam_stitch_options* options);
@@ -700,6 +703,15 @@ typedef struct iseam_cl_image {
 ISEAM_API iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map,
                                                      uint32_t level, const iseam_cl_image* image,
                                                      const iseam_stitch_options* options);
+/* Partial re-stitch of an image in a cl_mem buffer (a texture painted on the
+ * device): the rows the rectangles make stale, selected as in
+ * iseam_stitch_map_apply_region(), are uploaded and run with the usual
+ * kernels; enqueued like iseam_runtime_apply_cl_buffer(). The result equals
+ * a full iseam_runtime_apply_cl_buffer() of the changed image, bit for bit. */
+ISEAM_API iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const iseam_device_map* map,
+                                                           uint32_t level, const iseam_cl_image* image,
+                                                           const iseam_rect* rects, size_t rect_count,
+                                                           const iseam_stitch_options* options);
 /* Waits until everything enqueued on the runtime's queue has completed. */
 ISEAM_API iseam_status iseam_runtime_finish(iseam_runtime* runtime);
 

@@ -1,10 +1,10 @@
 #include "runtime/cl_loader.hpp"
 
 #include "error.hpp"
+#include "memory.hpp"
 
 #include <cstdlib>
 #include <mutex>
-#include "memory.hpp"
 #if defined(_WIN32)
 #ifndef NOMINMAX
 #define NOMINMAX

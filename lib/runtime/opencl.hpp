@@ -9,11 +9,11 @@
 #endif
 #include <CL/cl.h>
 
+#include "memory.hpp"
 #include "runtime/regions.hpp"
 #include "types.hpp"
 
 #include <cstdint>
-#include "memory.hpp"
 
 namespace iseam {
 namespace opencl {

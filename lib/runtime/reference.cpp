@@ -127,23 +127,93 @@ struct Converter {
     }
 };
 
-// Copy rows with the pixel size known at compile time for the common sizes,
-// so each copy is a load and a store rather than a call to memmove.
-template <size_t N, class At>
-void copy_rows_n(const StitchWave& wave, At at) {
-    for (size_t r = 0; r < wave.dst.size(); ++r) std::memcpy(at(wave.dst[r]), at(wave.src[r]), N);
+// A cache hint where the compiler has one (GCC, Clang), nothing elsewhere:
+// lib/ stays ISO C++.
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+    __builtin_prefetch(p);
+#else
+    (void)p;
+#endif
 }
 
-template <class At>
-void copy_rows(const StitchWave& wave, size_t pixel, At at) {
+// The rows a call applies: all of a wave's, or a selection (partial re-stitch).
+struct AllRows {
+    static constexpr bool kScattered = false;
+    size_t n;
+    size_t size() const { return n; }
+    uint32_t operator[](size_t i) const { return uint32_t(i); }
+};
+struct ListedRows {
+    static constexpr bool kScattered = true;
+    const WaveRows& rows;
+    size_t size() const { return rows.size(); }
+    uint32_t operator[](size_t i) const { return rows[i]; }
+};
+
+// Copy rows with the pixel size known at compile time for the common sizes,
+// so each copy is a load and a store rather than a call to memmove.
+template <size_t N, class Rows, class At>
+void copy_rows_n(const StitchWave& wave, const Rows& rows, At at) {
+    for (size_t i = 0; i < rows.size(); ++i) std::memcpy(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), N);
+}
+
+template <class Rows, class At>
+void copy_rows(const StitchWave& wave, const Rows& rows, size_t pixel, At at) {
     switch (pixel) {
-        case 1: return copy_rows_n<1>(wave, at);
-        case 2: return copy_rows_n<2>(wave, at);
-        case 4: return copy_rows_n<4>(wave, at);
-        case 8: return copy_rows_n<8>(wave, at);
-        case 16: return copy_rows_n<16>(wave, at);
+        case 1: return copy_rows_n<1>(wave, rows, at);
+        case 2: return copy_rows_n<2>(wave, rows, at);
+        case 4: return copy_rows_n<4>(wave, rows, at);
+        case 8: return copy_rows_n<8>(wave, rows, at);
+        case 16: return copy_rows_n<16>(wave, rows, at);
         default:
-            for (size_t r = 0; r < wave.dst.size(); ++r) std::memmove(at(wave.dst[r]), at(wave.src[r]), pixel);
+            for (size_t i = 0; i < rows.size(); ++i) std::memmove(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), pixel);
+    }
+}
+
+// Rows of any kind: weighted ones through float, single terms of weight 1 as
+// bit copies.
+template <class Rows, class At>
+void weighted_rows(const StitchWave& wave, const Rows& rows, size_t pixel, const Converter& conv, uint32_t channels,
+                   At at) {
+    // A weighted row is long, so few rows' loads are in flight at once and
+    // each waits for its scattered sources: ask for those of a row kAhead
+    // places on (a hint, as in cl/stitch.cl).
+    // Listed rows are scattered through the wave too: their offsets and
+    // destination further on, their sources' indices nearer, then the texels.
+    constexpr size_t kAhead = 8;
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (Rows::kScattered && i + 4 * kAhead < rows.size()) {
+            const uint32_t far = rows[i + 4 * kAhead];
+            prefetch(&wave.offsets[far]);
+            prefetch(&wave.dst[far]);
+        }
+        if (Rows::kScattered && i + 2 * kAhead < rows.size()) {
+            const uint32_t near = rows[i + 2 * kAhead];
+            prefetch(&wave.src[wave.offsets[near]]);
+            prefetch(&wave.weights[wave.offsets[near]]);
+            prefetch(at(wave.dst[near]));
+        }
+        if (i + kAhead < rows.size()) {
+            const uint32_t ahead = rows[i + kAhead];
+            for (uint32_t k = wave.offsets[ahead]; k < wave.offsets[ahead + 1]; ++k) prefetch(at(wave.src[k]));
+        }
+        const uint32_t r = rows[i], k0 = wave.offsets[r], k1 = wave.offsets[r + 1];
+        uint8_t* out = at(wave.dst[r]);
+        if (k1 - k0 == 1 && wave.weights[k0] == 1.0f) {
+            std::memmove(out, at(wave.src[k0]), pixel);
+            continue;
+        }
+        float acc[4] = {0, 0, 0, 0};
+        for (uint32_t k = k0; k < k1; ++k) {
+            const uint8_t* in = at(wave.src[k]);
+            const float wk = wave.weights[k];
+            for (uint32_t c = 0; c < channels; ++c) {
+                const float term = wk * conv.decode(in, c);
+                acc[c] = k == k0 ? term : acc[c] + term;
+            }
+        }
+        for (uint32_t c = 0; c < channels; ++c) conv.encode(acc[c], out, c);
     }
 }
 
@@ -159,7 +229,7 @@ void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& ima
     stitch_level_reference(lv, image, srgb);
 }
 
-void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb) {
+void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb, const vector<WaveRows>* rows) {
     const size_t cb = format_bytes(image.format);
     ISEAM_CHECK(cb != 0 && image.channels >= 1 && image.channels <= 4 && image.data != nullptr,
                 ISEAM_STATUS_INVALID_ARGUMENT, "stitch: invalid image (format %d, %u channels)", int(image.format),
@@ -178,35 +248,14 @@ void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool 
                      : image.data + size_t(index / w) * pitch + size_t(index % w) * pixel;
     };
 
-    for (const StitchWave& wave : lv.waves) {
-        if (wave.copies_only() && wave.src.size() == wave.dst.size()) {
-            copy_rows(wave, pixel, at);
-            continue;
-        }
-        // A weighted row is long, so few rows' loads are in flight at once and
-        // each waits for its scattered sources: ask for those of a row kAhead
-        // places on (a hint, as in cl/stitch.cl).
-        constexpr size_t kAhead = 8;
-        for (size_t r = 0; r < wave.dst.size(); ++r) {
-            if (r + kAhead < wave.dst.size())
-                for (uint32_t k = wave.offsets[r + kAhead]; k < wave.offsets[r + kAhead + 1]; ++k)
-                    __builtin_prefetch(at(wave.src[k]));
-            const uint32_t k0 = wave.offsets[r], k1 = wave.offsets[r + 1];
-            uint8_t* out = at(wave.dst[r]);
-            if (k1 - k0 == 1 && wave.weights[k0] == 1.0f) {
-                std::memmove(out, at(wave.src[k0]), pixel);
-                continue;
-            }
-            float acc[4] = {0, 0, 0, 0};
-            for (uint32_t k = k0; k < k1; ++k) {
-                const uint8_t* in = at(wave.src[k]);
-                const float wk = wave.weights[k];
-                for (uint32_t c = 0; c < image.channels; ++c) {
-                    const float term = wk * conv.decode(in, c);
-                    acc[c] = k == k0 ? term : acc[c] + term;
-                }
-            }
-            for (uint32_t c = 0; c < image.channels; ++c) conv.encode(acc[c], out, c);
+    for (size_t wv = 0; wv < lv.waves.size(); ++wv) {
+        const StitchWave& wave = lv.waves[wv];
+        if (rows) {
+            weighted_rows(wave, ListedRows{(*rows)[wv]}, pixel, conv, image.channels, at);
+        } else if (wave.copies_only() && wave.src.size() == wave.dst.size()) {
+            copy_rows(wave, AllRows{wave.dst.size()}, pixel, at);
+        } else {
+            weighted_rows(wave, AllRows{wave.dst.size()}, pixel, conv, image.channels, at);
         }
     }
 }

@@ -2,6 +2,7 @@
 // (OpenCL) must reproduce bit for bit.
 #pragma once
 
+#include "runtime/regions.hpp"
 #include "types.hpp"
 
 namespace iseam {
@@ -12,8 +13,9 @@ namespace iseam {
 // (integer formats). srgb: uint8 values are decoded to linear before and
 // encoded after weighted rows. image must have the level's size (checked).
 void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& image, bool srgb);
-// The same for one level, whose size the caller has checked (partial
-// re-stitch runs it on the selected rows).
-void stitch_level_reference(const StitchLevel& level, const ImageView& image, bool srgb);
+// The same for one level, whose size the caller has checked; rows: only
+// these rows of each wave (partial re-stitch), NULL for all.
+void stitch_level_reference(const StitchLevel& level, const ImageView& image, bool srgb,
+                            const vector<WaveRows>* rows = nullptr);
 
 }  // namespace iseam

@@ -1,5 +1,6 @@
 #include "runtime/regions.hpp"
 
+#include "bits.hpp"
 #include "error.hpp"
 
 #include <algorithm>
@@ -13,33 +14,31 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     const size_t tiles = size_t(tiles_x_) * tiles_y;
     wave_begin_.push_back(0);
     for (const StitchWave& w : level.waves) wave_begin_.push_back(wave_begin_.back() + uint32_t(w.dst.size()));
-    auto tile_of = [&](uint32_t index) {
-        return (index / width_ >> kTileShift) * tiles_x_ + ((index % width_) >> kTileShift);
-    };
-
-    // Rows by tile, in two passes over each row's distinct tiles (count, fill);
-    // rows visited in ascending order, so each tile's list is ascending.
-    vector<uint32_t> row_tiles;
-    auto each_row = [&](auto&& f) {
+    // Every texel a row touches (its destination and sources) as an entry of
+    // that texel's tile: the row and the texel's place in the tile, so that a
+    // selection tests texels without reading the rows. Two passes (count,
+    // fill); rows in ascending order.
+    auto each_texel = [&](auto&& f) {
         uint32_t g = 0;
         for (const StitchWave& w : level.waves)
             for (size_t r = 0; r < w.dst.size(); ++r, ++g) {
-                row_tiles.assign(1, tile_of(w.dst[r]));
-                for (uint32_t k = w.offsets[r]; k < w.offsets[r + 1]; ++k) row_tiles.push_back(tile_of(w.src[k]));
-                std::sort(row_tiles.begin(), row_tiles.end());
-                row_tiles.erase(std::unique(row_tiles.begin(), row_tiles.end()), row_tiles.end());
-                f(g);
+                f(g, w.dst[r]);
+                for (uint32_t k = w.offsets[r]; k < w.offsets[r + 1]; ++k) f(g, w.src[k]);
             }
     };
+    auto tile_of = [&](uint32_t x, uint32_t y) { return size_t(y >> kTileShift) * tiles_x_ + (x >> kTileShift); };
+    constexpr uint32_t kMask = (1u << kTileShift) - 1;
     tile_offsets_.assign(tiles + 1, 0);
-    each_row([&](uint32_t) {
-        for (uint32_t t : row_tiles) ++tile_offsets_[t + 1];
-    });
+    each_texel([&](uint32_t, uint32_t index) { ++tile_offsets_[tile_of(index % width_, index / width_) + 1]; });
     for (size_t t = 0; t < tiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
     tile_rows_.resize(tile_offsets_.back());
+    tile_texels_.resize(tile_offsets_.back());
     vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
-    each_row([&](uint32_t g) {
-        for (uint32_t t : row_tiles) tile_rows_[fill[t]++] = g;
+    each_texel([&](uint32_t g, uint32_t index) {
+        const uint32_t x = index % width_, y = index / width_;
+        const uint32_t i = fill[tile_of(x, y)]++;
+        tile_rows_[i] = g;
+        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
     });
 
     // Dependencies: the row that writes each texel (at most one per level),
@@ -70,26 +69,16 @@ RegionIndex::RegionIndex(const StitchLevel& level)
 }
 
 vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<TexelRect>& rects) const {
-    auto inside = [&](uint32_t index) {
-        const uint32_t x = index % width_, y = index / width_;
-        for (const TexelRect& r : rects)
-            if (x - r.x < r.width && y - r.y < r.height) return true;  // unsigned: x >= r.x and x < r.x + width
-        return false;
-    };
-    auto wave_of = [&](uint32_t g) {
-        return uint32_t(std::upper_bound(wave_begin_.begin(), wave_begin_.end(), g) - wave_begin_.begin()) - 1;
-    };
-    auto touches = [&](uint32_t g) {
-        const uint32_t w = wave_of(g), r = g - wave_begin_[w];
-        const StitchWave& wave = level.waves[w];
-        if (inside(wave.dst[r])) return true;
-        for (uint32_t k = wave.offsets[r]; k < wave.offsets[r + 1]; ++k)
-            if (inside(wave.src[k])) return true;
-        return false;
-    };
+    // Selected rows as a bit set over the level's rows (no sorting; rows come
+    // out in wave order, ascending within a wave).
+    const uint32_t rows = wave_begin_.back();
+    vector<uint64_t> selected((size_t(rows) + 63) / 64, 0);
+    auto mark = [&](uint32_t g) { selected[g >> 6] |= uint64_t(1) << (g & 63); };
 
-    // Seeds: rows listed in a tile a rect overlaps that have a texel in a rect.
-    vector<uint32_t> pending;
+    // Seeds: the rows with a texel in a rect, from the entries of the tiles it
+    // overlaps (all of a tile inside the rect, else each entry's texel tested
+    // against this rect: a texel in another rect is found from that one's tiles).
+    constexpr uint32_t kTile = 1u << kTileShift, kMask = kTile - 1;
     for (const TexelRect& r : rects) {
         if (r.width == 0 || r.height == 0) continue;
         const uint32_t tx0 = r.x >> kTileShift, tx1 = (r.x + r.width - 1) >> kTileShift;
@@ -97,26 +86,33 @@ vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<Texe
         for (uint32_t ty = ty0; ty <= ty1; ++ty)
             for (uint32_t tx = tx0; tx <= tx1; ++tx) {
                 const size_t t = size_t(ty) * tiles_x_ + tx;
-                pending.insert(pending.end(), tile_rows_.begin() + tile_offsets_[t],
-                               tile_rows_.begin() + tile_offsets_[t + 1]);
+                const uint32_t x0 = tx * kTile, y0 = ty * kTile;
+                const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
+                                     uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
+                for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
+                    const uint32_t x = x0 + (tile_texels_[i] & kMask), y = y0 + (tile_texels_[i] >> kTileShift);
+                    // unsigned: x >= r.x and x < r.x + width
+                    if (covered || (x - r.x < r.width && y - r.y < r.height)) mark(tile_rows_[i]);
+                }
             }
     }
-    std::sort(pending.begin(), pending.end());
-    pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
-    pending.erase(std::remove_if(pending.begin(), pending.end(), [&](uint32_t g) { return !touches(g); }),
-                  pending.end());
 
-    // Closure, wave by wave: a selected row's readers (all in later waves)
-    // join the pending rows, which stay sorted from the current wave on.
+    // Closure, wave by wave: a selected row's readers (all in later waves,
+    // so at bits not yet visited) are selected too.
     vector<WaveRows> out(level.waves.size());
-    size_t i = 0;
     for (size_t w = 0; w < level.waves.size(); ++w) {
-        std::sort(pending.begin() + std::ptrdiff_t(i), pending.end());
-        pending.erase(std::unique(pending.begin() + std::ptrdiff_t(i), pending.end()), pending.end());
-        for (; i < pending.size() && pending[i] < wave_begin_[w + 1]; ++i) {
-            const uint32_t g = pending[i];
-            out[w].push_back(g - wave_begin_[w]);
-            pending.insert(pending.end(), dep_rows_.begin() + dep_offsets_[g], dep_rows_.begin() + dep_offsets_[g + 1]);
+        const uint32_t begin = wave_begin_[w], end = wave_begin_[w + 1];
+        for (uint32_t word = begin >> 6; begin < end && word <= (end - 1) >> 6; ++word) {
+            uint64_t in_wave = ~uint64_t(0);  // this word's bits of rows [begin, end)
+            if (word == begin >> 6) in_wave &= ~uint64_t(0) << (begin & 63);
+            if (word == (end - 1) >> 6 && (end & 63)) in_wave &= (uint64_t(1) << (end & 63)) - 1;
+            uint64_t bits = selected[word] & in_wave;
+            while (bits) {
+                const uint32_t g = word * 64 + uint32_t(count_trailing_zeros(bits));
+                bits &= bits - 1;
+                out[w].push_back(g - begin);
+                for (uint32_t i = dep_offsets_[g]; i < dep_offsets_[g + 1]; ++i) mark(dep_rows_[i]);
+            }
         }
     }
     return out;

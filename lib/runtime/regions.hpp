@@ -23,8 +23,8 @@ struct TexelRect {
 // Rows of one wave, as indices into the wave, ascending.
 using WaveRows = vector<uint32_t>;
 
-// Built once per level (O(terms)): the rows touching each 32 x 32 tile and,
-// per row, the rows of later waves that read its destination.
+// Built once per level (O(terms)): for each 32 x 32 tile the rows with a
+// texel in it and, per row, the rows of later waves that read its destination.
 class RegionIndex : public Allocated {
 public:
     explicit RegionIndex(const StitchLevel& level);
@@ -37,7 +37,8 @@ private:
     static constexpr uint32_t kTileShift = 5;  // 32 x 32 texels
     uint32_t width_ = 0, tiles_x_ = 0;
     vector<uint32_t> wave_begin_;                 // wave w's rows are the global rows [begin[w], begin[w+1])
-    vector<uint32_t> tile_offsets_, tile_rows_;   // tile -> global rows with a texel in it, ascending
+    vector<uint32_t> tile_offsets_, tile_rows_;   // tile -> entries: the global row of each texel in it
+    vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x
     vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
 };
 

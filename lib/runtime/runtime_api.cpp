@@ -5,6 +5,8 @@
 #include "error.hpp"
 #include "map_handles.hpp"
 #include "runtime/opencl.hpp"
+#include "runtime/reference.hpp"
+#include "runtime/regions.hpp"
 #include "runtime/runtime_handles.hpp"
 #include "stitch_map.hpp"
 
@@ -47,6 +49,17 @@ void check_image_fields(uint32_t width, uint32_t height, uint32_t channels, isea
     ISEAM_CHECK(channels >= 1 && channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT, "image has %u channels, expected 1 to 4",
                 channels);
     ISEAM_CHECK(iseam_format_size(format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "unknown image format %d", int(format));
+}
+
+// An iseam_cl_image's geometry, row_pitch resolved.
+opencl::ImageGeometry geometry_of(const iseam_cl_image& image) {
+    opencl::ImageGeometry g;
+    g.width = image.width;
+    g.height = image.height;
+    g.channels = image.channels;
+    g.format = image.format;
+    g.row_pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * g.pixel();
+    return g;
 }
 
 }  // namespace
@@ -158,14 +171,12 @@ iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_devi
         const StitchMap& host = map->map->host;
         const StitchLevel& l = checked_level(host, level, v);
         const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_region");
-        StitchMap selection;
-        selection.filter = host.filter;
-        selection.width = l.width;
-        selection.height = l.height;
-        selection.levels.push_back(select_rows(l, map->map->regions.get(host, level).select(l, r)));
-        if (selection.levels[0].waves.empty()) return;
-        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection, false));
-        runtime->rt->apply_host(*device, 0, v, srgb);
+        // A host image: the selected rows run here, with the arithmetic the
+        // kernels reproduce bit for bit. Through the device, a few thousand
+        // rows would cost a transfer of the whole image each way (GPUs) or
+        // the fixed cost of a launch (CPU devices), more than the rows.
+        const vector<WaveRows> rows = map->map->regions.get(host, level).select(l, r);
+        stitch_level_reference(l, v, srgb, &rows);
     });
 }
 
@@ -175,13 +186,38 @@ iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_d
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
         const bool srgb = srgb_of(options);
         check_image_fields(image->width, image->height, image->channels, image->format);
-        opencl::ImageGeometry g;
-        g.width = image->width;
-        g.height = image->height;
-        g.channels = image->channels;
-        g.format = image->format;
-        g.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * g.pixel();
-        runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
+        runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset,
+                                  geometry_of(*image), srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const iseam_device_map* map,
+                                                  uint32_t level, const iseam_cl_image* image, const iseam_rect* rects,
+                                                  size_t rect_count, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
+        const bool srgb = srgb_of(options);
+        check_image_fields(image->width, image->height, image->channels, image->format);
+        const opencl::ImageGeometry g = geometry_of(*image);
+        const StitchMap& host = map->map->host;
+        ISEAM_CHECK(level < host.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
+                    level, host.levels.size());
+        const StitchLevel& l = host.levels[level];
+        ISEAM_CHECK(g.width == l.width && g.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
+                    "image is %ux%u but level %u of the stitch map is %ux%u", g.width, g.height, level, l.width,
+                    l.height);
+        const vector<TexelRect> r =
+            checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
+        // The selected rows as a map of their own, uploaded and run with the
+        // usual kernels; released at once (OpenCL keeps it until the kernels
+        // that use it have run).
+        StitchMap selection;
+        selection.filter = host.filter;
+        selection.width = l.width;
+        selection.height = l.height;
+        selection.levels.push_back(select_rows(l, map->map->regions.get(host, level).select(l, r)));
+        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection, false));
+        runtime->rt->apply_buffer(*device, 0, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
     });
 }
 

@@ -4,9 +4,10 @@
 // device's division or pow() accuracy.
 #pragma once
 
+#include "memory.hpp"
+
 #include <cstddef>
 #include <cstdint>
-#include "memory.hpp"
 
 namespace iseam {
 

@@ -317,6 +317,8 @@ FUNCTIONS = {
                                              c_size_t, POINTER(StitchOptions)]),
     "iseam_runtime_apply_cl_buffer": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(ClImage),
                                                 POINTER(StitchOptions)]),
+    "iseam_runtime_apply_cl_buffer_region": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(ClImage),
+                                                       POINTER(Rect), c_size_t, POINTER(StitchOptions)]),
     "iseam_runtime_finish": (_STATUS, [RuntimeRef]),
 }
 

@@ -180,10 +180,11 @@ class Runtime(ObjectRef):
                                                                                   rects[1], opts))
 
     def apply_cl_buffer(self, stitch_map, buffer, width, height, channels, format, *, offset=0, row_pitch=0,
-                        level=0, srgb=False):
+                        level=0, srgb=False, region=None, regions=None):
         """Enqueues a stitch of an image in a cl_mem buffer of this runtime's
         context and returns without waiting (see finish()). format: an
-        iseam.Format or a numpy dtype."""
+        iseam.Format or a numpy dtype. region / regions: partial re-stitch,
+        as in StitchMap.apply()."""
         dmap = self._device_map(stitch_map)
         if not isinstance(format, Format):
             import numpy as np
@@ -195,8 +196,13 @@ class Runtime(ObjectRef):
             format = fmt
         img = ClImage(_cl_handle(buffer, "buffer"), offset, _u32(width, "width"), _u32(height, "height"),
                       _u32(channels, "channels"), format, row_pitch)
-        lib.iseam_runtime_apply_cl_buffer(self._ptr, dmap._ptr, _u32(level, "level"), ctypes.byref(img),
-                                          stitch_options(bool(srgb)))
+        rects = as_rects(region, regions)
+        if rects is None:
+            lib.iseam_runtime_apply_cl_buffer(self._ptr, dmap._ptr, _u32(level, "level"), ctypes.byref(img),
+                                              stitch_options(bool(srgb)))
+        else:
+            lib.iseam_runtime_apply_cl_buffer_region(self._ptr, dmap._ptr, _u32(level, "level"), ctypes.byref(img),
+                                                     rects[0], rects[1], stitch_options(bool(srgb)))
 
     def finish(self):
         """Waits until everything enqueued on the runtime's queue has completed."""
