@@ -90,11 +90,14 @@ ISEAM_INLINE uint iseam_srgb_encode(__global const float* thresholds, float x) {
     return lo;
 }
 
+/* rint() of s in [0, 65535] as two additions: adding 2^23 leaves no
+ * fraction bits, so the sum is s rounded to nearest even, as rint() (and the
+ * reference's nearbyint()) rounds it; PoCL's rint() is a library call. */
 ISEAM_INLINE float iseam_clamp_scaled(float acc, float maxv) {
     float s = acc * maxv;
     if (!(s > 0.0f)) s = 0.0f;
     if (s > maxv) s = maxv;
-    return rint(s);
+    return (s + 8388608.0f) - 8388608.0f; /* not folded: OpenCL C without -cl-fast-relaxed-math keeps IEEE sums */
 }
 
 /* Channel c of a pixel as float. srgb_c: this channel goes through the sRGB

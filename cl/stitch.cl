@@ -161,3 +161,57 @@ ISEAM_WEIGHTED_KERNEL(stitch_weighted_u8, ISEAM_UINT8)
 ISEAM_WEIGHTED_KERNEL(stitch_weighted_u16, ISEAM_UINT16)
 ISEAM_WEIGHTED_KERNEL(stitch_weighted_f16, ISEAM_HALF)
 ISEAM_WEIGHTED_KERNEL(stitch_weighted_f32, ISEAM_FLOAT32)
+
+/* RGBA8 on tightly packed, 4-byte aligned rows (the common texture): each
+ * term one 4-byte load of a uchar4, decoded through the same table, summed
+ * in the same order and encoded by the same rules as iseam_weighted_row, so
+ * the bits are those of every other path. `texels` bounds every index. */
+ISEAM_INLINE float4 iseam_decode_rgba8(uchar4 p, uint colour, __global const float* lut) {
+    return (float4)(lut[colour + p.x], lut[colour + p.y], lut[colour + p.z], lut[LUT_UNORM8 + p.w]);
+}
+ISEAM_INLINE uchar iseam_encode_u8(float acc, int srgb_c, __global const float* lut) {
+    return srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
+}
+
+__kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_units, ulong texels, int srgb,
+                                          __global const uint* map, uint dst_base, uint off_base, uint src_base,
+                                          uint weight_base, uint rows, uint terms, __global const float* lut,
+                                          uint per_item) {
+    image += base_units;
+    const uint colour = srgb ? LUT_SRGB_DECODE : LUT_UNORM8;
+    uint first = (uint)get_global_id(0) * per_item;
+    uint end = min(first + per_item, rows);
+    for (uint r = first; r < end; ++r) {
+        if (r + ISEAM_AHEAD < end) {
+            uint a0 = map[off_base + r + ISEAM_AHEAD], a1 = min(min(map[off_base + r + ISEAM_AHEAD + 1u], terms), a0 + 8u);
+            for (uint k = a0; k < a1; ++k) {
+                uint s = map[src_base + k];
+                if ((ulong)s < texels) ISEAM_PREFETCH(image + s, (size_t)4);
+            }
+        }
+        uint k0 = map[off_base + r], k1 = map[off_base + r + 1u];
+        if (k0 >= k1 || k1 > terms) continue;
+        uint d = map[dst_base + r], s = map[src_base + k0];
+        if ((ulong)d >= texels || (ulong)s >= texels) continue;
+        float w = as_float(map[weight_base + k0]);
+        if (k1 - k0 == 1u && w == 1.0f) {
+            image[d] = image[s];
+            continue;
+        }
+        float4 acc = w * iseam_decode_rgba8(image[s], colour, lut);
+        bool bad = false;
+        for (uint k = k0 + 1u; k < k1; ++k) {
+            s = map[src_base + k];
+            if ((ulong)s >= texels) {
+                bad = true;
+                break;
+            }
+            w = as_float(map[weight_base + k]);
+            float4 term = w * iseam_decode_rgba8(image[s], colour, lut);
+            acc = acc + term;
+        }
+        if (bad) continue;
+        image[d] = (uchar4)(iseam_encode_u8(acc.x, srgb, lut), iseam_encode_u8(acc.y, srgb, lut),
+                            iseam_encode_u8(acc.z, srgb, lut), iseam_encode_u8(acc.w, 0, lut));
+    }
+}

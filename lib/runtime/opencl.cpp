@@ -406,6 +406,7 @@ void Runtime::init_program() {
         for (int i = 0; i < 3; ++i) copy_[i] = make(copy_names[i]);
         for (int i = 0; i < 3; ++i) copy_tight_[i] = make(copy_tight_names[i]);
         for (int i = 0; i < 4; ++i) weighted_[i] = make(weighted_names[i]);
+        weighted_rgba8_tight_ = make("stitch_weighted_rgba8_tight");
         // a power of two no larger than every kernel's limit
         local_size_ = 1;
         while (local_size_ * 2 <= local) local_size_ *= 2;
@@ -418,6 +419,7 @@ void Runtime::init_program() {
             if (k) cl().clReleaseKernel(k);
         for (cl_kernel& k : weighted_)
             if (k) cl().clReleaseKernel(k);
+        if (weighted_rgba8_tight_) cl().clReleaseKernel(weighted_rgba8_tight_);
         release_program(context_, device_.device);
         throw;
     }
@@ -431,6 +433,7 @@ Runtime::~Runtime() {
         if (k) cl().clReleaseKernel(k);
     for (cl_kernel k : weighted_)
         if (k) cl().clReleaseKernel(k);
+    if (weighted_rgba8_tight_) cl().clReleaseKernel(weighted_rgba8_tight_);
     release_program(context_, device_.device);
     if (queue_) cl().clReleaseCommandQueue(queue_);
     if (context_) cl().clReleaseContext(context_);
@@ -532,7 +535,11 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
         ISEAM_CHECK(uint64_t(w.dst_base) + w.rows <= words && end <= words &&
                         (w.copies || uint64_t(w.off_base) + w.rows + 1 <= words),
                     ISEAM_STATUS_INTERNAL_ERROR, "device map wave layout exceeds its buffer (%u words)", words);
-        cl_kernel k = w.copies ? (tight ? copy_tight_[unit] : copy_[unit]) : weighted_[g.format];
+        // RGBA8 in whole 4-byte words: the packed weighted kernel.
+        const bool rgba8_words = g.format == ISEAM_FORMAT_UINT8 && pixel == 4 && tight && unit == 2;
+        cl_kernel k = w.copies        ? (tight ? copy_tight_[unit] : copy_[unit])
+                      : rgba8_words ? weighted_rgba8_tight_
+                                    : weighted_[g.format];
         cl_uint i = 0;
         // the image's geometry, as cl/common.cl iseam_texel_offset takes it
         auto set_geometry = [&] {
@@ -556,6 +563,19 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.dst_base));
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
+            set_arg(k, i++, per_item);
+        } else if (rgba8_words) {
+            set_arg(k, i++, cl_ulong(base >> 2));
+            set_arg(k, i++, texels);
+            set_arg(k, i++, srgb_flag);
+            set_arg(k, i++, l.buffer);
+            set_arg(k, i++, cl_uint(w.dst_base));
+            set_arg(k, i++, cl_uint(w.off_base));
+            set_arg(k, i++, cl_uint(w.src_base));
+            set_arg(k, i++, cl_uint(w.weight_base));
+            set_arg(k, i++, cl_uint(w.rows));
+            set_arg(k, i++, cl_uint(w.terms));
+            set_arg(k, i++, lut_);
             set_arg(k, i++, per_item);
         } else {
             set_geometry();

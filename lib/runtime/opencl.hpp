@@ -134,6 +134,7 @@ private:
     cl_kernel copy_[3] = {nullptr, nullptr, nullptr};        // any pitch; units of 1, 2, 4 bytes
     cl_kernel copy_tight_[3] = {nullptr, nullptr, nullptr};  // pitch = width * pixel
     cl_kernel weighted_[4] = {nullptr, nullptr, nullptr, nullptr};  // by iseam_format
+    cl_kernel weighted_rgba8_tight_ = nullptr;  // RGBA8, pitch = width * 4, 4-byte aligned
     size_t local_size_ = 64;
     cl_uint rows_per_item_ = 1;  // consecutive rows per work-item (cl/stitch.cl)
     size_t local_size_max_ = 1;  // CL_KERNEL_WORK_GROUP_SIZE over the kernels
