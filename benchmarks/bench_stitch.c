@@ -681,7 +681,7 @@ static void bench_region(iseam_runtime* rt, cl_context ctx, const char* label, c
     /* the first call of each path built its index: the median is of the others */
     const double fr = median(full_ref, 9), fc = median(full_cl, 9);
     const double pr = median(part_ref + 1, 14), pc = median(part_cl + 1, 14);
-    printf("%-9s %-10s %9llu %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label,
+    printf("%-9s %-18s %9llu %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label,
            (unsigned long long)mi.rows, median(rows, 15), fr * 1e3, first_ref * 1e3, pr * 1e3, 100.0 * pr / fr,
            fc * 1e3, first_cl * 1e3, pc * 1e3, 100.0 * pc / fc);
     iseam_device_map_destroy(dmap);
@@ -702,9 +702,9 @@ static int region_table(int argc, char** argv, uint32_t s) {
            "host: iseam_stitch_map_apply[_region] (iseam_runtime_apply_region runs the same code); CL buffer:\n"
            "iseam_runtime_apply_cl_buffer[_region] + finish on an image in a cl_mem\n\n",
            info.device.name, info.device.platform, s, s);
-    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "host",
+    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "host",
            "first", "region", "%", "CL buf", "first", "region", "%");
-    printf("%-9s %-10s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms", "ms",
+    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms", "ms",
            "ms", "");
     for (int i = 1; i < argc; ++i) {
         uint32_t n, k;

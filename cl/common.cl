@@ -9,17 +9,14 @@
  * `inline` functions out of line, with the format a run-time argument). */
 #define ISEAM_INLINE inline __attribute__((always_inline))
 
-/* Formats, as iseam_format. */
-#define ISEAM_UINT8 0
-#define ISEAM_UINT16 1
-#define ISEAM_HALF 2
-#define ISEAM_FLOAT32 3
-
-/* Offsets into the conversion table (lib/runtime/tables.hpp). */
-#define LUT_UNORM8 0
-#define LUT_SRGB_DECODE 256
-#define LUT_SRGB_ENCODE 512
-#define LUT_UNORM16 768
+/* The formats (ISEAM_UINT8 ... ISEAM_FLOAT32, as iseam_format) and the
+ * conversion table's offsets (LUT_UNORM8, LUT_SRGB_DECODE, LUT_SRGB_ENCODE,
+ * LUT_UNORM16, as lib/runtime/tables.hpp) come from the host as -D build
+ * options (opencl.cpp build_options), so they are defined once. */
+#if !defined(ISEAM_UINT8) || !defined(ISEAM_UINT16) || !defined(ISEAM_HALF) || !defined(ISEAM_FLOAT32) || \
+    !defined(LUT_UNORM8) || !defined(LUT_SRGB_DECODE) || !defined(LUT_SRGB_ENCODE) || !defined(LUT_UNORM16)
+#error "build the stitch kernels with the host's -D constants (lib/runtime/opencl.cpp build_options)"
+#endif
 
 /* Little-endian loads and stores through bytes: pixels have no alignment
  * guarantee when the row pitch is arbitrary. */

@@ -542,33 +542,18 @@ static int cmd_build(int argc, char** argv) {
     } else if (quiet) {
         free_created_dirs(&created);
     } else {
-        /* Summary: sizes from the atlas, charts and fill ratio from its arrays. */
-        iseam_mesh_desc m;
-        uint32_t w = iseam_atlas_width(atlas), h = iseam_atlas_height(atlas), charts = 0;
-        double area = 0;
-        size_t f, c0 = 0;
-        const double* x = iseam_atlas_texel_coords(atlas);
-        const uint32_t* chart = iseam_atlas_facet_charts(atlas);
-        iseam_mesh_desc_init(&m);
-        iseam_atlas_get_mesh(atlas, &m);
-        for (f = 0; f < m.facet_count; ++f) {
-            size_t n = m.facet_sizes ? m.facet_sizes[f] : 3, k;
-            double a = 0;
-            if (chart && chart[f] + 1 > charts) charts = chart[f] + 1;
-            for (k = 0; k < n && x; ++k) {
-                size_t p = c0 + k, q = c0 + (k + 1) % n;
-                a += x[2 * p] * x[2 * q + 1] - x[2 * q] * x[2 * p + 1];
-            }
-            area += fabs(a) / 2;
-            c0 += n;
+        /* Summary, from the build report. */
+        iseam_report r;
+        r.struct_size = sizeof r;
+        if (iseam_atlas_get_report(atlas, &r) == ISEAM_STATUS_OK) {
+            printf("atlas %u x %u texels, filter %s, scale %u\n", r.width, r.height, iseam_filter_name(r.filter),
+                   r.scale);
+            printf("%llu facets%s, %llu chart%s, fill ratio %.3f\n", (unsigned long long)r.facets,
+                   r.quad_split ? " (the input split into quads: it has no UVs and is not all quads)" : "",
+                   (unsigned long long)r.charts, r.charts == 1 ? "" : "s", r.fill_ratio);
+        } else {
+            library_error();
         }
-        printf("atlas %u x %u texels, filter %s, scale %u\n", w, h, iseam_filter_name(iseam_atlas_filter(atlas)),
-               iseam_atlas_scale(atlas));
-        printf("%zu facets%s, %u chart%s, fill ratio %.3f\n", m.facet_count,
-               strstr(report, "\"quad_split\": true") ? " (the input split into quads: it has no UVs and is not "
-                                                         "all quads)"
-                                                       : "",
-               charts, charts == 1 ? "" : "s", w && h ? area / ((double)w * (double)h) : 0.0);
         printf("wrote %s, %s, %s\n", paths[0], paths[1], paths[2]);
         free_created_dirs(&created);
     }

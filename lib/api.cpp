@@ -102,6 +102,13 @@ ImageView view_of(const iseam_image* image, const char* what) {
     return v;
 }
 
+// A blob for the caller (freed with iseam_free): hook memory like the rest.
+static void* copy_to_blob(const void* data, size_t size) {
+    void* blob = allocate(size);
+    if (size) std::memcpy(blob, data, size);
+    return blob;
+}
+
 const StitchLevel& checked_level(const StitchMap& map, uint32_t level, const ImageView& image) {
     ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
                 level, map.levels.size());
@@ -147,7 +154,7 @@ const char* iseam_status_name(iseam_status status) {
     }
 }
 
-void iseam_free(void* blob) { std::free(blob); }
+void iseam_free(void* blob) { deallocate(blob); }
 
 const char* iseam_filter_name(iseam_filter filter) {
     switch (filter) {
@@ -268,14 +275,20 @@ iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out
     });
 }
 
+iseam_status iseam_atlas_get_report(const iseam_atlas* atlas, iseam_report* out_report) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(atlas != nullptr && out_report != nullptr);
+        check_struct_size(*out_report, "iseam_report");
+        *out_report = make_report(atlas->atlas);
+    });
+}
+
 char* iseam_atlas_report_json(const iseam_atlas* atlas) {
     char* out = nullptr;
     iseam_status s = guarded([&] {
         ISEAM_REQUIRE_ARG(atlas != nullptr);
         string json = report_json(atlas->atlas);
-        out = static_cast<char*>(std::malloc(json.size() + 1));
-        ISEAM_CHECK(out != nullptr, ISEAM_STATUS_OUT_OF_MEMORY, "out of memory");
-        std::memcpy(out, json.c_str(), json.size() + 1);
+        out = static_cast<char*>(copy_to_blob(json.c_str(), json.size() + 1));
     });
     return s == ISEAM_STATUS_OK ? out : nullptr;
 }
@@ -332,10 +345,7 @@ iseam_status iseam_stitch_map_save_memory(const iseam_stitch_map* map, void** ou
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr && out_data != nullptr && out_size != nullptr);
         vector<uint8_t> bytes = serialize_stitch_map(map->map);
-        void* blob = std::malloc(bytes.size());
-        ISEAM_CHECK(blob != nullptr, ISEAM_STATUS_OUT_OF_MEMORY, "out of memory");
-        std::memcpy(blob, bytes.data(), bytes.size());
-        *out_data = blob;
+        *out_data = copy_to_blob(bytes.data(), bytes.size());
         *out_size = bytes.size();
     });
 }
@@ -429,10 +439,7 @@ iseam_status iseam_image_read(const char* path, iseam_image* out_image) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(path != nullptr && out_image != nullptr);
         io::Image img = io::read_image(path);
-        void* data = std::malloc(img.pixels.size());
-        ISEAM_CHECK(data != nullptr, ISEAM_STATUS_OUT_OF_MEMORY, "out of memory");
-        std::memcpy(data, img.pixels.data(), img.pixels.size());
-        out_image->data = data;
+        out_image->data = copy_to_blob(img.pixels.data(), img.pixels.size());
         out_image->width = img.width;
         out_image->height = img.height;
         out_image->channels = img.channels;

@@ -240,17 +240,67 @@ Atlas build_atlas(Mesh mesh, const BuildOptions& o) {
     }
 }
 
-string report_json(const Atlas& a) {
+iseam_report make_report(const Atlas& a) {
     const Report& r = a.report;
+    iseam_report o{};
+    o.struct_size = sizeof o;
+    o.version = iseam_version_string();
+    o.filter = a.filter;
+    o.scale = a.scale;
+    o.width = a.width;
+    o.height = a.height;
+    o.quad_split = r.quad_split;
+    o.facets = r.facets;
+    o.vertices = r.vertices;
+    o.corners = r.corners;
+    o.interior_edges = r.interior_edges;
+    o.boundary_edges = r.boundary_edges;
+    o.seam_edges = r.seam_edges;
+    o.singular_vertices = r.gpp_stats.singular_vertices;
+    o.singular_plus_quarter = r.gpp_stats.plus_quarter;
+    o.singular_minus_quarter = r.gpp_stats.minus_quarter;
+    o.singular_half = r.gpp_stats.half;
+    o.degenerate_edges = r.gpp_stats.degenerate_edges;
+    o.flipped_facets = r.gpp_stats.flipped_facets;
+    o.degenerate_facets = r.gpp_stats.degenerate_facets;
+    o.gpp_max_residual = r.gpp_stats.max_residual;
+    o.required_texels = r.required_texels;
+    o.border_texels = r.border_texels;
+    o.classes = r.classes;
+    o.constrained_texels = r.constrained_texels;
+    o.constrained_inner_classes = r.constrained_inner_classes;
+    o.constrained_inner_texels = r.constrained_inner_texels;
+    o.regions = r.regions;
+    o.non_disk_regions = r.non_disk_regions;
+    o.firewall_edges = r.firewall_edges;
+    o.charts = r.charts;
+    o.largest_chart_facets = r.largest_chart_facets;
+    o.largest_chart_texels = r.largest_chart_texels;
+    o.fill_ratio = r.fill_ratio;
+    o.texel_utilisation = r.texel_utilisation;
+    o.memory_estimate_bytes = uint64_t(std::ceil(r.memory_estimate));
+    o.stitch_waves = a.stitch_map.levels.empty() ? 0 : uint32_t(a.stitch_map.levels[0].waves.size());
+    ISEAM_CHECK(r.seconds.size() <= ISEAM_REPORT_MAX_STAGES, ISEAM_STATUS_INTERNAL_ERROR,
+                "%zu build stages, more than ISEAM_REPORT_MAX_STAGES", r.seconds.size());
+    o.stage_count = uint32_t(r.seconds.size());
+    for (size_t i = 0; i < r.seconds.size(); ++i) {
+        o.stage_names[i] = r.seconds[i].first.c_str();
+        o.stage_seconds[i] = r.seconds[i].second;
+    }
+    return o;
+}
+
+string report_json(const Atlas& a) {
+    const iseam_report r = make_report(a);
     string s = "{\n";
     auto field = [&](const char* name, const string& value) { s += format("  \"%s\": %s,\n", name, value.c_str()); };
     auto num = [&](const char* name, double v) { field(name, format("%.17g", v)); };
-    auto count = [&](const char* name, size_t v) { field(name, format("%zu", v)); };
-    field("version", format("\"%s\"", iseam_version_string()));
-    field("filter", format("\"%s\"", iseam_filter_name(a.filter)));
-    count("scale", a.scale);
-    count("width", a.width);
-    count("height", a.height);
+    auto count = [&](const char* name, uint64_t v) { field(name, format("%llu", (unsigned long long)v)); };
+    field("version", format("\"%s\"", r.version));
+    field("filter", format("\"%s\"", iseam_filter_name(r.filter)));
+    count("scale", r.scale);
+    count("width", r.width);
+    count("height", r.height);
     field("quad_split", r.quad_split ? "true" : "false");
     count("facets", r.facets);
     count("vertices", r.vertices);
@@ -258,14 +308,14 @@ string report_json(const Atlas& a) {
     count("interior_edges", r.interior_edges);
     count("boundary_edges", r.boundary_edges);
     count("seam_edges", r.seam_edges);
-    count("singular_vertices", r.gpp_stats.singular_vertices);
-    count("singular_plus_quarter", r.gpp_stats.plus_quarter);
-    count("singular_minus_quarter", r.gpp_stats.minus_quarter);
-    count("singular_half", r.gpp_stats.half);
-    count("degenerate_edges", r.gpp_stats.degenerate_edges);
-    count("flipped_facets", r.gpp_stats.flipped_facets);
-    count("degenerate_facets", r.gpp_stats.degenerate_facets);
-    num("gpp_max_residual", r.gpp_stats.max_residual);
+    count("singular_vertices", r.singular_vertices);
+    count("singular_plus_quarter", r.singular_plus_quarter);
+    count("singular_minus_quarter", r.singular_minus_quarter);
+    count("singular_half", r.singular_half);
+    count("degenerate_edges", r.degenerate_edges);
+    count("flipped_facets", r.flipped_facets);
+    count("degenerate_facets", r.degenerate_facets);
+    num("gpp_max_residual", r.gpp_max_residual);
     count("required_texels", r.required_texels);
     count("border_texels", r.border_texels);
     count("classes", r.classes);
@@ -280,11 +330,11 @@ string report_json(const Atlas& a) {
     count("largest_chart_texels", r.largest_chart_texels);
     num("fill_ratio", r.fill_ratio);
     num("texel_utilisation", r.texel_utilisation);
-    count("memory_estimate_bytes", size_t(std::ceil(r.memory_estimate)));
-    count("stitch_waves", a.stitch_map.levels.empty() ? 0 : a.stitch_map.levels[0].waves.size());
+    count("memory_estimate_bytes", r.memory_estimate_bytes);
+    count("stitch_waves", r.stitch_waves);
     s += "  \"seconds\": {";
-    for (size_t i = 0; i < r.seconds.size(); ++i)
-        s += format("%s\"%s\": %.6f", i ? ", " : "", r.seconds[i].first.c_str(), r.seconds[i].second);
+    for (uint32_t i = 0; i < r.stage_count; ++i)
+        s += format("%s\"%s\": %.6f", i ? ", " : "", r.stage_names[i], r.stage_seconds[i]);
     s += "}\n}\n";
     return s;
 }

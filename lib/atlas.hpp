@@ -53,6 +53,8 @@ struct Atlas {
 
 Atlas build_atlas(Mesh mesh, const BuildOptions& options);
 
+// The report of the C API (iseam_atlas_get_report), and report.json made from it.
+iseam_report make_report(const Atlas& atlas);
 string report_json(const Atlas& atlas);
 
 }  // namespace iseam

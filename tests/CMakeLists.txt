@@ -241,6 +241,13 @@ set_tests_properties(subproject PROPERTIES LABELS "install" TIMEOUT 900)
 add_test(NAME pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_pip.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(pip PROPERTIES LABELS "install" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# The build report as a struct and as JSON.
+add_executable(test_report test_report.c)
+target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
+target_compile_options(test_report PRIVATE ${ISEAM_WARNING_FLAGS})
+target_link_libraries(test_report PRIVATE iseam::iseam iseam_models PkgConfig::CMOCKA m)
+add_test(NAME report COMMAND test_report)
+
 # The allocator hook (iseam_set_allocator): a counting allocator balances over
 # build, stitch and runtime; with one build thread nothing reaches the global
 # operator new, which this test replaces (so it links the shared library,

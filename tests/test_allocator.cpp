@@ -164,9 +164,12 @@ long long round_trip(unsigned threads, bool opencl) {
 
     Watch watch3;
     iseam_stitch_map_destroy(loaded);
+    iseam_atlas_destroy(atlas);
+    // The two blobs are the hook's memory too, freed by iseam_free().
+    assert_int_equal(live_blocks(), 2);
     iseam_free(bytes);
     iseam_free(report);
-    iseam_atlas_destroy(atlas);
+    assert_int_equal(live_blocks(), 0);
     const long long news3 = watch3.stop();
     model_free(&model);
     return threads == 1 ? news + news2 + news3 : -1;

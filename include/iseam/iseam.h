@@ -280,7 +280,34 @@ ISEAM_API const double* iseam_atlas_texel_coords(const iseam_atlas* atlas);
 ISEAM_API const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* atlas);
 /* The input mesh (positions, facets) with the final UVs; owned by the atlas. */
 ISEAM_API iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out_desc);
-/* The build report as a JSON object (see README: fields). Free with iseam_free(). */
+/* The build report (README "report.json": what each field means). Versioned
+ * by struct_size: set it to sizeof(iseam_report) before the call; fields are
+ * only ever added at the end. Strings point into the atlas (valid while it
+ * lives). */
+#define ISEAM_REPORT_MAX_STAGES 24
+typedef struct iseam_report {
+    size_t struct_size;           /* sizeof(iseam_report) */
+    const char* version;          /* of the library that built it */
+    iseam_filter filter;
+    uint32_t scale, width, height;
+    int quad_split;               /* a UV-less mesh that was not all quads was split into quads */
+    uint64_t facets, vertices, corners, interior_edges, boundary_edges, seam_edges;
+    uint64_t singular_vertices, singular_plus_quarter, singular_minus_quarter, singular_half;
+    uint64_t degenerate_edges, flipped_facets, degenerate_facets;
+    double gpp_max_residual;      /* grid units */
+    uint64_t required_texels, border_texels, classes, constrained_texels;
+    uint64_t constrained_inner_classes, constrained_inner_texels;
+    uint64_t regions, non_disk_regions, firewall_edges;
+    uint64_t charts, largest_chart_facets, largest_chart_texels;
+    double fill_ratio, texel_utilisation;
+    uint64_t memory_estimate_bytes;
+    uint32_t stitch_waves;        /* of level 0 */
+    uint32_t stage_count;         /* entries of stage_names / stage_seconds, in order */
+    const char* stage_names[ISEAM_REPORT_MAX_STAGES];
+    double stage_seconds[ISEAM_REPORT_MAX_STAGES];
+} iseam_report;
+ISEAM_API iseam_status iseam_atlas_get_report(const iseam_atlas* atlas, iseam_report* out_report);
+/* The same report as a JSON object (report.json). Free with iseam_free(). */
 ISEAM_API char* iseam_atlas_report_json(const iseam_atlas* atlas);
 /* Writes the mesh with its final UVs as OBJ (every number the shortest decimal
  * that reads back as the same double: the UVs are exact). Written to a

@@ -139,13 +139,22 @@ string program_source() {
     return s;
 }
 
-// "-cl-std=CL1.2" where the device's OpenCL C is 1.2 or later; 1.1 devices
-// compile the kernels without it (they use nothing newer).
+// The constants the kernels share with the host, as -D options (cl/common.cl
+// has no copies of them: the format numbers of iseam.h, the conversion
+// table's offsets of tables.hpp); then "-cl-std=CL1.2" where the device's
+// OpenCL C is 1.2 or later (1.1 devices compile the kernels without it: they
+// use nothing newer).
 string build_options(cl_device_id device) {
+    string options = format(
+        "-DISEAM_UINT8=%d -DISEAM_UINT16=%d -DISEAM_HALF=%d -DISEAM_FLOAT32=%d -DLUT_UNORM8=%zuu "
+        "-DLUT_SRGB_DECODE=%zuu -DLUT_SRGB_ENCODE=%zuu -DLUT_UNORM16=%zuu",
+        int(ISEAM_FORMAT_UINT8), int(ISEAM_FORMAT_UINT16), int(ISEAM_FORMAT_HALF), int(ISEAM_FORMAT_FLOAT32),
+        kLutUnorm8, kLutSrgbDecode, kLutSrgbEncode, kLutUnorm16);
     const string v = device_string(device, CL_DEVICE_OPENCL_C_VERSION);  // "OpenCL C 1.2 ..."
     int major = 1, minor = 0;
-    if (std::sscanf(v.c_str(), "OpenCL C %d.%d", &major, &minor) != 2) return "";
-    return (major > 1 || minor >= 2) ? "-cl-std=CL1.2" : "";
+    if (std::sscanf(v.c_str(), "OpenCL C %d.%d", &major, &minor) == 2 && (major > 1 || minor >= 2))
+        options += " -cl-std=CL1.2";
+    return options;
 }
 
 // Builds source for one device; on failure throws with the build log.

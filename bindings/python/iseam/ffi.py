@@ -80,6 +80,36 @@ class BuildOptions(Structure):
     ]
 
 
+REPORT_MAX_STAGES = 24  # ISEAM_REPORT_MAX_STAGES (checked against the header by the tests)
+
+
+class Report(Structure):
+    _fields_ = [
+        ("struct_size", c_size_t),
+        ("version", c_char_p),
+        ("filter", c_int),
+        ("scale", c_uint32), ("width", c_uint32), ("height", c_uint32),
+        ("quad_split", c_int),
+        ("facets", c_uint64), ("vertices", c_uint64), ("corners", c_uint64), ("interior_edges", c_uint64),
+        ("boundary_edges", c_uint64), ("seam_edges", c_uint64),
+        ("singular_vertices", c_uint64), ("singular_plus_quarter", c_uint64), ("singular_minus_quarter", c_uint64),
+        ("singular_half", c_uint64),
+        ("degenerate_edges", c_uint64), ("flipped_facets", c_uint64), ("degenerate_facets", c_uint64),
+        ("gpp_max_residual", c_double),
+        ("required_texels", c_uint64), ("border_texels", c_uint64), ("classes", c_uint64),
+        ("constrained_texels", c_uint64),
+        ("constrained_inner_classes", c_uint64), ("constrained_inner_texels", c_uint64),
+        ("regions", c_uint64), ("non_disk_regions", c_uint64), ("firewall_edges", c_uint64),
+        ("charts", c_uint64), ("largest_chart_facets", c_uint64), ("largest_chart_texels", c_uint64),
+        ("fill_ratio", c_double), ("texel_utilisation", c_double),
+        ("memory_estimate_bytes", c_uint64),
+        ("stitch_waves", c_uint32),
+        ("stage_count", c_uint32),
+        ("stage_names", c_char_p * REPORT_MAX_STAGES),
+        ("stage_seconds", c_double * REPORT_MAX_STAGES),
+    ]
+
+
 class StitchMapInfo(Structure):
     _fields_ = [
         ("struct_size", c_size_t),
@@ -261,6 +291,7 @@ FUNCTIONS = {
     "iseam_atlas_facet_charts": (c_void_p, [AtlasRef]),
     "iseam_atlas_get_mesh": (_STATUS, [AtlasRef, POINTER(MeshDesc)]),
     # A void pointer, not c_char_p: the blob must go back to iseam_free().
+    "iseam_atlas_get_report": (_STATUS, [AtlasRef, POINTER(Report)]),
     "iseam_atlas_report_json": (c_void_p, [AtlasRef]),
     "iseam_atlas_write_obj": (_STATUS, [AtlasRef, c_char_p]),
     "iseam_mesh_write_gltf": (_STATUS, [c_char_p, POINTER(MeshDesc), c_enum, c_char_p]),
@@ -345,6 +376,7 @@ STRUCTS = {
     "iseam_mesh_desc": MeshDesc,
     "iseam_build_options": BuildOptions,
     "iseam_stitch_map_info": StitchMapInfo,
+    "iseam_report": Report,
     "iseam_wave_view": WaveView,
     "iseam_image": Image,
     "iseam_stitch_options": StitchOptions,

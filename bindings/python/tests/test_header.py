@@ -116,6 +116,15 @@ def test_function_signature_matches_header(name):
             f"{name}: parameter {i} ({param.strip()}) declared as {declared}"
 
 
+def array_length(text):
+    """An array's length: a number, or a macro #defined to one in the header."""
+    if text.isdigit():
+        return int(text)
+    m = re.search(rf"#define\s+{text}\s+(\d+)\b", header_text())
+    assert m, f"array length {text}: no #define of it in iseam.h"
+    return int(m.group(1))
+
+
 def header_structs():
     out = {}
     for name, body in STRUCT_RE.findall(header_text()):
@@ -124,9 +133,9 @@ def header_structs():
             decl = " ".join(decl.split())
             if not decl:
                 continue
-            array = re.match(r"^(.*?[\s*])(\w+)\s*\[(\d+)\]$", decl)  # char name[256]
+            array = re.match(r"^(.*?[\s*])(\w+)\s*\[(\w+)\]$", decl)  # char name[256], x[ISEAM_MAX]
             if array:
-                fields.append((array.group(2), (array.group(1).strip(), int(array.group(3)))))
+                fields.append((array.group(2), (array.group(1).strip(), array_length(array.group(3)))))
                 continue
             m = re.match(r"^(.*?[\s*])(\w+(?:\s*,\s*\w+)*)$", decl)
             assert m, f"{name}: cannot parse field {decl!r}"
