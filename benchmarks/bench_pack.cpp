@@ -1,4 +1,4 @@
-// Benchmark of the raster packer (lib/pack.*, DESIGN §4.7) on generated chart
+// Benchmark of the raster packer (lib/build/pack.*, DESIGN §4.7) on generated chart
 // footprints: blobs (unions of discs, some with holes), and in the mixed family
 // also thick random-walk strokes and rings, with a long-tailed size
 // distribution like coalesced charts have. Prints, per configuration, the atlas
@@ -11,7 +11,7 @@
 //   repeats: runs per chart set, the time is the best (default 3); configuration:
 //   the row to run alone (default all); seeds: chart sets per row (default 3)
 #include "error.hpp"
-#include "pack.hpp"
+#include "build/pack.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -131,7 +131,7 @@ bool check(const iseam::vector<Footprint>& fps, const FootprintPacking& p) {
 
 }  // namespace
 
-// Progress::operator() lives in lib/atlas.cpp; the benchmark links the objects.
+// Progress::operator() lives in lib/build/atlas.cpp; the benchmark links the objects.
 int main(int argc, char** argv) {
     const int repeats = argc > 1 ? std::max(1, atoi(argv[1])) : 3;
     const int only = argc > 2 ? atoi(argv[2]) : -1;  // one configuration (its row, from 0)

@@ -7,9 +7,9 @@
 // connectivity are outside the timing.
 //
 //   bench_segment [--repeat N] [--gpp DIR] [--regions K] [--facets-per-region N]
-#include "input.hpp"
+#include "build/input.hpp"
 #include "io/mesh_io.hpp"
-#include "segment.hpp"
+#include "build/segment.hpp"
 
 #include "common/models.h"
 

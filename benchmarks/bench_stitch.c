@@ -145,7 +145,7 @@ static void wave_free(wave_buf* w) {
     free(w->weights);
 }
 
-/* Rows in destination order, as lib/build_stitch_map.cpp emits them. */
+/* Rows in destination order, as lib/build/build_stitch_map.cpp emits them. */
 static const wave_buf* g_sort_wave;
 static int by_dst(const void* a, const void* b) {
     const uint32_t x = g_sort_wave->dst[*(const uint32_t*)a], y = g_sort_wave->dst[*(const uint32_t*)b];

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The build's up-front memory estimate (report.json memory_estimate_bytes,
-# lib/budget.cpp) against the peak it measures: each mesh of ../shared/gpp at
+# lib/build/budget.cpp) against the peak it measures: each mesh of ../shared/gpp at
 # k = 4, 16 and 64 with nearest, bilinear and bicubic, `iseam build` run in its
 # own process; peak = maximum resident set (GNU time) minus that of
 # `iseam --version` (the shared libraries). Prints a table and the range and

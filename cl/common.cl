@@ -1,5 +1,5 @@
 /* Shared helpers of the stitch kernels (DESIGN section 6), OpenCL C 1.2.
- * Every conversion here mirrors lib/runtime/reference.cpp and lib/half.hpp
+ * Every conversion here mirrors lib/run/reference.cpp and lib/half.hpp
  * operation for operation, so both paths give the same bits. This file is
  * prepended to the others when the program is built. */
 #pragma OPENCL FP_CONTRACT OFF
@@ -11,11 +11,11 @@
 
 /* The formats (ISEAM_UINT8 ... ISEAM_FLOAT32, as iseam_format) and the
  * conversion table's offsets (LUT_UNORM8, LUT_SRGB_DECODE, LUT_SRGB_ENCODE,
- * LUT_UNORM16, as lib/runtime/tables.hpp) come from the host as -D build
+ * LUT_UNORM16, as lib/run/tables.hpp) come from the host as -D build
  * options (opencl.cpp build_options), so they are defined once. */
 #if !defined(ISEAM_UINT8) || !defined(ISEAM_UINT16) || !defined(ISEAM_HALF) || !defined(ISEAM_FLOAT32) || \
     !defined(LUT_UNORM8) || !defined(LUT_SRGB_DECODE) || !defined(LUT_SRGB_ENCODE) || !defined(LUT_UNORM16)
-#error "build the stitch kernels with the host's -D constants (lib/runtime/opencl.cpp build_options)"
+#error "build the stitch kernels with the host's -D constants (lib/run/opencl.cpp build_options)"
 #endif
 
 /* Little-endian loads and stores through bytes: pixels have no alignment

@@ -66,7 +66,7 @@ ISEAM_COPY_KERNEL(stitch_copy_1, uchar)
 ISEAM_COPY_KERNEL(stitch_copy_2, ushort)
 ISEAM_COPY_KERNEL(stitch_copy_4, uint)
 
-/* Weighted rows, the arithmetic of lib/runtime/reference.cpp. A row of one
+/* Weighted rows, the arithmetic of lib/run/reference.cpp. A row of one
  * term with weight 1.0f is a bit copy there, so here too. The channels are
  * summed as float4 lanes: each lane's product and sum is the same correctly
  * rounded float operation as the reference's scalar one. With sRGB, channels

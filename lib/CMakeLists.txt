@@ -1,35 +1,41 @@
 # Stages compile once into an object library: the shared library exports only
 # the C API (hidden visibility), and the stage tests link the objects directly.
 add_library(iseam_objects OBJECT
-  api.cpp
-  memory.cpp
+  # shared foundations: errors, memory (the allocator hook), file writes
   error.cpp
+  memory.cpp
   atomic_file.cpp
-  geometry.cpp
-  input.cpp
-  transitions.cpp
-  parallel.cpp
-  texel_space.cpp
-  spans.cpp
-  texels.cpp
-  classes.cpp
-  segment.cpp
-  coalesce.cpp
-  footprints.cpp
-  seams.cpp
-  pack.cpp
-  place.cpp
-  stitch_map.cpp
-  build_stitch_map.cpp
-  budget.cpp
-  atlas.cpp
-  sampler.cpp
-  seam_metric.cpp
-  runtime/reference.cpp
-  runtime/regions.cpp
-  bake.cpp
-  render.cpp
-  bake_api.cpp
+  # build/: the pipeline, one stage per file, in order (atlas.cpp runs them)
+  build/geometry.cpp
+  build/parallel.cpp
+  build/input.cpp
+  build/transitions.cpp
+  build/budget.cpp
+  build/segment.cpp
+  build/texel_space.cpp
+  build/spans.cpp
+  build/texels.cpp
+  build/classes.cpp
+  build/coalesce.cpp
+  build/footprints.cpp
+  build/seams.cpp
+  build/pack.cpp
+  build/place.cpp
+  build/build_stitch_map.cpp
+  build/atlas.cpp
+  # map/: the stitch map and its file format, shared by both halves
+  map/stitch_map.cpp
+  # run/: the appliers (the OpenCL one below)
+  run/reference.cpp
+  run/regions.cpp
+  # tools/: sampler, seam metric, bake, render
+  tools/sampler.cpp
+  tools/seam_metric.cpp
+  tools/bake.cpp
+  tools/render.cpp
+  # api/: the extern "C" barrier
+  api/api.cpp
+  api/bake_api.cpp
 )
 target_include_directories(iseam_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -63,16 +69,16 @@ include(${PROJECT_SOURCE_DIR}/cmake/EmbedCL.cmake)
 set(ISEAM_CL_SOURCES ${PROJECT_SOURCE_DIR}/cl/common.cl ${PROJECT_SOURCE_DIR}/cl/stitch.cl)
 iseam_embed_cl(${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp ${ISEAM_CL_SOURCES})
 target_sources(iseam_objects PRIVATE
-  runtime/cl_loader.cpp
-  runtime/opencl.cpp
-  runtime/runtime_api.cpp
+  run/cl_loader.cpp
+  run/opencl.cpp
+  api/runtime_api.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp)
 target_compile_definitions(iseam_objects PUBLIC CL_TARGET_OPENCL_VERSION=120)
-# Headers only: the loader is opened at run time (runtime/cl_loader.cpp).
+# Headers only: the loader is opened at run time (run/cl_loader.cpp).
 target_include_directories(iseam_objects PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
 target_link_libraries(iseam_objects PUBLIC ${CMAKE_DL_LIBS})
-# Test-only entry points (runtime/testing.h), outside the shipped library.
-add_library(iseam_testing STATIC runtime/testing.cpp)
+# Test-only entry points (api/testing.h), outside the shipped library.
+add_library(iseam_testing STATIC api/testing.cpp)
 target_link_libraries(iseam_testing PUBLIC iseam_objects)
 target_include_directories(iseam_testing PRIVATE ${ISEAM_OPENCL_INCLUDE_DIR})
 

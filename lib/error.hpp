@@ -1,5 +1,5 @@
 // Status + message errors (STYLE.md): internal code throws iseam::Error,
-// lib/api.cpp catches everything at the ABI boundary and stores the message
+// lib/api/api.cpp catches everything at the ABI boundary and stores the message
 // as the calling thread's last error.
 #pragma once
 

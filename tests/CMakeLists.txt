@@ -36,12 +36,17 @@ add_test(NAME opencl_no_device COMMAND test_opencl --no-device)
 set_tests_properties(opencl_no_device PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${ISEAM_EMPTY_ICD_DIR};OCL_ICD_FILENAMES=;OPENCL_VENDOR_PATH=${ISEAM_EMPTY_ICD_DIR}"
   TIMEOUT 60)
-# No OpenCL loader at all: libiseam opens it at run time (lib/runtime/cl_loader.cpp),
+# No OpenCL loader at all: libiseam opens it at run time (lib/run/cl_loader.cpp),
 # so naming a missing one must give the same NO_DEVICE path, saying so; and the
 # library itself must not link one.
 add_test(NAME opencl_no_loader COMMAND test_opencl --no-device)
 set_tests_properties(opencl_no_loader PROPERTIES
   ENVIRONMENT "ISEAM_OPENCL_LIBRARY=${CMAKE_CURRENT_BINARY_DIR}/no-such-dir/libOpenCL.so.1" TIMEOUT 60)
+# DESIGN §7b: the run half and the stitch map include nothing of the build
+# half (nor of tools, io or the C API).
+add_test(NAME layout_run_includes_no_build
+  COMMAND sh -c "grep -rnE '#include \"(build|tools|io|api)/' lib/run lib/map && exit 1; exit 0"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME opencl_not_linked
   COMMAND sh -c "readelf -d \"$1\" | grep NEEDED | grep -i opencl && exit 1; exit 0" sh $<TARGET_FILE:iseam>)
 # Python tests
@@ -178,7 +183,7 @@ if(ISEAM_SANITIZE)
 endif()
 
 # Segment tests
-# Firewall segmentation (lib/segment.*): C++ test of the stage, linked to the objects.
+# Firewall segmentation (lib/build/segment.*): C++ test of the stage, linked to the objects.
 add_executable(test_segment test_segment.cpp)
 target_link_libraries(test_segment PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
 target_include_directories(test_segment PRIVATE ${PROJECT_SOURCE_DIR}/examples)
@@ -187,7 +192,7 @@ add_test(NAME segment COMMAND test_segment)
 set_tests_properties(segment PROPERTIES TIMEOUT 60)
 
 # Bake tests
-# Baking into an atlas and the software renderer (lib/bake.*, lib/render.*)
+# Baking into an atlas and the software renderer (lib/tools/bake.*, lib/tools/render.*)
 # through the public API; the CLI's bake and render commands (tests/cli/bake_render.sh).
 foreach(name bake render)
   add_executable(test_${name} test_${name}.c)
@@ -219,7 +224,7 @@ add_test(NAME concurrency COMMAND test_concurrency)
 set_tests_properties(concurrency PROPERTIES TIMEOUT 300)
 
 # Pack tests
-# The raster packer (lib/pack.*, DESIGN §4.7) on generated footprints: C++
+# The raster packer (lib/build/pack.*, DESIGN §4.7) on generated footprints: C++
 # test of the stage, linked to the objects.
 add_executable(test_pack test_pack.cpp)
 target_link_libraries(test_pack PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)

@@ -4,7 +4,7 @@
 // lib/ headers first: cmocka defines a fail() macro.
 #include "common/models.h"
 #include "error.hpp"
-#include "input.hpp"
+#include "build/input.hpp"
 
 // cmocka needs these before its header.
 #include <cstdarg>

@@ -1,7 +1,7 @@
-// Stages 3-4 (lib/texels.*, lib/spans.*, lib/classes.*): border and required
+// Stages 3-4 (lib/build/texels.*, lib/build/spans.*, lib/build/classes.*): border and required
 // texels, classes, value positions. DESIGN §2, §4.3-4.4.
-#include "classes.hpp"
-#include "pack.hpp"
+#include "build/classes.hpp"
+#include "build/pack.hpp"
 #include "stage_test.hpp"
 
 #include <random>

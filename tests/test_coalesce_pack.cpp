@@ -1,10 +1,10 @@
-// Stages 6-7 (lib/coalesce.*, lib/pack.*) and the whole build (lib/atlas.*).
+// Stages 6-7 (lib/build/coalesce.*, lib/build/pack.*) and the whole build (lib/build/atlas.*).
 // DESIGN §4.6-4.8.
-#include "atlas.hpp"
-#include "pack.hpp"
-#include "seams.hpp"
-#include "segment.hpp"
-#include "stitch_map.hpp"
+#include "build/atlas.hpp"
+#include "build/pack.hpp"
+#include "build/seams.hpp"
+#include "build/segment.hpp"
+#include "map/stitch_map.hpp"
 #include "stage_test.hpp"
 
 #include <cstring>

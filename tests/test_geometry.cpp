@@ -1,5 +1,5 @@
-// Exact predicates (lib/geometry.hpp), DESIGN §3.
-#include "geometry.hpp"
+// Exact predicates (lib/build/geometry.hpp), DESIGN §3.
+#include "build/geometry.hpp"
 #include "stage_test.hpp"
 
 using namespace iseam;

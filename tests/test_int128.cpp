@@ -1,7 +1,7 @@
-// lib/int128.hpp against the compiler's __int128 (GCC and Clang; skipped, exit
+// lib/build/int128.hpp against the compiler's __int128 (GCC and Clang; skipped, exit
 // 77, elsewhere): products of random and extreme 64-bit values, sums,
 // negation, every comparison and the conversion to double, bit for bit.
-#include "int128.hpp"
+#include "build/int128.hpp"
 
 #include <cstdio>
 #include <cstdlib>

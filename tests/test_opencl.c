@@ -24,7 +24,7 @@
 #include <CL/cl.h>
 
 #include "iseam/iseam.h"
-#include "runtime/testing.h"
+#include "api/testing.h"
 #include "crafted.h"
 
 /* ------------------------------------------------------------ helpers */

@@ -1,5 +1,5 @@
-// Stage 7 (lib/pack.*, DESIGN §4.7): the raster packer of chart footprints.
-#include "pack.hpp"
+// Stage 7 (lib/build/pack.*, DESIGN §4.7): the raster packer of chart footprints.
+#include "build/pack.hpp"
 #include "stage_test.hpp"
 
 #include <algorithm>

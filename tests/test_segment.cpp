@@ -1,7 +1,7 @@
-// Firewall segmentation (lib/segment.*): compact, connected, disk-like regions.
+// Firewall segmentation (lib/build/segment.*): compact, connected, disk-like regions.
 // DESIGN §4.6. The disk test here is independent of the library's: it traces
 // boundary loops instead of counting fans.
-#include "segment.hpp"
+#include "build/segment.hpp"
 #include "stage_test.hpp"
 
 #include <algorithm>

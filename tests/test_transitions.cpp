@@ -1,5 +1,5 @@
-// Stage 2 (lib/transitions.*): transitions, singularities, welding. DESIGN §3, §4.2.
-#include "transitions.hpp"
+// Stage 2 (lib/build/transitions.*): transitions, singularities, welding. DESIGN §3, §4.2.
+#include "build/transitions.hpp"
 #include "stage_test.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // iseam — the quadratic and cubic B-spline texture lookups of DESIGN §2, in
-// GLSL (#version 130 or later; GLSL ES 3.00 too), exactly as lib/sampler.cpp
+// GLSL (#version 130 or later; GLSL ES 3.00 too), exactly as lib/tools/sampler.cpp
 // defines them, so an engine samples what iseam stitched for. See README.md
 // here for the texel convention and sRGB.
 //
@@ -10,7 +10,7 @@
 // the file first). Out-of-range texels are clamped to the edge, as in the
 // library.
 
-// Texel (i, j) clamped to the texture, as lib/sampler.cpp's texel_value().
+// Texel (i, j) clamped to the texture, as lib/tools/sampler.cpp's texel_value().
 vec4 iseam_texel(sampler2D tex, ivec2 ij) {
     ivec2 size = textureSize(tex, 0);
     return texelFetch(tex, clamp(ij, ivec2(0), size - 1), 0);

@@ -1,4 +1,5 @@
-// Mesh files. The only place (with image_io) that includes OpenMesh.
+// Mesh files: OBJ (own reader), PLY (ply_io), OFF and OM through OpenMesh,
+// glTF (gltf_io), by extension. OpenMesh is included only by mesh_io.cpp.
 #pragma once
 
 #include "types.hpp"

@@ -220,7 +220,7 @@ truncated_stitch_map)
 stitch_map_limits)
     # Maps over the header's limits (ISEAM_MAX_STITCH_LEVELS, ISEAM_MAX_ROW_TERMS,
     # ISEAM_MAX_ATLAS_SIDE), written with a valid checksum so that the
-    # validator, not the checksum, refuses them (format: lib/stitch_map.cpp).
+    # validator, not the checksum, refuses them (format: lib/map/stitch_map.cpp).
     command -v python3 >/dev/null 2>&1 || skip "python3 is not installed"
     python3 - <<'PY' || fail "could not write the maps"
 import struct

@@ -1,5 +1,5 @@
 /* The oracle's own sampler: DESIGN §2's filters written a second time,
- * independently of lib/sampler.cpp (kernels as functions of the distance to
+ * independently of lib/tools/sampler.cpp (kernels as functions of the distance to
  * each texel, in double), so that a bug in the library's sampler cannot hide a
  * seam. Texel (i, j), j from the bottom, sits at (i, j) for bilinear/bicubic and
  * at (i+½, j+½) for nearest/biquadratic; memory row = height-1-j; indices clamp

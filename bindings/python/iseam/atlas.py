@@ -206,6 +206,10 @@ class Atlas(ObjectRef):
         """#corners x 2 float64, exact atlas texel space (see iseam.h)."""
         return borrowed_array(lib.iseam_atlas_texel_coords(self._ptr), np.float64, (self.corner_count, 2), self._keep())
 
+    def _iseam_mesh(self):
+        """The mesh functions taking any mesh use (mesh.mesh_desc_of)."""
+        return self.mesh
+
     @property
     def mesh(self):
         """The input positions and facets with the final UVs (MeshArrays)."""

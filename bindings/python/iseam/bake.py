@@ -5,6 +5,7 @@ import ctypes
 
 import numpy as np
 
+from .atlas import Atlas
 from .ffi import as_uint, init_struct, lib
 from .filters import Filter, as_filter
 from .images import image_view
@@ -24,8 +25,6 @@ def _bake_options(frequency, pattern_size, max_distance=None):
 
 def _target(mesh, out, shape, channels, dtype):
     """The output array: `out` as given, or a new one of the atlas's size (or `shape`)."""
-    from .atlas import Atlas
-
     if out is not None:
         return out
     if shape is None:
@@ -44,8 +43,6 @@ def bake_procedural(mesh, pattern="noise", *, filter=None, out=None, shape=None,
     longest side of the mesh's bounding box). Every texel a facet needs under
     the filter is filled, the ring just outside each facet included; stitch
     the result to make it seamless."""
-    from .atlas import Atlas
-
     if filter is None:
         filter = mesh.filter if isinstance(mesh, Atlas) else Filter.BILINEAR
     image = _target(mesh, out, shape, channels, dtype)
@@ -65,8 +62,6 @@ def bake_from_source(mesh, source_mesh, *, texture=None, vertex_colors=None, fil
     the source's hardware-convention UVs) or vertex_colors (#V x 3 floats in
     [0, 1]) give the value. A texel farther than max_distance (default 2% of
     the diagonal) raises InvalidMeshError naming the facet."""
-    from .atlas import Atlas
-
     if filter is None:
         filter = mesh.filter if isinstance(mesh, Atlas) else Filter.BILINEAR
     if (texture is None) == (vertex_colors is None):
@@ -98,8 +93,6 @@ def render(mesh, texture, *, width=640, height=480, filter=None, azimuth=None, e
     a height x width x 3 uint8 picture, row 0 at the top. diff_pattern: colour
     |texture - that pattern at the 3D point| x diff_gain instead (no shading).
     Options left as None take the C defaults of iseam_render_options_init()."""
-    from .atlas import Atlas
-
     o = init_struct("iseam_render_options_init")
     o.filter = as_filter(filter if filter is not None else mesh.filter if isinstance(mesh, Atlas) else "bilinear")
     for name, value in (("azimuth", azimuth), ("elevation", elevation), ("fov", fov), ("diff_gain", diff_gain),

@@ -166,12 +166,13 @@ def read_mesh(path):
 
 
 def mesh_desc_of(mesh):
-    """(iseam_mesh_desc, what to keep alive) for a Mesh, the mesh of an Atlas,
-    MeshArrays, a (positions, facets[, uvs]) tuple or a dict with those keys."""
-    from .atlas import Atlas
-
-    if isinstance(mesh, Atlas):
-        mesh = mesh.mesh
+    """(iseam_mesh_desc, what to keep alive) for a Mesh, the mesh of an Atlas
+    (anything with _iseam_mesh(): this module does not import atlas.py, which
+    imports it), MeshArrays, a (positions, facets[, uvs]) tuple or a dict with
+    those keys."""
+    source = getattr(mesh, "_iseam_mesh", None)
+    if source is not None:
+        mesh = source()
     if isinstance(mesh, MeshArrays):
         return mesh._desc, mesh._keep()
     if isinstance(mesh, dict):

@@ -3,6 +3,7 @@
 import ctypes
 from dataclasses import dataclass
 
+from .atlas import Atlas
 from .ffi import SeamErrorResult, as_uint, init_struct, lib
 from .filters import Filter, as_filter
 from .images import image_view
@@ -24,8 +25,6 @@ def seam_error(mesh, image, filter=None, *, samples_per_edge=None, seed=None):
     iseam.Mesh, or (positions, facets, uvs) arrays with hardware-convention UVs
     into image. image: H x W x C or H x W (see iseam.images). Options left as
     None take the C defaults of iseam_seam_error_options_init()."""
-    from .atlas import Atlas
-
     if filter is None:
         filter = mesh.filter if isinstance(mesh, Atlas) else Filter.BILINEAR
     desc, keep = mesh_desc_of(mesh)

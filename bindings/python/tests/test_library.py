@@ -139,3 +139,33 @@ def test_functions_are_bound_as_plain_attributes(library):
     assert "iseam_stitch_map_apply" in vars(ffi.lib)
     with pytest.raises(AttributeError):
         ffi.lib.iseam_not_a_function
+
+
+def test_modules_import_each_other_without_cycles():
+    """The package's modules form an import DAG (a cycle forces imports into
+    function bodies, where a missing name shows up only when called)."""
+    import ast
+    import pathlib
+
+    package = pathlib.Path(iseam.__file__).parent
+    graph = {}
+    for path in package.glob("*.py"):
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+                deps.add(node.module.split(".")[0])
+        graph[path.stem] = deps - {path.stem}
+    state = {}
+
+    def visit(name, trail):
+        if state.get(name) == "done":
+            return
+        assert state.get(name) != "open", f"import cycle: {' -> '.join(trail + [name])}"
+        state[name] = "open"
+        for dep in sorted(graph.get(name, ())):
+            visit(dep, trail + [name])
+        state[name] = "done"
+
+    assert "atlas" in graph and "mesh" in graph
+    for name in sorted(graph):
+        visit(name, [])

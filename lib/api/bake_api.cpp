@@ -1,0 +1,174 @@
+// The extern "C" functions of the "Baking and rendering" section of iseam.h,
+// each behind the one exception barrier (iseam::guarded). Outputs are computed
+// in full before the caller's image is written, so a failed call leaves it
+// untouched.
+#include "api/handles.hpp"
+#include "build/input.hpp"
+#include "tools/bake.hpp"
+#include "tools/render.hpp"
+
+#include <cstring>
+
+using namespace iseam;
+
+namespace {
+
+const iseam_bake_options& bake_options(const iseam_bake_options* options, iseam_bake_options& defaults) {
+    iseam_bake_options_init(&defaults);
+    if (!options) return defaults;
+    check_struct_size(*options, "iseam_bake_options");
+    return *options;
+}
+
+Mesh atlas_mesh(const iseam_mesh_desc* desc) {
+    ISEAM_REQUIRE_ARG(desc != nullptr);
+    ISEAM_CHECK(desc->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "bake: the atlas mesh has no UVs");
+    return mesh_from_desc(*desc);
+}
+
+void check_filter(iseam_filter filter) {
+    ISEAM_CHECK(iseam_filter_name(filter) != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "unknown filter %d", int(filter));
+}
+
+void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pattern, const iseam_bake_options* options,
+                          const iseam_image* out) {
+    iseam_bake_options defaults;
+    const iseam_bake_options& o = bake_options(options, defaults);
+    const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, &mesh);
+    check_filter(filter);
+    const ImageView v = view_of(out, "bake");
+    store_rgba(bake_procedural(mesh, filter, v.width, v.height, p), v);
+}
+
+}  // namespace
+
+extern "C" {
+
+void iseam_bake_options_init(iseam_bake_options* o) {
+    if (!o) return;
+    zero_struct(o);
+    o->frequency = 8.0;
+    o->max_distance = 0.0;
+    o->pattern_size = 0.0;
+}
+
+iseam_status iseam_bake_procedural(const iseam_mesh_desc* mesh, iseam_filter filter, const char* pattern,
+                                   const iseam_bake_options* options, const iseam_image* out) {
+    return guarded([&] { bake_procedural_into(atlas_mesh(mesh), filter, pattern, options, out); });
+}
+
+iseam_status iseam_atlas_bake_procedural(const iseam_atlas* atlas, const char* pattern,
+                                         const iseam_bake_options* options, const iseam_image* out) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(atlas != nullptr);
+        ISEAM_REQUIRE_ARG(out != nullptr);
+        ISEAM_CHECK(out->width == atlas->atlas.width && out->height == atlas->atlas.height, ISEAM_STATUS_SIZE_MISMATCH,
+                    "bake: image is %ux%u but the atlas is %ux%u", out->width, out->height, atlas->atlas.width,
+                    atlas->atlas.height);
+        bake_procedural_into(atlas->atlas.mesh, atlas->atlas.filter, pattern, options, out);
+    });
+}
+
+iseam_status iseam_pattern_eval(const char* pattern, const iseam_bake_options* options, const double* point,
+                                float* out_rgb) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(point != nullptr && out_rgb != nullptr);
+        iseam_bake_options defaults;
+        const iseam_bake_options& o = bake_options(options, defaults);
+        const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, nullptr);
+        eval_pattern(p, point, out_rgb);
+    });
+}
+
+void iseam_bake_source_init(iseam_bake_source* s) {
+    if (!s) return;
+    zero_struct(s);
+}
+
+iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter filter, const iseam_bake_source* source,
+                                    const iseam_bake_options* options, const iseam_image* out) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(source != nullptr);
+        check_struct_size(*source, "iseam_bake_source");
+        ISEAM_CHECK(source->mesh != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "bake: the source has no mesh");
+        ISEAM_CHECK(source->texture != nullptr || source->vertex_colors != nullptr, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "bake: the source has neither a texture nor vertex colours");
+        iseam_bake_options defaults;
+        const iseam_bake_options& o = bake_options(options, defaults);
+        ISEAM_CHECK(o.max_distance >= 0, ISEAM_STATUS_INVALID_ARGUMENT, "bake: max_distance %g is negative",
+                    o.max_distance);
+        check_filter(filter);
+        const Mesh target = atlas_mesh(mesh);
+        const Mesh src = mesh_from_desc(*source->mesh);
+        ImageView texture;
+        BakeSource s;
+        s.mesh = &src;
+        if (source->texture) {
+            texture = view_of(source->texture, "bake source texture");
+            s.texture = &texture;
+        } else {
+            s.vertex_colors = source->vertex_colors;
+        }
+        const ImageView v = view_of(out, "bake");
+        store_rgba(bake_from_source(target, filter, v.width, v.height, s, o.max_distance), v);
+    });
+}
+
+const float* iseam_mesh_vertex_colors(const iseam_mesh* mesh) {
+    if (!mesh || mesh->mesh.colors.empty()) return nullptr;
+    return mesh->mesh.colors.data();
+}
+
+void iseam_render_options_init(iseam_render_options* o) {
+    if (!o) return;
+    zero_struct(o);
+    o->filter = ISEAM_FILTER_BILINEAR;
+    o->azimuth = 30;
+    o->elevation = 20;
+    o->fov = 40;
+    o->diff_gain = 8;
+    o->frequency = 8;
+    o->pattern_size = 0;
+    o->shading = 1;
+}
+
+iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* texture, const iseam_render_options* options,
+                          const iseam_image* out) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(mesh != nullptr);
+        iseam_render_options defaults;
+        iseam_render_options_init(&defaults);
+        if (!options) options = &defaults;
+        check_struct_size(*options, "iseam_render_options");
+        check_filter(options->filter);
+        ISEAM_CHECK(mesh->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "render: the mesh has no UVs");
+        const Mesh m = mesh_from_desc(*mesh);
+        const ImageView tex = view_of(texture, "render texture");
+        const ImageView pic = view_of(out, "render picture");
+        ISEAM_CHECK(pic.channels >= 3, ISEAM_STATUS_INVALID_ARGUMENT, "render: the picture needs 3 or 4 channels, not %u",
+                    pic.channels);
+        RenderOptions r;
+        r.filter = options->filter;
+        r.azimuth = options->azimuth;
+        r.elevation = options->elevation;
+        r.fov = options->fov;
+        r.zoom_on_seams = options->zoom_on_seams != 0;
+        r.diff_gain = options->diff_gain;
+        r.shading = options->shading != 0 && !options->diff_pattern;
+        r.output_uvs = options->output_uvs != 0;
+        Pattern diff;
+        if (options->diff_pattern) {
+            diff = parse_pattern(options->diff_pattern, options->frequency, options->pattern_size, &m);
+            r.diff = &diff;
+        }
+        const vector<float> rgb = render(m, tex, r, pic.width, pic.height);
+        vector<float> rgba(size_t(pic.width) * pic.height * 4);
+        for (size_t p = 0; p < size_t(pic.width) * pic.height; ++p) {
+            for (int c = 0; c < 3; ++c) rgba[4 * p + c] = rgb[3 * p + c];
+            rgba[4 * p + 3] = 1.0f;
+        }
+        store_rgba(rgba, pic);
+    });
+}
+
+}  // extern "C"

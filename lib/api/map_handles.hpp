@@ -1,0 +1,24 @@
+// The stitch map's C handle and the image check at the ABI barrier: what both
+// halves of the API need (api.cpp, runtime_api.cpp), without anything of
+// the build.
+#pragma once
+
+#include "iseam/iseam.h"
+
+#include "map/stitch_map.hpp"
+#include "run/regions.hpp"
+#include "types.hpp"
+
+struct iseam_stitch_map : iseam::Allocated {  // new/delete through the allocator hook
+    explicit iseam_stitch_map(iseam::StitchMap m) : map(std::move(m)) {}
+    iseam::StitchMap map;
+    iseam::RegionIndexCache regions;  // partial re-stitch, built on first use
+};
+
+// An iseam_image as a checked ImageView (row_pitch 0: tightly packed); what
+// names the argument in messages.
+iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
+
+// Level `level` of map, for an image of its size: INVALID_ARGUMENT for a
+// level the map lacks, SIZE_MISMATCH for an image of another size.
+const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level, const iseam::ImageView& image);

@@ -1,0 +1,231 @@
+// The "Runtime (OpenCL)" section of include/iseam/iseam.h, each function
+// behind the exception barrier iseam::guarded() (STYLE.md).
+#include "iseam/iseam.h"
+
+#include "api/map_handles.hpp"
+#include "api/runtime_handles.hpp"
+#include "error.hpp"
+#include "map/stitch_map.hpp"
+#include "run/opencl.hpp"
+#include "run/reference.hpp"
+#include "run/regions.hpp"
+
+#include <cstring>
+#include <memory>
+
+using namespace iseam;
+
+namespace {
+
+
+void copy_string(char* out, size_t capacity, const string& s) {
+    const size_t n = std::min(capacity - 1, s.size());
+    std::memcpy(out, s.data(), n);
+    out[n] = '\0';
+}
+
+void fill_device_info(const opencl::Device& d, iseam_device_info* out) {
+    iseam_device_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    info.index = d.index;
+    info.type = d.type;
+    copy_string(info.name, sizeof info.name, d.name);
+    copy_string(info.platform, sizeof info.platform, d.platform_name);
+    copy_string(info.version, sizeof info.version, d.version);
+    info.compute_units = d.compute_units;
+    info.global_memory = d.global_memory;
+    *out = info;
+}
+
+bool srgb_of(const iseam_stitch_options* o) {
+    if (!o) return false;
+    check_struct_size(*o, "iseam_stitch_options");
+    return o->srgb != 0;
+}
+
+void check_image_fields(uint32_t width, uint32_t height, uint32_t channels, iseam_format format) {
+    ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "image size %ux%u is empty", width, height);
+    ISEAM_CHECK(channels >= 1 && channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT, "image has %u channels, expected 1 to 4",
+                channels);
+    ISEAM_CHECK(iseam_format_size(format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "unknown image format %d", int(format));
+}
+
+// An iseam_cl_image's geometry, row_pitch resolved.
+opencl::ImageGeometry geometry_of(const iseam_cl_image& image) {
+    opencl::ImageGeometry g;
+    g.width = image.width;
+    g.height = image.height;
+    g.channels = image.channels;
+    g.format = image.format;
+    g.row_pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * g.pixel();
+    return g;
+}
+
+}  // namespace
+
+extern "C" {
+
+iseam_status iseam_device_count(size_t* out_count) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_count != nullptr);
+        *out_count = opencl::list_devices().size();
+    });
+}
+
+iseam_status iseam_device_get_info(size_t index, iseam_device_info* out) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out != nullptr);
+        check_struct_size(*out, "iseam_device_info");
+        const vector<opencl::Device> all = opencl::list_devices();
+        ISEAM_CHECK(index < all.size(), ISEAM_STATUS_INVALID_ARGUMENT, "device index %zu: %zu OpenCL devices found",
+                    index, all.size());
+        fill_device_info(all[index], out);
+    });
+}
+
+void iseam_runtime_options_init(iseam_runtime_options* o) {
+    if (!o) return;
+    zero_struct(o);
+    o->device_type = ISEAM_DEVICE_DEFAULT;
+    o->device_index = -1;
+    o->device_name = nullptr;
+}
+
+iseam_status iseam_runtime_create(const iseam_runtime_options* options, iseam_runtime** out_runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_runtime != nullptr);
+        iseam_runtime_options defaults;
+        iseam_runtime_options_init(&defaults);
+        if (!options) options = &defaults;
+        check_struct_size(*options, "iseam_runtime_options");
+        ISEAM_CHECK(options->device_type >= ISEAM_DEVICE_DEFAULT && options->device_type <= ISEAM_DEVICE_ANY,
+                    ISEAM_STATUS_INVALID_ARGUMENT, "unknown device type %d", int(options->device_type));
+        opencl::Selection sel;
+        sel.type = options->device_type;
+        sel.index = options->device_index;
+        if (options->device_name) sel.name = options->device_name;
+        auto handle = std::make_unique<iseam_runtime>();
+        handle->rt = std::make_unique<opencl::Runtime>(sel);
+        *out_runtime = handle.release();
+    });
+}
+
+iseam_status iseam_runtime_create_from_cl(void* context, void* command_queue, iseam_runtime** out_runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(out_runtime != nullptr);
+        auto handle = std::make_unique<iseam_runtime>();
+        handle->rt = std::make_unique<opencl::Runtime>(static_cast<cl_context>(context),
+                                                       static_cast<cl_command_queue>(command_queue));
+        *out_runtime = handle.release();
+    });
+}
+
+void iseam_runtime_destroy(iseam_runtime* runtime) { delete runtime; }
+
+iseam_status iseam_runtime_get_info(const iseam_runtime* runtime, iseam_runtime_info* out_info) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && out_info != nullptr);
+        check_struct_size(*out_info, "iseam_runtime_info");
+        iseam_runtime_info info;
+        std::memset(&info, 0, sizeof info);
+        info.struct_size = sizeof info;
+        fill_device_info(runtime->rt->device(), &info.device);
+        info.owns_context = runtime->rt->owns_context() ? 1 : 0;
+        info.program_reused = runtime->rt->program_reused() ? 1 : 0;
+        info.program_builds = opencl::program_build_count();
+        info.context = runtime->rt->context();
+        info.command_queue = runtime->rt->queue();
+        *out_info = info;
+    });
+}
+
+iseam_status iseam_runtime_upload(iseam_runtime* runtime, const iseam_stitch_map* map, iseam_device_map** out_map) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && out_map != nullptr);
+        auto handle = std::make_unique<iseam_device_map>();
+        handle->map.reset(runtime->rt->upload(map->map));
+        *out_map = handle.release();
+    });
+}
+
+void iseam_device_map_destroy(iseam_device_map* map) { delete map; }
+
+iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                 const iseam_image* image, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr);
+        const bool srgb = srgb_of(options);
+        const ImageView v = view_of(image);
+        runtime->rt->apply_host(*map->map, level, v, srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                        const iseam_image* image, const iseam_rect* rects, size_t rect_count,
+                                        const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr);
+        const bool srgb = srgb_of(options);
+        const ImageView v = view_of(image);
+        const StitchMap& host = map->map->host;
+        const StitchLevel& l = checked_level(host, level, v);
+        const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_region");
+        // A host image: the selected rows run here, with the arithmetic the
+        // kernels reproduce bit for bit. Through the device, a few thousand
+        // rows would cost a transfer of the whole image each way (GPUs) or
+        // the fixed cost of a launch (CPU devices), more than the rows.
+        const vector<WaveRows> rows = map->map->regions.get(host, level).select(l, r);
+        stitch_level_reference(l, v, srgb, &rows);
+    });
+}
+
+iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map, uint32_t level,
+                                           const iseam_cl_image* image, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
+        const bool srgb = srgb_of(options);
+        check_image_fields(image->width, image->height, image->channels, image->format);
+        runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset,
+                                  geometry_of(*image), srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const iseam_device_map* map,
+                                                  uint32_t level, const iseam_cl_image* image, const iseam_rect* rects,
+                                                  size_t rect_count, const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
+        const bool srgb = srgb_of(options);
+        check_image_fields(image->width, image->height, image->channels, image->format);
+        const opencl::ImageGeometry g = geometry_of(*image);
+        const StitchMap& host = map->map->host;
+        ISEAM_CHECK(level < host.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
+                    level, host.levels.size());
+        const StitchLevel& l = host.levels[level];
+        ISEAM_CHECK(g.width == l.width && g.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
+                    "image is %ux%u but level %u of the stitch map is %ux%u", g.width, g.height, level, l.width,
+                    l.height);
+        const vector<TexelRect> r =
+            checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
+        // The selected rows as a map of their own, uploaded and run with the
+        // usual kernels; released at once (OpenCL keeps it until the kernels
+        // that use it have run).
+        StitchMap selection;
+        selection.filter = host.filter;
+        selection.width = l.width;
+        selection.height = l.height;
+        selection.levels.push_back(select_rows(l, map->map->regions.get(host, level).select(l, r)));
+        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection, false));
+        runtime->rt->apply_buffer(*device, 0, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
+    });
+}
+
+iseam_status iseam_runtime_finish(iseam_runtime* runtime) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(runtime != nullptr);
+        runtime->rt->finish();
+    });
+}
+
+}  // extern "C"

@@ -1,0 +1,147 @@
+// The OpenCL runtime (DESIGN §6): device choice, the program cache, stitch
+// map upload and wave launches. The one header that includes CL/cl.h; only
+// the runtime's files include it (STYLE.md: stages talk in plain structs,
+// never in cl_mem).
+#pragma once
+
+#ifndef CL_TARGET_OPENCL_VERSION
+#define CL_TARGET_OPENCL_VERSION 120
+#endif
+#include <CL/cl.h>
+
+#include "memory.hpp"
+#include "run/regions.hpp"
+#include "types.hpp"
+
+#include <cstdint>
+
+namespace iseam {
+namespace opencl {
+
+struct Device {
+    cl_platform_id platform = nullptr;
+    cl_device_id device = nullptr;
+    uint32_t index = 0;  // in list_devices() order
+    iseam_device_type type = ISEAM_DEVICE_ANY;
+    string name, platform_name, version;
+    uint32_t compute_units = 0;
+    uint64_t global_memory = 0;
+};
+
+// Every device of every platform, platform order then device order. Empty
+// when there is no platform; *platform_error (if given) then gets the error
+// clGetPlatformIDs returned (e.g. -1001, CL_PLATFORM_NOT_FOUND_KHR).
+vector<Device> list_devices(cl_int* platform_error = nullptr);
+
+// Info of one device handle (index left 0; callers fill it when known).
+Device describe_device(cl_device_id device);
+
+struct Selection {
+    iseam_device_type type = ISEAM_DEVICE_DEFAULT;
+    int32_t index = -1;
+    string name;  // substring, case-insensitive; empty = any
+};
+
+// The chosen device; throws ISEAM_STATUS_NO_DEVICE naming what was found.
+Device select_device(const Selection& selection);
+
+// "CL_OUT_OF_RESOURCES" etc., or "unknown OpenCL error".
+const char* error_name(cl_int error);
+
+// A stitch map in device buffers: per level one uint buffer holding every
+// wave's arrays (see cl/stitch.cl for the layout) and each wave's bases.
+struct DeviceWave {
+    bool copies = false;
+    uint32_t rows = 0, terms = 0;
+    uint32_t dst_base = 0, off_base = 0, src_base = 0, weight_base = 0;
+};
+struct DeviceLevel {
+    uint32_t width = 0, height = 0;
+    cl_mem buffer = nullptr;  // null when the level has no rows
+    uint32_t words = 0;
+    vector<DeviceWave> waves;
+};
+struct DeviceMap : Allocated {
+    cl_context context = nullptr;  // retained
+    vector<DeviceLevel> levels;
+    StitchMap host;             // the rows, for partial re-stitch (empty for a selection's own upload)
+    RegionIndexCache regions;
+    DeviceMap() = default;
+    DeviceMap(const DeviceMap&) = delete;
+    DeviceMap& operator=(const DeviceMap&) = delete;
+    ~DeviceMap();
+};
+
+// Where an image lives for a launch: a buffer, the byte offset of row 0 and
+// the geometry (row_pitch resolved).
+struct ImageGeometry {
+    uint32_t width = 0, height = 0, channels = 0;
+    iseam_format format = ISEAM_FORMAT_UINT8;
+    size_t row_pitch = 0;
+    size_t pixel() const;
+    size_t span() const;  // bytes from row 0 to the end of the last pixel
+};
+
+class Runtime : public Allocated {
+public:
+    // On the device `selection` picks, with our own context and queue.
+    explicit Runtime(const Selection& selection);
+    // On the application's context and queue (retained).
+    Runtime(cl_context context, cl_command_queue queue);
+    ~Runtime();
+    Runtime(const Runtime&) = delete;
+    Runtime& operator=(const Runtime&) = delete;
+
+    // Uploads every level. The map is not validated here (maps from the C API
+    // already are); the kernels range-check every index anyway. Owned by the
+    // caller. keep_host: the device map keeps a copy of map for partial
+    // re-stitch (row selection happens on the host).
+    DeviceMap* upload(const StitchMap& map, bool keep_host = true) const;
+
+    // Host memory: wraps it in a CL_MEM_USE_HOST_PTR buffer (no copy on CPU
+    // devices), runs the waves and waits until the image holds the result.
+    void apply_host(const DeviceMap& map, uint32_t level, const ImageView& image, bool srgb);
+    // Application buffer: enqueues and returns.
+    void apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
+                      const ImageGeometry& image, bool srgb);
+    void finish();
+    // Tests: run the kernels with another work split (e.g. the GPU one on a CPU).
+    void set_launch_shape(uint32_t rows_per_item, size_t local_size);
+
+    // Builds `source` on this runtime's context and device and throws with
+    // the build log on failure (for tests of the error path).
+    void build_for_test(const string& source) const;
+
+    const Device& device() const { return device_; }
+    cl_context context() const { return context_; }
+    cl_command_queue queue() const { return queue_; }
+    bool owns_context() const { return owns_context_; }
+    bool program_reused() const { return program_reused_; }
+
+private:
+    void init_program();
+    void check_level(const DeviceMap& map, uint32_t level, const ImageGeometry& image) const;
+    void launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
+                size_t alignment_hint, bool srgb);
+
+    Device device_;
+    cl_context context_ = nullptr;
+    cl_command_queue queue_ = nullptr;
+    bool owns_context_ = false;
+    bool program_reused_ = false;
+    cl_program program_ = nullptr;  // owned by the cache
+    cl_mem lut_ = nullptr;          // owned by the cache
+    cl_kernel copy_[3] = {nullptr, nullptr, nullptr};        // any pitch; units of 1, 2, 4 bytes
+    cl_kernel copy_tight_[3] = {nullptr, nullptr, nullptr};  // pitch = width * pixel
+    cl_kernel weighted_[4] = {nullptr, nullptr, nullptr, nullptr};  // by iseam_format
+    cl_kernel weighted_rgba8_tight_ = nullptr;  // RGBA8, pitch = width * 4, 4-byte aligned
+    size_t local_size_ = 64;
+    cl_uint rows_per_item_ = 1;  // consecutive rows per work-item (cl/stitch.cl)
+    size_t local_size_max_ = 1;  // CL_KERNEL_WORK_GROUP_SIZE over the kernels
+};
+
+// Programs this process has built (cache misses), all contexts.
+uint64_t program_build_count();
+
+}  // namespace opencl
+}  // namespace iseam

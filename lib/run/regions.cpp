@@ -1,0 +1,165 @@
+#include "run/regions.hpp"
+
+#include "bits.hpp"
+#include "error.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace iseam {
+
+RegionIndex::RegionIndex(const StitchLevel& level)
+    : width_(level.width), tiles_x_((level.width + (1u << kTileShift) - 1) >> kTileShift) {
+    const uint32_t tiles_y = (level.height + (1u << kTileShift) - 1) >> kTileShift;
+    const size_t tiles = size_t(tiles_x_) * tiles_y;
+    wave_begin_.push_back(0);
+    for (const StitchWave& w : level.waves) wave_begin_.push_back(wave_begin_.back() + uint32_t(w.dst.size()));
+    // Every texel a row touches (its destination and sources) as an entry of
+    // that texel's tile: the row and the texel's place in the tile, so that a
+    // selection tests texels without reading the rows. Two passes (count,
+    // fill); rows in ascending order.
+    auto each_texel = [&](auto&& f) {
+        uint32_t g = 0;
+        for (const StitchWave& w : level.waves)
+            for (size_t r = 0; r < w.dst.size(); ++r, ++g) {
+                f(g, w.dst[r]);
+                for (uint32_t k = w.offsets[r]; k < w.offsets[r + 1]; ++k) f(g, w.src[k]);
+            }
+    };
+    auto tile_of = [&](uint32_t x, uint32_t y) { return size_t(y >> kTileShift) * tiles_x_ + (x >> kTileShift); };
+    constexpr uint32_t kMask = (1u << kTileShift) - 1;
+    tile_offsets_.assign(tiles + 1, 0);
+    each_texel([&](uint32_t, uint32_t index) { ++tile_offsets_[tile_of(index % width_, index / width_) + 1]; });
+    for (size_t t = 0; t < tiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
+    tile_rows_.resize(tile_offsets_.back());
+    tile_texels_.resize(tile_offsets_.back());
+    vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
+    each_texel([&](uint32_t g, uint32_t index) {
+        const uint32_t x = index % width_, y = index / width_;
+        const uint32_t i = fill[tile_of(x, y)]++;
+        tile_rows_[i] = g;
+        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
+    });
+
+    // Dependencies: the row that writes each texel (at most one per level),
+    // then for every source it finds, an edge writer -> reader.
+    vector<std::pair<uint32_t, uint32_t>> writer;  // (texel, global row), by texel
+    writer.reserve(wave_begin_.back());
+    {
+        uint32_t g = 0;
+        for (const StitchWave& w : level.waves)
+            for (uint32_t d : w.dst) writer.emplace_back(d, g++);
+    }
+    std::sort(writer.begin(), writer.end());
+    vector<std::pair<uint32_t, uint32_t>> edges;  // (writer row, reader row)
+    uint32_t g = 0;
+    for (const StitchWave& w : level.waves)
+        for (size_t r = 0; r < w.dst.size(); ++r, ++g)
+            for (uint32_t k = w.offsets[r]; k < w.offsets[r + 1]; ++k) {
+                const auto it = std::lower_bound(writer.begin(), writer.end(), std::make_pair(w.src[k], 0u));
+                if (it != writer.end() && it->first == w.src[k]) edges.emplace_back(it->second, g);
+            }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    dep_offsets_.assign(size_t(wave_begin_.back()) + 1, 0);
+    for (const auto& e : edges) ++dep_offsets_[e.first + 1];
+    for (size_t r = 0; r + 1 < dep_offsets_.size(); ++r) dep_offsets_[r + 1] += dep_offsets_[r];
+    dep_rows_.resize(edges.size());
+    for (size_t i = 0; i < edges.size(); ++i) dep_rows_[i] = edges[i].second;  // edges sorted by writer
+}
+
+vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<TexelRect>& rects) const {
+    // Selected rows as a bit set over the level's rows (no sorting; rows come
+    // out in wave order, ascending within a wave).
+    const uint32_t rows = wave_begin_.back();
+    vector<uint64_t> selected((size_t(rows) + 63) / 64, 0);
+    auto mark = [&](uint32_t g) { selected[g >> 6] |= uint64_t(1) << (g & 63); };
+
+    // Seeds: the rows with a texel in a rect, from the entries of the tiles it
+    // overlaps (all of a tile inside the rect, else each entry's texel tested
+    // against this rect: a texel in another rect is found from that one's tiles).
+    constexpr uint32_t kTile = 1u << kTileShift, kMask = kTile - 1;
+    for (const TexelRect& r : rects) {
+        if (r.width == 0 || r.height == 0) continue;
+        const uint32_t tx0 = r.x >> kTileShift, tx1 = (r.x + r.width - 1) >> kTileShift;
+        const uint32_t ty0 = r.y >> kTileShift, ty1 = (r.y + r.height - 1) >> kTileShift;
+        for (uint32_t ty = ty0; ty <= ty1; ++ty)
+            for (uint32_t tx = tx0; tx <= tx1; ++tx) {
+                const size_t t = size_t(ty) * tiles_x_ + tx;
+                const uint32_t x0 = tx * kTile, y0 = ty * kTile;
+                const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
+                                     uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
+                for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
+                    const uint32_t x = x0 + (tile_texels_[i] & kMask), y = y0 + (tile_texels_[i] >> kTileShift);
+                    // unsigned: x >= r.x and x < r.x + width
+                    if (covered || (x - r.x < r.width && y - r.y < r.height)) mark(tile_rows_[i]);
+                }
+            }
+    }
+
+    // Closure, wave by wave: a selected row's readers (all in later waves,
+    // so at bits not yet visited) are selected too.
+    vector<WaveRows> out(level.waves.size());
+    for (size_t w = 0; w < level.waves.size(); ++w) {
+        const uint32_t begin = wave_begin_[w], end = wave_begin_[w + 1];
+        for (uint32_t word = begin >> 6; begin < end && word <= (end - 1) >> 6; ++word) {
+            uint64_t in_wave = ~uint64_t(0);  // this word's bits of rows [begin, end)
+            if (word == begin >> 6) in_wave &= ~uint64_t(0) << (begin & 63);
+            if (word == (end - 1) >> 6 && (end & 63)) in_wave &= (uint64_t(1) << (end & 63)) - 1;
+            uint64_t bits = selected[word] & in_wave;
+            while (bits) {
+                const uint32_t g = word * 64 + uint32_t(count_trailing_zeros(bits));
+                bits &= bits - 1;
+                out[w].push_back(g - begin);
+                for (uint32_t i = dep_offsets_[g]; i < dep_offsets_[g + 1]; ++i) mark(dep_rows_[i]);
+            }
+        }
+    }
+    return out;
+}
+
+vector<TexelRect> checked_rects(const iseam_rect* rects, size_t count, uint32_t width, uint32_t height,
+                                const char* what) {
+    ISEAM_CHECK(rects != nullptr || count == 0, ISEAM_STATUS_INVALID_ARGUMENT, "%s: rects is NULL, count %zu", what,
+                count);
+    vector<TexelRect> out(count);
+    for (size_t i = 0; i < count; ++i) {
+        const iseam_rect& r = rects[i];
+        ISEAM_CHECK(uint64_t(r.x) + r.width <= width && uint64_t(r.y) + r.height <= height,
+                    ISEAM_STATUS_INVALID_ARGUMENT,
+                    "%s: rectangle %zu (x %u, y %u, %u x %u) is not inside the %ux%u image", what, i, r.x, r.y,
+                    r.width, r.height, width, height);
+        out[i] = {r.x, r.y, r.width, r.height};
+    }
+    return out;
+}
+
+StitchLevel select_rows(const StitchLevel& level, const vector<WaveRows>& rows) {
+    StitchLevel out;
+    out.width = level.width;
+    out.height = level.height;
+    for (size_t w = 0; w < level.waves.size(); ++w) {
+        if (rows[w].empty()) continue;  // an empty wave orders nothing
+        const StitchWave& in = level.waves[w];
+        StitchWave s;
+        s.offsets.push_back(0);
+        for (uint32_t r : rows[w]) {
+            s.dst.push_back(in.dst[r]);
+            s.src.insert(s.src.end(), in.src.begin() + in.offsets[r], in.src.begin() + in.offsets[r + 1]);
+            s.weights.insert(s.weights.end(), in.weights.begin() + in.offsets[r],
+                             in.weights.begin() + in.offsets[r + 1]);
+            s.offsets.push_back(uint32_t(s.src.size()));
+        }
+        out.waves.push_back(std::move(s));
+    }
+    return out;
+}
+
+const RegionIndex& RegionIndexCache::get(const StitchMap& map, uint32_t level) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (levels_.size() < map.levels.size()) levels_.resize(map.levels.size());
+    if (!levels_[level]) levels_[level].reset(new RegionIndex(map.levels[level]));
+    return *levels_[level];
+}
+
+}  // namespace iseam
