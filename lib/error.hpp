@@ -79,6 +79,19 @@ void check_struct_size(const T& s, const char* name) {
                 sizeof(T), name, name);
 }
 
+// An options argument of the C API: a copy of *options (its struct_size
+// checked), or the defaults `init` gives when options is NULL.
+template <class T>
+T options_or_defaults(const T* options, void (*init)(T*), const char* name) {
+    if (options) {
+        check_struct_size(*options, name);
+        return *options;
+    }
+    T defaults;
+    init(&defaults);
+    return defaults;
+}
+
 // The start of every _init function: all zero, struct_size set.
 template <class T>
 void zero_struct(T* s) {

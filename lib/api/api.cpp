@@ -39,10 +39,8 @@ iseam_mesh_desc desc_of(const Mesh& mesh) {
 }
 
 BuildOptions build_options_of(const iseam_build_options* o) {
-    iseam_build_options defaults;
-    iseam_build_options_init(&defaults);
-    if (!o) o = &defaults;
-    check_struct_size(*o, "iseam_build_options");
+    const iseam_build_options resolved = options_or_defaults(o, iseam_build_options_init, "iseam_build_options");
+    o = &resolved;
     ISEAM_CHECK(o->filter >= ISEAM_FILTER_NEAREST && o->filter <= ISEAM_FILTER_BICUBIC, ISEAM_STATUS_INVALID_ARGUMENT,
                 "unknown filter %d", int(o->filter));
     ISEAM_CHECK(o->scale <= ISEAM_MAX_SCALE, ISEAM_STATUS_INVALID_ARGUMENT, "scale %u is too large (at most %u)",
@@ -81,14 +79,21 @@ BuildOptions build_options_of(const iseam_build_options* o) {
 
 }  // namespace
 
+void check_image_layout(uint32_t width, uint32_t height, uint32_t channels, iseam_format format, size_t row_pitch,
+                        const char* what) {
+    ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: image size %ux%u is empty", what, width,
+                height);
+    ISEAM_CHECK(channels >= 1 && channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT, "%s: image has %u channels, expected 1 to 4",
+                what, channels);
+    ISEAM_CHECK(format_bytes(format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "%s: unknown image format %d", what,
+                int(format));
+    const size_t row = size_t(width) * channels * format_bytes(format);
+    ISEAM_CHECK(row_pitch >= row, ISEAM_STATUS_INVALID_ARGUMENT, "%s: row pitch %zu is smaller than a row (%zu bytes)",
+                what, row_pitch, row);
+}
+
 ImageView view_of(const iseam_image* image, const char* what) {
     ISEAM_CHECK(image != nullptr && image->data != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "%s: no image (NULL)", what);
-    ISEAM_CHECK(image->width >= 1 && image->height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: image size %ux%u is empty",
-                what, image->width, image->height);
-    ISEAM_CHECK(image->channels >= 1 && image->channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT,
-                "%s: image has %u channels, expected 1 to 4", what, image->channels);
-    ISEAM_CHECK(iseam_format_size(image->format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "%s: unknown image format %d",
-                what, int(image->format));
     ImageView v;
     v.data = static_cast<uint8_t*>(image->data);
     v.width = image->width;
@@ -96,9 +101,7 @@ ImageView view_of(const iseam_image* image, const char* what) {
     v.channels = image->channels;
     v.format = image->format;
     v.row_pitch = image->row_pitch ? image->row_pitch : size_t(image->width) * v.pixel_size();
-    ISEAM_CHECK(v.row_pitch >= size_t(image->width) * v.pixel_size(), ISEAM_STATUS_INVALID_ARGUMENT,
-                "%s: row pitch %zu is smaller than a row (%zu bytes)", what, v.row_pitch,
-                size_t(image->width) * v.pixel_size());
+    check_image_layout(v.width, v.height, v.channels, v.format, v.row_pitch, what);
     return v;
 }
 
@@ -464,10 +467,9 @@ iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level,
                                     const iseam_stitch_options* options) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr);
-        iseam_stitch_options defaults;
-        iseam_stitch_options_init(&defaults);
-        if (!options) options = &defaults;
-        check_struct_size(*options, "iseam_stitch_options");
+        const iseam_stitch_options resolved =
+            options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options");
+        options = &resolved;
         const ImageView v = view_of(image);
         stitch_level_reference(checked_level(map->map, level, v), v, options->srgb != 0);
     });
@@ -478,10 +480,9 @@ iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t
                                            const iseam_stitch_options* options) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr);
-        iseam_stitch_options defaults;
-        iseam_stitch_options_init(&defaults);
-        if (!options) options = &defaults;
-        check_struct_size(*options, "iseam_stitch_options");
+        const iseam_stitch_options resolved =
+            options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options");
+        options = &resolved;
         const ImageView v = view_of(image);
         const StitchLevel& l = checked_level(map->map, level, v);
         const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_stitch_map_apply_region");
@@ -512,10 +513,9 @@ iseam_status iseam_seam_error(const iseam_mesh_desc* desc, const iseam_image* im
     return guarded([&] {
         ISEAM_REQUIRE_ARG(desc != nullptr && out_result != nullptr);
         ISEAM_CHECK(desc->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "seam error: the mesh has no UVs");
-        iseam_seam_error_options defaults;
-        iseam_seam_error_options_init(&defaults);
-        if (!options) options = &defaults;
-        check_struct_size(*options, "iseam_seam_error_options");
+        const iseam_seam_error_options resolved =
+            options_or_defaults(options, iseam_seam_error_options_init, "iseam_seam_error_options");
+        options = &resolved;
         ISEAM_CHECK(iseam_filter_name(filter) != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "unknown filter %d",
                     int(filter));
         ImageView v = view_of(image);

@@ -13,11 +13,8 @@ using namespace iseam;
 
 namespace {
 
-const iseam_bake_options& bake_options(const iseam_bake_options* options, iseam_bake_options& defaults) {
-    iseam_bake_options_init(&defaults);
-    if (!options) return defaults;
-    check_struct_size(*options, "iseam_bake_options");
-    return *options;
+iseam_bake_options bake_options(const iseam_bake_options* options) {
+    return options_or_defaults(options, iseam_bake_options_init, "iseam_bake_options");
 }
 
 Mesh atlas_mesh(const iseam_mesh_desc* desc) {
@@ -32,8 +29,7 @@ void check_filter(iseam_filter filter) {
 
 void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pattern, const iseam_bake_options* options,
                           const iseam_image* out) {
-    iseam_bake_options defaults;
-    const iseam_bake_options& o = bake_options(options, defaults);
+    const iseam_bake_options o = bake_options(options);
     const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, &mesh);
     check_filter(filter);
     const ImageView v = view_of(out, "bake");
@@ -73,8 +69,7 @@ iseam_status iseam_pattern_eval(const char* pattern, const iseam_bake_options* o
                                 float* out_rgb) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(point != nullptr && out_rgb != nullptr);
-        iseam_bake_options defaults;
-        const iseam_bake_options& o = bake_options(options, defaults);
+        const iseam_bake_options o = bake_options(options);
         const Pattern p = parse_pattern(pattern, o.frequency, o.pattern_size, nullptr);
         eval_pattern(p, point, out_rgb);
     });
@@ -93,8 +88,7 @@ iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter fi
         ISEAM_CHECK(source->mesh != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "bake: the source has no mesh");
         ISEAM_CHECK(source->texture != nullptr || source->vertex_colors != nullptr, ISEAM_STATUS_INVALID_ARGUMENT,
                     "bake: the source has neither a texture nor vertex colours");
-        iseam_bake_options defaults;
-        const iseam_bake_options& o = bake_options(options, defaults);
+        const iseam_bake_options o = bake_options(options);
         ISEAM_CHECK(o.max_distance >= 0, ISEAM_STATUS_INVALID_ARGUMENT, "bake: max_distance %g is negative",
                     o.max_distance);
         check_filter(filter);
@@ -136,10 +130,9 @@ iseam_status iseam_render(const iseam_mesh_desc* mesh, const iseam_image* textur
                           const iseam_image* out) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(mesh != nullptr);
-        iseam_render_options defaults;
-        iseam_render_options_init(&defaults);
-        if (!options) options = &defaults;
-        check_struct_size(*options, "iseam_render_options");
+        const iseam_render_options resolved =
+            options_or_defaults(options, iseam_render_options_init, "iseam_render_options");
+        options = &resolved;
         check_filter(options->filter);
         ISEAM_CHECK(mesh->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "render: the mesh has no UVs");
         const Mesh m = mesh_from_desc(*mesh);

@@ -15,8 +15,12 @@ struct iseam_stitch_map : iseam::Allocated {  // new/delete through the allocato
     iseam::RegionIndexCache regions;  // partial re-stitch, built on first use
 };
 
-// An iseam_image as a checked ImageView (row_pitch 0: tightly packed); what
-// names the argument in messages.
+// The one image check of the ABI barrier, for iseam_image and iseam_cl_image
+// alike: size, channels, format and row pitch (resolved: bytes); what names
+// the argument in messages. The appliers behind the barrier trust it.
+void check_image_layout(uint32_t width, uint32_t height, uint32_t channels, iseam_format format, size_t row_pitch,
+                        const char* what);
+// An iseam_image as a checked ImageView (row_pitch 0: tightly packed).
 iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
 
 // Level `level` of map, for an image of its size: INVALID_ARGUMENT for a

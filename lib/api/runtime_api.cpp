@@ -39,19 +39,11 @@ void fill_device_info(const opencl::Device& d, iseam_device_info* out) {
 }
 
 bool srgb_of(const iseam_stitch_options* o) {
-    if (!o) return false;
-    check_struct_size(*o, "iseam_stitch_options");
-    return o->srgb != 0;
+    return options_or_defaults(o, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
 }
 
-void check_image_fields(uint32_t width, uint32_t height, uint32_t channels, iseam_format format) {
-    ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "image size %ux%u is empty", width, height);
-    ISEAM_CHECK(channels >= 1 && channels <= 4, ISEAM_STATUS_INVALID_ARGUMENT, "image has %u channels, expected 1 to 4",
-                channels);
-    ISEAM_CHECK(iseam_format_size(format) != 0, ISEAM_STATUS_INVALID_ARGUMENT, "unknown image format %d", int(format));
-}
 
-// An iseam_cl_image's geometry, row_pitch resolved.
+// An iseam_cl_image's geometry, row_pitch resolved, checked like an iseam_image.
 opencl::ImageGeometry geometry_of(const iseam_cl_image& image) {
     opencl::ImageGeometry g;
     g.width = image.width;
@@ -59,6 +51,7 @@ opencl::ImageGeometry geometry_of(const iseam_cl_image& image) {
     g.channels = image.channels;
     g.format = image.format;
     g.row_pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * g.pixel();
+    check_image_layout(g.width, g.height, g.channels, g.format, g.row_pitch, "iseam_cl_image");
     return g;
 }
 
@@ -95,10 +88,9 @@ void iseam_runtime_options_init(iseam_runtime_options* o) {
 iseam_status iseam_runtime_create(const iseam_runtime_options* options, iseam_runtime** out_runtime) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(out_runtime != nullptr);
-        iseam_runtime_options defaults;
-        iseam_runtime_options_init(&defaults);
-        if (!options) options = &defaults;
-        check_struct_size(*options, "iseam_runtime_options");
+        const iseam_runtime_options resolved =
+            options_or_defaults(options, iseam_runtime_options_init, "iseam_runtime_options");
+        options = &resolved;
         ISEAM_CHECK(options->device_type >= ISEAM_DEVICE_DEFAULT && options->device_type <= ISEAM_DEVICE_ANY,
                     ISEAM_STATUS_INVALID_ARGUMENT, "unknown device type %d", int(options->device_type));
         opencl::Selection sel;
@@ -185,7 +177,6 @@ iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, const iseam_d
     return guarded([&] {
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
         const bool srgb = srgb_of(options);
-        check_image_fields(image->width, image->height, image->channels, image->format);
         runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset,
                                   geometry_of(*image), srgb);
     });
@@ -197,7 +188,6 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
     return guarded([&] {
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
         const bool srgb = srgb_of(options);
-        check_image_fields(image->width, image->height, image->channels, image->format);
         const opencl::ImageGeometry g = geometry_of(*image);
         const StitchMap& host = map->map->host;
         ISEAM_CHECK(level < host.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",

@@ -2,18 +2,18 @@
 #include "build/texel_space.hpp"
 
 #include "error.hpp"
+#include "filters.hpp"
 
 namespace iseam {
 
 FilterGeometry filter_geometry(iseam_filter filter) {
+    // The build only sees valid filters (api.cpp checks them).
+    const FilterTraits t = filter_traits(filter);
     FilterGeometry g;
     g.filter = filter;
-    switch (filter) {
-        case ISEAM_FILTER_NEAREST: g.centred = true, g.half_width = kTexelOne / 2, g.closed = true; break;
-        case ISEAM_FILTER_BILINEAR: g.centred = false, g.half_width = kTexelOne; break;
-        case ISEAM_FILTER_BIQUADRATIC: g.centred = true, g.half_width = 3 * kTexelOne / 2; break;
-        default: g.centred = false, g.half_width = 2 * kTexelOne; break;
-    }
+    g.centred = t.centred;
+    g.half_width = t.half_width_halves * (kTexelOne / 2);
+    g.closed = t.closed;
     return g;
 }
 

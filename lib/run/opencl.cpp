@@ -512,11 +512,7 @@ void Runtime::check_level(const DeviceMap& map, uint32_t level, const ImageGeome
     ISEAM_CHECK(g.width == l.width && g.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
                 "image is %ux%u but level %u of the stitch map is %ux%u", g.width, g.height, level, l.width,
                 l.height);
-    ISEAM_CHECK(g.channels >= 1 && g.channels <= 4 && format_bytes(g.format) != 0, ISEAM_STATUS_INVALID_ARGUMENT,
-                "image has %u channels of format %d, expected 1 to 4 channels of a known format", g.channels,
-                int(g.format));
-    ISEAM_CHECK(g.row_pitch >= size_t(g.width) * g.pixel(), ISEAM_STATUS_INVALID_ARGUMENT,
-                "row pitch %zu is smaller than a row (%zu bytes)", g.row_pitch, size_t(g.width) * g.pixel());
+    // The image's layout was checked at the barrier (api/map_handles.hpp check_image_layout).
 }
 
 void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
@@ -615,7 +611,6 @@ void Runtime::apply_host(const DeviceMap& map, uint32_t level, const ImageView& 
     g.channels = image.channels;
     g.format = image.format;
     g.row_pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * g.pixel();
-    ISEAM_CHECK(image.data != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "image data is NULL");
     check_level(map, level, g);
     if (map.levels[level].waves.empty()) return;
     cl_int e = CL_SUCCESS;

@@ -219,25 +219,10 @@ void weighted_rows(const StitchWave& wave, const Rows& rows, size_t pixel, const
 
 }  // namespace
 
-void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& image, bool srgb) {
-    ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "stitch: level %u, the map has %zu levels",
-                level, map.levels.size());
-    const StitchLevel& lv = map.levels[level];
-    ISEAM_CHECK(image.width == lv.width && image.height == lv.height, ISEAM_STATUS_SIZE_MISMATCH,
-                "stitch: image is %ux%u but level %u of the stitch map is %ux%u", image.width, image.height, level,
-                lv.width, lv.height);
-    stitch_level_reference(lv, image, srgb);
-}
-
 void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb, const vector<WaveRows>* rows) {
-    const size_t cb = format_bytes(image.format);
-    ISEAM_CHECK(cb != 0 && image.channels >= 1 && image.channels <= 4 && image.data != nullptr,
-                ISEAM_STATUS_INVALID_ARGUMENT, "stitch: invalid image (format %d, %u channels)", int(image.format),
-                image.channels);
-    const size_t pixel = cb * image.channels;
-    const size_t pitch = image.row_pitch ? image.row_pitch : pixel * image.width;
-    ISEAM_CHECK(pitch >= pixel * image.width, ISEAM_STATUS_INVALID_ARGUMENT,
-                "stitch: row pitch %zu is smaller than a row (%zu bytes)", pitch, pixel * image.width);
+    // The image was checked at the barrier (api/map_handles.hpp view_of).
+    const size_t pixel = image.pixel_size();
+    const size_t pitch = image.row_pitch;
 
     const Converter conv{image.format, image.channels, srgb && image.format == ISEAM_FORMAT_UINT8,
                          conversion_table()};

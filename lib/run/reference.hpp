@@ -7,14 +7,13 @@
 
 namespace iseam {
 
-// Applies level `level` of map to image in place, waves in order. Copies move
-// texel bits unchanged; weighted rows convert each channel to float, sum
+// Applies one level to image in place, waves in order. Copies move texel
+// bits unchanged; weighted rows convert each channel to float, sum
 // weights[k] * value in term order (no contraction), round to nearest, clamp
 // (integer formats). srgb: uint8 values are decoded to linear before and
-// encoded after weighted rows. image must have the level's size (checked).
-void stitch_reference(const StitchMap& map, uint32_t level, const ImageView& image, bool srgb);
-// The same for one level, whose size the caller has checked; rows: only
-// these rows of each wave (partial re-stitch), NULL for all.
+// encoded after weighted rows. image has the level's size and a checked
+// layout (view_of, checked_level at the ABI barrier).
+// rows: only these rows of each wave (partial re-stitch), NULL for all.
 void stitch_level_reference(const StitchLevel& level, const ImageView& image, bool srgb,
                             const vector<WaveRows>* rows = nullptr);
 

@@ -5,6 +5,7 @@
 #include "tools/bake.hpp"
 
 #include "error.hpp"
+#include "filters.hpp"
 #include "half.hpp"
 #include "tools/sampler.hpp"
 
@@ -193,7 +194,7 @@ vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t w
     vector<uint32_t> owner(n, UINT32_MAX);
     vector<double> point(3 * n);
     const double tolerance = 1e-9 * std::max(width, height);
-    const bool closed = filter == ISEAM_FILTER_NEAREST;  // as the build's FilterGeometry
+    const bool closed = filter_traits(filter).closed;
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
         const uint32_t c0 = mesh.facet_offsets[f];
         for (uint32_t k = 1; k + 1 < mesh.facet_size(f); ++k) {

@@ -120,18 +120,4 @@ void sample(const ImageView& image, iseam_filter filter, double x, double y, flo
     }
 }
 
-double influence_half_width(iseam_filter filter) {
-    switch (filter) {
-        case ISEAM_FILTER_NEAREST: return 0.5;
-        case ISEAM_FILTER_BILINEAR: return 1.0;
-        case ISEAM_FILTER_BIQUADRATIC: return 1.5;
-        case ISEAM_FILTER_BICUBIC: return 2.0;
-        default: return 0.0;
-    }
-}
-
-bool texels_on_integers(iseam_filter filter) {
-    return filter == ISEAM_FILTER_BILINEAR || filter == ISEAM_FILTER_BICUBIC;
-}
-
 }  // namespace iseam

@@ -6,6 +6,7 @@
 // B-splines of degree 2 / 3, clamp to edge for texels outside the image.
 #pragma once
 
+#include "filters.hpp"
 #include "types.hpp"
 
 namespace iseam {
@@ -16,10 +17,5 @@ float texel_value(const ImageView& image, int i, int j, uint32_t c);
 
 // Writes image.channels floats to out.
 void sample(const ImageView& image, iseam_filter filter, double x, double y, float* out);
-
-// Half-width of the open influence square of a texel, in texels (½, 1, 3/2, 2).
-double influence_half_width(iseam_filter filter);
-// Whether texels sit on integer points (BILINEAR, BICUBIC) or cell centres.
-bool texels_on_integers(iseam_filter filter);
 
 }  // namespace iseam
