@@ -112,13 +112,12 @@ static void* copy_to_blob(const void* data, size_t size) {
     return blob;
 }
 
-const StitchLevel& checked_level(const StitchMap& map, uint32_t level, const ImageView& image) {
+const StitchLevel& checked_level(const StitchMap& map, uint32_t level, uint32_t width, uint32_t height) {
     ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
                 level, map.levels.size());
     const StitchLevel& l = map.levels[level];
-    ISEAM_CHECK(image.width == l.width && image.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
-                "image is %ux%u but level %u of the stitch map is %ux%u", image.width, image.height, level, l.width,
-                l.height);
+    ISEAM_CHECK(width == l.width && height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
+                "image is %ux%u but level %u of the stitch map is %ux%u", width, height, level, l.width, l.height);
     return l;
 }
 
@@ -463,32 +462,33 @@ void iseam_stitch_options_init(iseam_stitch_options* o) {
     zero_struct(o);
 }
 
-iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
-                                    const iseam_stitch_options* options) {
+// The reference stitch behind both entry points. region: NULL for the whole
+// level, else the name of the region call (for messages), whose rects select
+// the rows to apply.
+static iseam_status stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
+                                     const iseam_rect* rects, size_t rect_count, const iseam_stitch_options* options,
+                                     const char* region) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr);
-        const iseam_stitch_options resolved =
-            options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options");
-        options = &resolved;
+        const bool srgb = options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
         const ImageView v = view_of(image);
-        stitch_level_reference(checked_level(map->map, level, v), v, options->srgb != 0);
+        const StitchLevel& l = checked_level(map->map, level, v);
+        if (!region) return stitch_level_reference(l, v, srgb);
+        const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, region);
+        const vector<WaveRows> rows = map->regions.get(map->map, level).select(l, r);
+        stitch_level_reference(l, v, srgb, &rows);
     });
+}
+
+iseam_status iseam_stitch_map_apply(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
+                                    const iseam_stitch_options* options) {
+    return stitch_map_apply(map, level, image, nullptr, 0, options, nullptr);
 }
 
 iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t level, const iseam_image* image,
                                            const iseam_rect* rects, size_t rect_count,
                                            const iseam_stitch_options* options) {
-    return guarded([&] {
-        ISEAM_REQUIRE_ARG(map != nullptr);
-        const iseam_stitch_options resolved =
-            options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options");
-        options = &resolved;
-        const ImageView v = view_of(image);
-        const StitchLevel& l = checked_level(map->map, level, v);
-        const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_stitch_map_apply_region");
-        const vector<WaveRows> rows = map->regions.get(map->map, level).select(l, r);
-        stitch_level_reference(l, v, options->srgb != 0, &rows);
-    });
+    return stitch_map_apply(map, level, image, rects, rect_count, options, "iseam_stitch_map_apply_region");
 }
 
 iseam_status iseam_sample(const iseam_image* image, iseam_filter filter, double x, double y, float* out) {

@@ -25,4 +25,8 @@ iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
 
 // Level `level` of map, for an image of its size: INVALID_ARGUMENT for a
 // level the map lacks, SIZE_MISMATCH for an image of another size.
-const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level, const iseam::ImageView& image);
+const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level, uint32_t width, uint32_t height);
+inline const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level,
+                                               const iseam::ImageView& image) {
+    return checked_level(map, level, image.width, image.height);
+}

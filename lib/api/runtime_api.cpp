@@ -190,12 +190,7 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
         const bool srgb = srgb_of(options);
         const opencl::ImageGeometry g = geometry_of(*image);
         const StitchMap& host = map->map->host;
-        ISEAM_CHECK(level < host.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
-                    level, host.levels.size());
-        const StitchLevel& l = host.levels[level];
-        ISEAM_CHECK(g.width == l.width && g.height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
-                    "image is %ux%u but level %u of the stitch map is %ux%u", g.width, g.height, level, l.width,
-                    l.height);
+        const StitchLevel& l = checked_level(host, level, g.width, g.height);
         const vector<TexelRect> r =
             checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
         // The selected rows as a map of their own, uploaded and run with the

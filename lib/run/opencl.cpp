@@ -569,22 +569,14 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
             set_arg(k, i++, per_item);
-        } else if (rgba8_words) {
-            set_arg(k, i++, cl_ulong(base >> 2));
-            set_arg(k, i++, texels);
-            set_arg(k, i++, srgb_flag);
-            set_arg(k, i++, l.buffer);
-            set_arg(k, i++, cl_uint(w.dst_base));
-            set_arg(k, i++, cl_uint(w.off_base));
-            set_arg(k, i++, cl_uint(w.src_base));
-            set_arg(k, i++, cl_uint(w.weight_base));
-            set_arg(k, i++, cl_uint(w.rows));
-            set_arg(k, i++, cl_uint(w.terms));
-            set_arg(k, i++, lut_);
-            set_arg(k, i++, per_item);
         } else {
-            set_geometry();
-            set_arg(k, i++, channels);
+            if (rgba8_words) {  // the image as 4-byte words: no geometry beyond the texel count
+                set_arg(k, i++, cl_ulong(base >> 2));
+                set_arg(k, i++, texels);
+            } else {
+                set_geometry();
+                set_arg(k, i++, channels);
+            }
             set_arg(k, i++, srgb_flag);
             set_arg(k, i++, l.buffer);
             set_arg(k, i++, cl_uint(w.dst_base));
