@@ -35,7 +35,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numeric>
 
 namespace iseam {
 
@@ -1050,42 +1049,6 @@ FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const 
         },
         [&](size_t, size_t) { progress("pack", 0.0); });  // lets a long setup be cancelled
     return pack_charts(charts, options, &progress);
-}
-
-Packing pack_boxes(const vector<Rect>& boxes, uint32_t max_size) {
-    PackOptions o;
-    o.max_size = max_size;
-    o.rotate = false;
-    vector<Chart> charts(boxes.size());
-    for (size_t c = 0; c < boxes.size(); ++c) {
-        const Rect& b = boxes[c];
-        if (b.w <= 0 || b.h <= 0) continue;
-        ISEAM_CHECK(b.w <= int64_t(max_size) && b.h <= int64_t(max_size), ISEAM_STATUS_LIMIT_EXCEEDED,
-                    "chart %zu spans %lldx%lld texels, more than the maximum size %u", c, (long long)b.w,
-                    (long long)b.h, max_size);
-        RunRows r;
-        r.w = uint32_t(b.w), r.h = uint32_t(b.h);
-        r.start.resize(r.h + 1);
-        r.runs.assign(r.h, Run{0, r.w});
-        std::iota(r.start.begin(), r.start.end(), 0u);
-        Chart& ch = charts[c];
-        ch.empty = false;
-        ch.texels = ch.test_texels = uint64_t(b.w) * uint64_t(b.h);
-        ch.side = uint32_t(std::max(b.w, b.h));
-        finish_shape(ch.turn[0], std::move(r), 0);
-        ch.turn[0].min_i = b.x, ch.turn[0].min_j = b.y;
-        ch.turn[0].usable = true;
-    }
-    const FootprintPacking f = pack_charts(charts, o, nullptr);
-    Packing out;
-    out.width = f.width, out.height = f.height;
-    out.placed.resize(boxes.size());
-    for (size_t c = 0; c < boxes.size(); ++c) {
-        const Rect& b = boxes[c];
-        out.placed[c] =
-            b.w > 0 && b.h > 0 ? Rect{f.placed[c].dx + b.x, f.placed[c].dy + b.y, b.w, b.h} : Rect{0, 0, b.w, b.h};
-    }
-    return out;
 }
 
 }  // namespace iseam

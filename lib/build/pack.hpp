@@ -98,22 +98,4 @@ FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const 
 FootprintPacking pack_footprints(const vector<Footprint>& footprints, const PackOptions& options,
                                  const Progress& progress);
 
-// --- Boxes: the first packer's interface, kept for its callers. ---
-
-struct Rect {
-    int64_t x = 0, y = 0;  // lower-left texel index
-    int64_t w = 0, h = 0;  // texels
-};
-
-struct Packing {
-    uint32_t width = 0, height = 0;
-    vector<Rect> placed;  // per chart: where its footprint box lands (w, h as given)
-};
-
-// Packs full w x h boxes with the raster packer above (no turns, no padding,
-// free aspect ratio, no progress reports). Throws ISEAM_STATUS_LIMIT_EXCEEDED,
-// naming the sizes and "maximum size <max_size>", when a side would exceed
-// max_size.
-Packing pack_boxes(const vector<Rect>& boxes, uint32_t max_size);
-
 }  // namespace iseam

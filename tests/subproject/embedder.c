@@ -2,7 +2,9 @@
  * (argv[1]: "io" or "core"): build an atlas from arrays, stitch random
  * texels, measure the seams (0), round-trip the stitch map through memory and
  * a file, and see the file formats answer as the build promises:
- * ISEAM_STATUS_UNSUPPORTED without them, an ordinary I/O error with them. */
+ * ISEAM_STATUS_UNSUPPORTED without them, an ordinary I/O error with them.
+ * All of it through the engine's own allocator (iseam_set_allocator), which
+ * must get every block back. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +22,18 @@
         }                                                                                    \
     } while (0)
 
+/* The engine's allocator: malloc with a count of live blocks. */
+static long g_live;
+static void* engine_alloc(size_t size) {
+    void* p = malloc(size);
+    if (p) ++g_live;
+    return p;
+}
+static void engine_free(void* p) {
+    if (p) --g_live;
+    free(p);
+}
+
 int main(int argc, char** argv) {
     const int core = argc > 1 && strcmp(argv[1], "core") == 0;
     model_mesh m;
@@ -35,6 +49,7 @@ int main(int argc, char** argv) {
     float* px;
     iseam_status s;
 
+    CHECK(iseam_set_allocator(engine_alloc, engine_free) == ISEAM_STATUS_OK, "set_allocator");
     CHECK(model_cube_sphere(4, &m) == 0, "model");
     d = model_desc(&m);
     CHECK(iseam_atlas_build(&d, NULL, &atlas) == ISEAM_STATUS_OK, "build");
@@ -84,5 +99,7 @@ int main(int argc, char** argv) {
     iseam_atlas_destroy(atlas);
     model_free(&m);
     free(px);
+    CHECK(g_live == 0, "%ld blocks of the engine's allocator not freed", g_live);
+    printf("embedder (%s): every block of the engine's allocator came back\n", core ? "core" : "io");
     return 0;
 }
