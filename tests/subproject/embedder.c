@@ -5,6 +5,7 @@
  * ISEAM_STATUS_UNSUPPORTED without them, an ordinary I/O error with them.
  * All of it through the engine's own allocator (iseam_set_allocator), which
  * must get every block back. */
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,15 +23,16 @@
         }                                                                                    \
     } while (0)
 
-/* The engine's allocator: malloc with a count of live blocks. */
-static long g_live;
+/* The engine's allocator: malloc with a count of live blocks. The build's
+ * worker threads call it at once, so the count is atomic. */
+static atomic_long g_live;
 static void* engine_alloc(size_t size) {
     void* p = malloc(size);
-    if (p) ++g_live;
+    if (p) atomic_fetch_add(&g_live, 1);
     return p;
 }
 static void engine_free(void* p) {
-    if (p) --g_live;
+    if (p) atomic_fetch_sub(&g_live, 1);
     free(p);
 }
 
@@ -99,7 +101,7 @@ int main(int argc, char** argv) {
     iseam_atlas_destroy(atlas);
     model_free(&m);
     free(px);
-    CHECK(g_live == 0, "%ld blocks of the engine's allocator not freed", g_live);
+    CHECK(atomic_load(&g_live) == 0, "%ld blocks of the engine's allocator not freed", (long)atomic_load(&g_live));
     printf("embedder (%s): every block of the engine's allocator came back\n", core ? "core" : "io");
     return 0;
 }
