@@ -3,7 +3,10 @@
  * weights; the validator refuses what is inconsistent) and an image whose
  * size, channel count, format, row pitch and level are drawn independently.
  * The call must answer OK, SIZE_MISMATCH or INVALID_ARGUMENT, never touch
- * memory outside the image (ASan), and leave the image untouched on failure. */
+ * memory outside the image (ASan), and leave the image untouched on failure.
+ * Then, on a stitched image, a partial re-stitch of a rectangle drawn from
+ * the input (in the image or not) after its texels changed must equal a full
+ * stitch of the changed image, or fail with the image untouched. */
 #include "fuzz_common.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -78,6 +81,36 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (s != ISEAM_STATUS_OK && memcmp(buffer, before, bytes) != 0) {
             fprintf(stderr, "a failed apply changed the image\n");
             abort();
+        }
+        if (s == ISEAM_STATUS_OK) {
+            uint8_t* full = malloc(bytes);
+            iseam_rect rect;
+            size_t y, x, pitch = image.row_pitch ? image.row_pitch : image.width * pixel;
+            if (!full) abort();
+            rect.x = (uint32_t)(fuzz_take(&b, 1) % 52);
+            rect.y = (uint32_t)(fuzz_take(&b, 1) % 52);
+            rect.width = (uint32_t)(fuzz_take(&b, 1) % 52);
+            rect.height = (uint32_t)(fuzz_take(&b, 1) % 52);
+            /* change the rectangle's texels (those inside the image) */
+            for (y = rect.y; y < (size_t)rect.y + rect.height && y < image.height; ++y)
+                for (x = rect.x; x < (size_t)rect.x + rect.width && x < image.width; ++x)
+                    buffer[y * pitch + x * pixel] ^= (uint8_t)(fuzz_take(&b, 1) | 1);
+            memcpy(before, buffer, bytes);
+            memcpy(full, buffer, bytes);
+            image.data = full;
+            fuzz_check_status(iseam_stitch_map_apply(map, level, &image, &so), "full stitch");
+            image.data = buffer;
+            s = iseam_stitch_map_apply_region(map, level, &image, &rect, 1, &so);
+            fuzz_check_status(s, "iseam_stitch_map_apply_region");
+            if (s == ISEAM_STATUS_OK && memcmp(buffer, full, bytes) != 0) {
+                fprintf(stderr, "a partial re-stitch differs from a full stitch\n");
+                abort();
+            }
+            if (s != ISEAM_STATUS_OK && (s != ISEAM_STATUS_INVALID_ARGUMENT || memcmp(buffer, before, bytes) != 0)) {
+                fprintf(stderr, "a failed partial re-stitch: %s, or it changed the image\n", iseam_status_name(s));
+                abort();
+            }
+            free(full);
         }
         free(buffer);
         free(before);
