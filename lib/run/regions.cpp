@@ -41,31 +41,34 @@ RegionIndex::RegionIndex(const StitchLevel& level)
         tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
     });
 
-    // Dependencies: the row that writes each texel (at most one per level),
-    // then for every source it finds, an edge writer -> reader.
+    // Dependencies: the row that writes each texel (at most one per level) of
+    // every wave but the last (a row reads only what earlier waves wrote), then
+    // for every source of a later wave that one of them wrote, an edge writer
+    // -> reader. A level of one wave (the uniform build's) has none.
+    const size_t rows = wave_begin_.back();
+    dep_offsets_.assign(rows + 1, 0);
+    if (level.waves.size() < 2) return;
     vector<std::pair<uint32_t, uint32_t>> writer;  // (texel, global row), by texel
-    writer.reserve(wave_begin_.back());
-    {
-        uint32_t g = 0;
-        for (const StitchWave& w : level.waves)
-            for (uint32_t d : w.dst) writer.emplace_back(d, g++);
-    }
+    writer.reserve(wave_begin_[level.waves.size() - 1]);
+    for (size_t w = 0, g = 0; w + 1 < level.waves.size(); ++w)
+        for (uint32_t d : level.waves[w].dst) writer.emplace_back(d, uint32_t(g++));
     std::sort(writer.begin(), writer.end());
-    vector<std::pair<uint32_t, uint32_t>> edges;  // (writer row, reader row)
-    uint32_t g = 0;
-    for (const StitchWave& w : level.waves)
-        for (size_t r = 0; r < w.dst.size(); ++r, ++g)
-            for (uint32_t k = w.offsets[r]; k < w.offsets[r + 1]; ++k) {
-                const auto it = std::lower_bound(writer.begin(), writer.end(), std::make_pair(w.src[k], 0u));
-                if (it != writer.end() && it->first == w.src[k]) edges.emplace_back(it->second, g);
+    vector<std::pair<uint32_t, uint32_t>> edges;  // (writer row, reader row), readers ascending
+    for (size_t w = 1; w < level.waves.size(); ++w) {
+        const StitchWave& wave = level.waves[w];
+        for (size_t r = 0; r < wave.dst.size(); ++r)
+            for (uint32_t k = wave.offsets[r]; k < wave.offsets[r + 1]; ++k) {
+                const auto it = std::lower_bound(writer.begin(), writer.end(), std::make_pair(wave.src[k], 0u));
+                if (it != writer.end() && it->first == wave.src[k])
+                    edges.emplace_back(it->second, wave_begin_[w] + uint32_t(r));
             }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    dep_offsets_.assign(size_t(wave_begin_.back()) + 1, 0);
+    }
+    // Readers by writer, by counting (a reader listed twice is marked twice: harmless).
     for (const auto& e : edges) ++dep_offsets_[e.first + 1];
-    for (size_t r = 0; r + 1 < dep_offsets_.size(); ++r) dep_offsets_[r + 1] += dep_offsets_[r];
+    for (size_t r = 0; r < rows; ++r) dep_offsets_[r + 1] += dep_offsets_[r];
     dep_rows_.resize(edges.size());
-    for (size_t i = 0; i < edges.size(); ++i) dep_rows_[i] = edges[i].second;  // edges sorted by writer
+    vector<uint32_t> next(dep_offsets_.begin(), dep_offsets_.end() - 1);
+    for (const auto& e : edges) dep_rows_[next[e.first]++] = e.second;
 }
 
 vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<TexelRect>& rects) const {
