@@ -169,3 +169,32 @@ def test_stitch_in_a_cl_buffer(runtime, bicubic_atlas):
         runtime.apply_cl_buffer(sm, None, w, h, 1, np.uint8)
     with pytest.raises(TypeError, match="format"):
         runtime.apply_cl_buffer(sm, buf, w, h, 1, np.float64)
+
+
+def test_region_restitch_in_a_cl_buffer(runtime, bicubic_atlas):
+    """Partial re-stitch on the device: a stitched image changed in two
+    rectangles, re-stitched by region in a cl_mem, equals a full stitch."""
+    cl = opencl()
+    info = runtime.info
+    sm = bicubic_atlas.stitch_map
+    h, w = bicubic_atlas.shape
+    rng = np.random.default_rng(4)
+    image = sm.apply(rng.integers(0, 256, (h, w), dtype=np.uint8))
+    rects = [(3, 5, w // 3, h // 4), (w // 2, h // 2, w // 4, 7)]
+    for x, y, rw, rh in rects:
+        image[y:y + rh, x:x + rw] = rng.integers(0, 256, (rh, rw), dtype=np.uint8)
+    expected = sm.apply(image)
+    assert not np.array_equal(expected, image)  # the change reached constrained texels
+    host = np.ascontiguousarray(image)
+    err = ctypes.c_int32()
+    buf = cl.clCreateBuffer(info.context, (1 << 0) | (1 << 5), host.nbytes, host.ctypes.data, ctypes.byref(err))
+    assert err.value == 0 and buf
+    try:
+        runtime.apply_cl_buffer(sm, buf, w, h, 1, np.uint8, regions=rects)
+        runtime.finish()
+        back = np.empty_like(host)
+        assert cl.clEnqueueReadBuffer(info.command_queue, buf, 1, 0, back.nbytes, back.ctypes.data, 0, None,
+                                      None) == 0
+    finally:
+        cl.clReleaseMemObject(buf)
+    assert np.array_equal(back, expected)
