@@ -28,6 +28,11 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     };
     auto tile_of = [&](uint32_t x, uint32_t y) { return size_t(y >> kTileShift) * tiles_x_ + (x >> kTileShift); };
     constexpr uint32_t kMask = (1u << kTileShift) - 1;
+    uint64_t entries = 0;
+    for (const StitchWave& w : level.waves) entries += w.dst.size() + w.src.size();
+    ISEAM_CHECK(entries < (uint64_t(1) << 32), ISEAM_STATUS_LIMIT_EXCEEDED,
+                "partial re-stitch: a level with %llu rows and terms is more than its index holds (2^32)",
+                (unsigned long long)entries);
     tile_offsets_.assign(tiles + 1, 0);
     each_texel([&](uint32_t, uint32_t index) { ++tile_offsets_[tile_of(index % width_, index / width_) + 1]; });
     for (size_t t = 0; t < tiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
