@@ -703,12 +703,13 @@ ISEAM_API iseam_status iseam_runtime_apply(iseam_runtime* runtime, const iseam_d
                                            const iseam_image* image, const iseam_stitch_options* options);
 
 /* Partial re-stitch of an image in host memory, as iseam_stitch_map_apply_region()
- * (bit-identical to a full iseam_runtime_apply()). The rows are selected
- * from a host copy of the map that the device map keeps (the size of the
- * .ism) and, being few, are applied on the host with the arithmetic the
- * kernels reproduce: sending a whole image to a device and back for them
- * would cost more than the rows. For images that live on the device, see
- * iseam_runtime_apply_cl_buffer_region(). */
+ * (bit-identical to a full iseam_runtime_apply()). The first region call for
+ * a level reads that level's rows back from the device and indexes them; the
+ * device map keeps both from then on (about the size of the level in the
+ * .ism, and the index). The selected rows, being few, are applied on the
+ * host with the arithmetic the kernels reproduce: sending a whole image to a
+ * device and back for them would cost more than the rows. For images that
+ * live on the device, see iseam_runtime_apply_cl_buffer_region(). */
 ISEAM_API iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_device_map* map,
                                                   uint32_t level, const iseam_image* image, const iseam_rect* rects,
                                                   size_t rect_count, const iseam_stitch_options* options);

@@ -112,15 +112,6 @@ static void* copy_to_blob(const void* data, size_t size) {
     return blob;
 }
 
-const StitchLevel& checked_level(const StitchMap& map, uint32_t level, uint32_t width, uint32_t height) {
-    ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
-                level, map.levels.size());
-    const StitchLevel& l = map.levels[level];
-    ISEAM_CHECK(width == l.width && height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
-                "image is %ux%u but level %u of the stitch map is %ux%u", width, height, level, l.width, l.height);
-    return l;
-}
-
 extern "C" {
 
 unsigned iseam_version_number(void) { return ISEAM_VERSION_NUMBER; }

@@ -5,6 +5,7 @@
 
 #include "iseam/iseam.h"
 
+#include "error.hpp"
 #include "map/stitch_map.hpp"
 #include "run/regions.hpp"
 #include "types.hpp"
@@ -23,10 +24,19 @@ void check_image_layout(uint32_t width, uint32_t height, uint32_t channels, isea
 // An iseam_image as a checked ImageView (row_pitch 0: tightly packed).
 iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
 
-// Level `level` of map, for an image of its size: INVALID_ARGUMENT for a
-// level the map lacks, SIZE_MISMATCH for an image of another size.
-const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level, uint32_t width, uint32_t height);
-inline const iseam::StitchLevel& checked_level(const iseam::StitchMap& map, uint32_t level,
-                                               const iseam::ImageView& image) {
+// Level `level` of a map (a StitchMap, or a device map: anything with levels
+// of a width and a height) for an image of width x height: INVALID_ARGUMENT
+// for a level the map lacks, SIZE_MISMATCH for an image of another size.
+template <class Map>
+const auto& checked_level(const Map& map, uint32_t level, uint32_t width, uint32_t height) {
+    ISEAM_CHECK(level < map.levels.size(), ISEAM_STATUS_INVALID_ARGUMENT, "level %u: the stitch map has %zu levels",
+                level, map.levels.size());
+    const auto& l = map.levels[level];
+    ISEAM_CHECK(width == l.width && height == l.height, ISEAM_STATUS_SIZE_MISMATCH,
+                "image is %ux%u but level %u of the stitch map is %ux%u", width, height, level, l.width, l.height);
+    return l;
+}
+template <class Map>
+const auto& checked_level(const Map& map, uint32_t level, const iseam::ImageView& image) {
     return checked_level(map, level, image.width, image.height);
 }

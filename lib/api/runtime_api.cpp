@@ -160,14 +160,15 @@ iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_devi
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr);
         const bool srgb = srgb_of(options);
         const ImageView v = view_of(image);
-        const StitchMap& host = map->map->host;
-        const StitchLevel& l = checked_level(host, level, v);
+        checked_level(*map->map, level, v);
+        const opencl::HostRows& host = runtime->rt->host_rows(*map->map, level);
+        const StitchLevel& l = host.level;
         const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_region");
         // A host image: the selected rows run here, with the arithmetic the
         // kernels reproduce bit for bit. Through the device, a few thousand
         // rows would cost a transfer of the whole image each way (GPUs) or
         // the fixed cost of a launch (CPU devices), more than the rows.
-        const vector<WaveRows> rows = map->map->regions.get(host, level).select(l, r);
+        const vector<WaveRows> rows = host.index->select(l, r);
         stitch_level_reference(l, v, srgb, &rows);
     });
 }
@@ -189,19 +190,20 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && image != nullptr);
         const bool srgb = srgb_of(options);
         const opencl::ImageGeometry g = geometry_of(*image);
-        const StitchMap& host = map->map->host;
-        const StitchLevel& l = checked_level(host, level, g.width, g.height);
+        checked_level(*map->map, level, g.width, g.height);
+        const opencl::HostRows& host = runtime->rt->host_rows(*map->map, level);
+        const StitchLevel& l = host.level;
         const vector<TexelRect> r =
             checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
         // The selected rows as a map of their own, uploaded and run with the
         // usual kernels; released at once (OpenCL keeps it until the kernels
         // that use it have run).
         StitchMap selection;
-        selection.filter = host.filter;
+        selection.filter = ISEAM_FILTER_BILINEAR;  // the kernels do not read it
         selection.width = l.width;
         selection.height = l.height;
-        selection.levels.push_back(select_rows(l, map->map->regions.get(host, level).select(l, r)));
-        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection, false));
+        selection.levels.push_back(select_rows(l, host.index->select(l, r)));
+        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection));
         runtime->rt->apply_buffer(*device, 0, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
     });
 }

@@ -448,7 +448,7 @@ Runtime::~Runtime() {
     if (context_) cl().clReleaseContext(context_);
 }
 
-DeviceMap* Runtime::upload(const StitchMap& map, bool keep_host) const {
+DeviceMap* Runtime::upload(const StitchMap& map) const {
     auto out = std::make_unique<DeviceMap>();
     check(cl().clRetainContext(context_), "clRetainContext");
     out->context = context_;
@@ -499,8 +499,45 @@ DeviceMap* Runtime::upload(const StitchMap& map, bool keep_host) const {
         }
         out->levels.push_back(std::move(dl));
     }
-    if (keep_host) out->host = map;
     return out.release();
+}
+
+const HostRows& Runtime::host_rows(const DeviceMap& map, uint32_t level) const {
+    ISEAM_CHECK(map.context == context_, ISEAM_STATUS_INVALID_ARGUMENT,
+                "the device map was uploaded to another OpenCL context than this runtime's");
+    std::lock_guard<std::mutex> lock(map.host_mutex);
+    if (map.host_rows.size() < map.levels.size()) map.host_rows.resize(map.levels.size());
+    std::unique_ptr<HostRows>& slot = map.host_rows[level];
+    if (slot) return *slot;
+    // The inverse of upload()'s layout.
+    const DeviceLevel& dl = map.levels[level];
+    vector<uint32_t> words(dl.words);
+    if (dl.buffer && !words.empty())
+        check(cl().clEnqueueReadBuffer(queue_, dl.buffer, CL_TRUE, 0, words.size() * 4, words.data(), 0, nullptr,
+                                       nullptr),
+              "clEnqueueReadBuffer(stitch map)");
+    auto rows = std::make_unique<HostRows>();
+    rows->level.width = dl.width;
+    rows->level.height = dl.height;
+    for (const DeviceWave& dw : dl.waves) {
+        StitchWave w;
+        const uint32_t* at = words.data();
+        w.dst.assign(at + dw.dst_base, at + dw.dst_base + dw.rows);
+        w.src.assign(at + dw.src_base, at + dw.src_base + dw.terms);
+        if (dw.copies) {
+            w.offsets.resize(size_t(dw.rows) + 1);
+            for (uint32_t r = 0; r <= dw.rows; ++r) w.offsets[r] = r;
+            w.weights.assign(dw.terms, 1.0f);
+        } else {
+            w.offsets.assign(at + dw.off_base, at + dw.off_base + dw.rows + 1);
+            w.weights.resize(dw.terms);
+            std::memcpy(w.weights.data(), at + dw.weight_base, size_t(dw.terms) * 4);
+        }
+        rows->level.waves.push_back(std::move(w));
+    }
+    rows->index.reset(new RegionIndex(rows->level));
+    slot = std::move(rows);
+    return *slot;
 }
 
 void Runtime::check_level(const DeviceMap& map, uint32_t level, const ImageGeometry& g) const {

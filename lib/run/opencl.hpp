@@ -61,11 +61,19 @@ struct DeviceLevel {
     uint32_t words = 0;
     vector<DeviceWave> waves;
 };
+// A level's rows back on the host, with their region index: what a partial
+// re-stitch selects from. Read from the device on the first region call for
+// the level (Runtime::host_rows), so a device map keeps no host copy otherwise.
+struct HostRows : Allocated {
+    StitchLevel level;
+    std::unique_ptr<RegionIndex> index;
+};
+
 struct DeviceMap : Allocated {
     cl_context context = nullptr;  // retained
     vector<DeviceLevel> levels;
-    StitchMap host;             // the rows, for partial re-stitch (empty for a selection's own upload)
-    RegionIndexCache regions;
+    mutable std::mutex host_mutex;  // guards host_rows (a device map may serve several runtimes)
+    mutable vector<std::unique_ptr<HostRows>> host_rows;  // per level; null until a region call needs it
     DeviceMap() = default;
     DeviceMap(const DeviceMap&) = delete;
     DeviceMap& operator=(const DeviceMap&) = delete;
@@ -94,9 +102,11 @@ public:
 
     // Uploads every level. The map is not validated here (maps from the C API
     // already are); the kernels range-check every index anyway. Owned by the
-    // caller. keep_host: the device map keeps a copy of map for partial
-    // re-stitch (row selection happens on the host).
-    DeviceMap* upload(const StitchMap& map, bool keep_host = true) const;
+    // caller.
+    DeviceMap* upload(const StitchMap& map) const;
+    // Level `level` of map read back from the device, with its region index
+    // (built on first use, then kept by the device map). The level must exist.
+    const HostRows& host_rows(const DeviceMap& map, uint32_t level) const;
 
     // Host memory: wraps it in a CL_MEM_USE_HOST_PTR buffer (no copy on CPU
     // devices), runs the waves and waits until the image holds the result.
