@@ -22,6 +22,7 @@ add_library(iseam_objects OBJECT
   build/pack.cpp
   build/place.cpp
   build/build_stitch_map.cpp
+  build/mip_levels.cpp
   build/atlas.cpp
   # map/: the stitch map and its file format, shared by both halves
   map/stitch_map.cpp

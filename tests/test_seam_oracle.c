@@ -25,7 +25,9 @@
  * One line per model x filter x scale is printed.
  *
  * ISEAM_TEST_QUICK=1 trims the model list (sanitizer runs). Run with --large
- * for the large models (nefertiti_100k_gpp, bunny_7k_ccquad_gpp).
+ * for the large models (nefertiti_100k_gpp, bunny_7k_ccquad_gpp), with --mip
+ * for the seamless MIP levels (run_mip_config: every level < L exact, a
+ * trilinear blend of two levels continuous, level L reported).
  * ISEAM_ORACLE_TESTS=oracle_generated* runs only the matching tests, and
  * ISEAM_ORACLE_MODELS=bunny only the models whose name contains "bunny". */
 #define _POSIX_C_SOURCE 200809L
@@ -119,14 +121,48 @@ typedef struct oracle_stats {
 
 static double distance_to_integer(double t) { return fabs(t - floor(t + 0.5)); }
 
+/* What the exact check samples at a texel-space point: one image with the
+ * oracle's sampler, or a trilinear blend of MIP level l (image) and l + 1
+ * (coarser) with the library's sampler (iseam_sample), the point given in
+ * level l's texel space. */
+typedef struct seam_sampler {
+    const iseam_image* image;
+    iseam_filter filter;
+    const iseam_image* coarser; /* NULL: image alone */
+    double blend;               /* weight of coarser */
+} seam_sampler;
+
+/* Texel space of the next coarser MIP level: texel centres at (i + ½) / W at
+ * every level, so x' = (x + ½) / 2 - ½ for the integer-texel filters. */
+static double coarser_coordinate(iseam_filter filter, double x) {
+    const double c = (filter == ISEAM_FILTER_BILINEAR || filter == ISEAM_FILTER_BICUBIC) ? 0.5 : 0.0;
+    return (x + c) / 2 - c;
+}
+
+static void seam_sample(const seam_sampler* s, double x, double y, double* out) {
+    if (!s->coarser) {
+        rs_sample(s->image, s->filter, x, y, out);
+    } else {
+        float a[4], b[4];
+        uint32_t c;
+        assert_int_equal(iseam_sample(s->image, s->filter, x, y, a), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_sample(s->coarser, s->filter, coarser_coordinate(s->filter, x),
+                                      coarser_coordinate(s->filter, y), b),
+                         ISEAM_STATUS_OK);
+        for (c = 0; c < s->image->channels; ++c) out[c] = (1 - s->blend) * a[c] + s->blend * b[c];
+    }
+}
+
 /* Exact texel coordinates, side 1 at point x and side 2 at tau(x) (DESIGN §8).
  * Also checks that every interior edge's transition is a quarter turn plus an
  * integer shift, exactly. NEAREST: x is moved off the edge by a perpendicular
  * offset of 1e-3 (random side), points within 1e-2 of a grid line crossing the
  * edge are redrawn, so side 1's texel and side 2's texel both touch the edge. */
-static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, const double* tc,
-                                const iseam_image* image, iseam_filter filter, uint32_t samples_per_edge,
-                                uint64_t seed, int check_transitions) {
+static oracle_stats exact_seams_with(const mc_topology* t, const uint32_t* corners, const double* tc,
+                                     const seam_sampler* sampler, uint32_t samples_per_edge, uint64_t seed,
+                                     int check_transitions) {
+    const iseam_image* image = sampler->image;
+    const iseam_filter filter = sampler->filter;
     oracle_stats st = {0, 0, 0, 0.0};
     uint64_t rng = seed;
     size_t k;
@@ -185,8 +221,8 @@ static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, c
                 if (!found) continue;
             }
             mc_apply(r, shift, x1, x2);
-            rs_sample(image, filter, x1[0], x1[1], v1);
-            rs_sample(image, filter, x2[0], x2[1], v2);
+            seam_sample(sampler, x1[0], x1[1], v1);
+            seam_sample(sampler, x2[0], x2[1], v2);
             ++st.samples;
             {
                 uint32_t c;
@@ -198,6 +234,13 @@ static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, c
         }
     }
     return st;
+}
+
+static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, const double* tc,
+                                const iseam_image* image, iseam_filter filter, uint32_t samples_per_edge,
+                                uint64_t seed, int check_transitions) {
+    const seam_sampler sampler = {image, filter, NULL, 0};
+    return exact_seams_with(t, corners, tc, &sampler, samples_per_edge, seed, check_transitions);
 }
 
 /* ------------------------------------------------------ the written-UV check */
@@ -886,6 +929,206 @@ static void run_input(const oracle_input* in, int odd_scales_for_all, int no_coa
     }
 }
 
+/* ---------------------------------------------------- seamless MIP levels */
+
+/* Level l's exact texel coordinates from level 0's (exact in double). */
+static double* level_coordinates(iseam_filter filter, const double* tc0, size_t n, uint32_t level) {
+    double* out = (double*)malloc(n * sizeof(double));
+    size_t k;
+    uint32_t l;
+    assert_non_null(out);
+    for (k = 0; k < n; ++k) {
+        double x = tc0[k];
+        for (l = 0; l < level; ++l) x = coarser_coordinate(filter, x);
+        out[k] = x;
+    }
+    return out;
+}
+
+/* The oracle's own 2x2 box of a float32 RGBA image (memory rows 2j, 2j+1). */
+static oracle_image box_downsample(const iseam_image* src) {
+    oracle_image im;
+    const uint32_t W = src->width / 2, H = src->height / 2;
+    const float* p = (const float*)src->data;
+    float* q;
+    uint32_t i, j, c;
+    im.bytes = (size_t)W * H * 16;
+    im.view = *src;
+    im.view.width = W;
+    im.view.height = H;
+    im.view.data = q = (float*)malloc(im.bytes);
+    assert_non_null(q);
+    for (j = 0; j < H; ++j)
+        for (i = 0; i < W; ++i)
+            for (c = 0; c < 4; ++c) {
+                const size_t a = ((size_t)(2 * j) * src->width + 2 * i) * 4 + c, b = a + (size_t)src->width * 4;
+                q[((size_t)j * W + i) * 4 + c] = 0.25f * ((p[a] + p[a + 4]) + (p[b] + p[b + 4]));
+            }
+    return im;
+}
+
+/* One build with L seamless MIP levels (DESIGN §4.9) and the oracle at every
+ * level: random texels drawn for each level on its own, stitched with that
+ * level's map, must close every seam exactly (copies); a trilinear blend of
+ * two seamless levels through the library's sampler is continuous; the first
+ * level that is not seamless (the box average of level L - 1) is reported. */
+static void run_mip_config(const oracle_input* in, iseam_filter filter, uint32_t L, int coalesce) {
+    iseam_atlas* atlas = NULL;
+    iseam_build_options o;
+    iseam_report rep;
+    iseam_mesh_desc mesh;
+    mc_topology topo;
+    const iseam_stitch_map* map;
+    oracle_image levels[ISEAM_MAX_STITCH_LEVELS], stale;
+    double *uvf, *tcl;
+    const double* tc;
+    const double t0 = now_seconds();
+    uint32_t W, H, align = 1u << (L - 1), l;
+    size_t nc, k, pairs = 0;
+    double worst = 0, worst_uv = 0, worst_blend = 0, first_unseamless = -1;
+    size_t seam_edges = 0, samples = 0;
+    char line[1024];
+    size_t len = 0;
+    iseam_status status;
+
+    if (!model_selected(in->name)) return;
+    snprintf(g_ctx.model, sizeof g_ctx.model, "%.60s L=%u%s", in->name, L, coalesce ? "" : " (no coalescing)");
+    g_ctx.filter = iseam_filter_name(filter);
+    g_ctx.scale = 0;
+    g_ctx.failures = 0;
+    iseam_build_options_init(&o);
+    o.filter = filter;
+    o.coalesce = coalesce;
+    o.mip_levels = L;
+    if (in->has_model) {
+        const iseam_mesh_desc d = model_desc(&in->model);
+        status = iseam_atlas_build(&d, &o, &atlas);
+    } else {
+        status = iseam_atlas_build_from_file(in->path, &o, &atlas);
+    }
+    ORACLE_CHECK(status == ISEAM_STATUS_OK, "build failed: %s: %s", iseam_status_name(status), iseam_last_error());
+    if (status != ISEAM_STATUS_OK) return;
+    W = iseam_atlas_width(atlas);
+    H = iseam_atlas_height(atlas);
+    g_ctx.scale = iseam_atlas_scale(atlas);
+    map = iseam_atlas_stitch_map(atlas);
+    ORACLE_CHECK(W % align == 0 && H % align == 0 && g_ctx.scale % align == 0,
+                 "atlas %ux%u, scale %u: not multiples of 2^(L-1) = %u", W, H, g_ctx.scale, align);
+    rep.struct_size = sizeof rep;
+    assert_int_equal(iseam_atlas_get_report(atlas, &rep), ISEAM_STATUS_OK);
+    ORACLE_CHECK(rep.mip_levels == L, "report: %u MIP levels", rep.mip_levels);
+    {
+        iseam_stitch_map_info info;
+        info.struct_size = sizeof info;
+        assert_int_equal(iseam_stitch_map_get_info(map, &info), ISEAM_STATUS_OK);
+        ORACLE_CHECK(info.levels == L, "stitch map has %u levels", info.levels);
+    }
+    for (l = 0; l < L && l < rep.mip_levels; ++l)
+        ORACLE_CHECK(rep.level_width[l] == W >> l && rep.level_height[l] == H >> l &&
+                         (rep.level_rows[l] > 0) == (rep.level_rows[0] > 0),
+                     "report: level %u is %ux%u with %llu rows", l, rep.level_width[l], rep.level_height[l],
+                     (unsigned long long)rep.level_rows[l]);
+    nc = iseam_atlas_corner_count(atlas);
+    tc = iseam_atlas_texel_coords(atlas);
+    assert_int_equal(iseam_atlas_get_mesh(atlas, &mesh), ISEAM_STATUS_OK);
+    assert_int_equal(mc_topology_build(mesh.facet_sizes, mesh.corners, mesh.facet_count, mesh.vertex_count, &topo), 0);
+    uvf = (double*)malloc(nc * 2 * sizeof(double));
+    assert_non_null(uvf);
+    for (k = 0; k < 2 * nc; ++k) uvf[k] = (double)(float)iseam_atlas_uvs(atlas)[k];
+
+    for (l = 0; l < L; ++l) {
+        const uint32_t Wl = W >> l, Hl = H >> l;
+        int fmt;
+        tcl = level_coordinates(filter, tc, 2 * nc, l);
+        /* One-to-one and inside the level, at the finest and the packed level. */
+        if (l == 0 || l == L - 1) check_uv_map(&topo, tcl, Wl, Hl, filter, &pairs);
+        for (fmt = 0; fmt < 2; ++fmt) {
+            const iseam_format format = fmt == 0 ? ISEAM_FORMAT_UINT8 : ISEAM_FORMAT_FLOAT32;
+            const uint64_t seed = 0x313e0000u + (uint64_t)fmt * 7919 + (uint64_t)filter * 104729 + l * 31 + L;
+            oracle_image im = random_image(Wl, Hl, format, seed);
+            oracle_stats before, after;
+            before = exact_seams(&topo, mesh.corners, tcl, &im.view, filter, kExactSamples, seed, fmt == 0);
+            if (before.seam_edges > 0 && before.samples > 0)
+                ORACLE_CHECK(before.max_error > 0.01, "level %u: seams invisible before stitching (max %.3g)", l,
+                             before.max_error);
+            status = iseam_stitch_map_apply(map, l, &im.view, NULL);
+            ORACLE_CHECK(status == ISEAM_STATUS_OK, "level %u: stitch failed: %s", l, iseam_last_error());
+            after = exact_seams(&topo, mesh.corners, tcl, &im.view, filter, kExactSamples, seed + 1, 0);
+            ORACLE_CHECK(after.max_error <= 1e-9, "level %u: exact seam error %.3g after stitching (%zu seam edges)",
+                         l, after.max_error, after.seam_edges);
+            ORACLE_CHECK(after.samples + after.skipped_edges * kExactSamples >= after.seam_edges * kExactSamples / 2,
+                         "level %u: only %zu samples on %zu seam edges", l, after.samples, after.seam_edges);
+            worst = fmax(worst, after.max_error);
+            if (l == 0) seam_edges += after.seam_edges;
+            samples += after.samples;
+            if (Wl <= 4096 && Hl <= 4096) {
+                const oracle_stats written = float_uv_seams(&topo, uvf, &im.view, filter, kUvSamples, seed + 2);
+                ORACLE_CHECK(written.max_error < 0.25 / 255, "level %u: float32 UV seam error %.3g", l,
+                             written.max_error);
+                worst_uv = fmax(worst_uv, written.max_error);
+            }
+            if (fmt == 1)
+                levels[l] = im; /* kept for the trilinear blend */
+            else
+                free(im.view.data);
+        }
+        free(tcl);
+    }
+
+    /* Trilinear: level l blended with level l + 1, both stitched: continuous;
+     * with level l + 1 left unstitched the same check sees the seams. */
+    stale = random_image(W >> 1, H >> 1, ISEAM_FORMAT_FLOAT32, 0x7a1e);
+    for (l = 0; l + 1 < L; ++l) {
+        seam_sampler blend = {&levels[l].view, filter, &levels[l + 1].view, 0.375};
+        oracle_stats st;
+        tcl = level_coordinates(filter, tc, 2 * nc, l);
+        st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d + l, 0);
+        ORACLE_CHECK(st.max_error <= 1e-5, "trilinear blend of levels %u and %u: seam error %.3g", l, l + 1,
+                     st.max_error);
+        worst_blend = fmax(worst_blend, st.max_error);
+        if (l == 0) {
+            blend.coarser = &stale.view;
+            st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d, 0);
+            if (st.seam_edges > 0 && st.samples > 0)
+                ORACLE_CHECK(st.max_error > 0.01, "trilinear blend with an unstitched level sees no seam (%.3g)",
+                             st.max_error);
+        }
+        free(tcl);
+    }
+    free(stale.view.data);
+
+    /* Level L, the first one that is not seamless: reported, not asserted. */
+    if ((W >> L) >= 4 && (H >> L) >= 4) {
+        oracle_image down = box_downsample(&levels[L - 1].view);
+        tcl = level_coordinates(filter, tc, 2 * nc, L);
+        first_unseamless = exact_seams(&topo, mesh.corners, tcl, &down.view, filter, kExactSamples, 0x1e7e1, 0).max_error;
+        free(tcl);
+        free(down.view.data);
+    }
+    for (l = 0; l < L; ++l) free(levels[l].view.data);
+
+    append(line, sizeof line, &len, "oracle mip: %-34s %-11s k=%-3u %5ux%-5u", g_ctx.model, iseam_filter_name(filter),
+           g_ctx.scale, W, H);
+    for (l = 0; l < L; ++l) append(line, sizeof line, &len, "%s%llu", l ? "/" : " rows ", (unsigned long long)rep.level_rows[l]);
+    append(line, sizeof line, &len, " | seams %zu samples %zu after %.1e uv %.1e trilinear %.1e | level %u %.3f | %.2fs",
+           seam_edges, samples, worst, worst_uv, worst_blend, L, first_unseamless, now_seconds() - t0);
+    printf("%s%s\n", line, g_ctx.failures ? "  FAILED" : "");
+    fflush(stdout);
+    free(uvf);
+    mc_topology_free(&topo);
+    iseam_atlas_destroy(atlas);
+}
+
+static void run_mip_input(const oracle_input* in, int quick) {
+    int f;
+    for (f = 0; f < 4; ++f) {
+        run_mip_config(in, kFilters[f], 2, 1);
+        if (!quick) run_mip_config(in, kFilters[f], 3, 1);
+    }
+    run_mip_config(in, ISEAM_FILTER_BILINEAR, 4, 1);
+    if (strstr(in->name, "~r1")) run_mip_config(in, ISEAM_FILTER_BICUBIC, 3, 0);
+}
+
 static int quick_mode(void) {
     const char* q = getenv("ISEAM_TEST_QUICK");
     return q && *q && strcmp(q, "0") != 0;
@@ -1380,6 +1623,101 @@ static void oracle_large_models(void** state) {
     run_shared(1);
 }
 
+static void oracle_mip_generated_models(void** state) {
+    oracle_input list[64];
+    const int quick = quick_mode();
+    size_t n, k;
+    const double t0 = now_seconds();
+    (void)state;
+    g_total_failures = 0;
+    n = generated_inputs(list, quick);
+    for (k = 0; k < n; ++k) {
+        run_mip_input(&list[k], quick);
+        model_free(&list[k].model);
+    }
+    printf("oracle mip: %zu generated models in %.1fs, %d failures\n", n, now_seconds() - t0, g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+static void oracle_mip_shared_models(void** state) {
+    char names[64][128];
+    size_t n = shared_files(names, 64, 0), k;
+    const double t0 = now_seconds();
+    const int quick = quick_mode();
+    (void)state;
+    g_total_failures = 0;
+    if (n == 0) {
+        printf("oracle mip: %s has no meshes: shared models skipped\n", ISEAM_SHARED_GPP_DIR);
+        skip();
+    }
+    for (k = 0; k < n; ++k) {
+        oracle_input in;
+        int f;
+        if (quick && k % 3) continue;
+        memset(&in, 0, sizeof in);
+        snprintf(in.name, sizeof in.name, "%.*s", (int)(strlen(names[k]) - 4), names[k]);
+        snprintf(in.path, sizeof in.path, "%s/%s", ISEAM_SHARED_GPP_DIR, names[k]);
+        for (f = 0; f < 4; ++f) run_mip_config(&in, kFilters[f], 3, 1);
+    }
+    printf("oracle mip: shared models in %.1fs, %d failures\n", now_seconds() - t0, g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+/* Options a MIP build cannot honour are refused with a message naming them. */
+static void mip_build_refuses_bad_options(void** state) {
+    model_mesh m;
+    iseam_mesh_desc d;
+    iseam_build_options o;
+    iseam_atlas* atlas = NULL;
+    (void)state;
+    assert_int_equal(model_cube_sphere(2, &m), 0);
+    d = model_desc(&m);
+    iseam_build_options_init(&o);
+    assert_int_equal(o.mip_levels, 1);
+    o.mip_levels = 0;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "mip_levels 0"));
+    o.mip_levels = ISEAM_MAX_STITCH_LEVELS + 1;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_INVALID_ARGUMENT);
+    o.mip_levels = 12;
+    o.max_size = 1024;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "max_size 1024"));
+    o.max_size = 16384;
+    o.mip_levels = 3;
+    o.scale = 6;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "scale 6 is not a multiple of 4"));
+    o.scale = 0;
+    o.fixed_width = 256;
+    o.fixed_height = 250;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "256x250"));
+    assert_null(atlas);
+    /* An explicit multiple and a fixed size that is one build. */
+    o.fixed_width = o.fixed_height = 256;
+    o.scale = 8;
+    assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_OK);
+    assert_int_equal(iseam_atlas_width(atlas), 256);
+    assert_int_equal(iseam_atlas_scale(atlas), 8);
+    assert_int_equal(iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), 2), 1);
+    {
+        /* Each level's image has its own size. */
+        uint8_t px[4];
+        iseam_image wrong = {px, 1, 1, 4, ISEAM_FORMAT_UINT8, 0};
+        wrong.data = calloc(128 * 128, 4);
+        wrong.width = wrong.height = 128;
+        assert_int_equal(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &wrong, NULL),
+                         ISEAM_STATUS_SIZE_MISMATCH);
+        assert_int_equal(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 1, &wrong, NULL), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 3, &wrong, NULL),
+                         ISEAM_STATUS_INVALID_ARGUMENT);
+        free(wrong.data);
+    }
+    iseam_atlas_destroy(atlas);
+    model_free(&m);
+}
+
 int main(int argc, char** argv) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(oracle_detects_overlap_and_non_grid_transitions),
@@ -1390,11 +1728,17 @@ int main(int argc, char** argv) {
         cmocka_unit_test(oracle_generated_models),
         cmocka_unit_test(oracle_shared_models),
     };
+    const struct CMUnitTest mip_tests[] = {
+        cmocka_unit_test(mip_build_refuses_bad_options),
+        cmocka_unit_test(oracle_mip_generated_models),
+        cmocka_unit_test(oracle_mip_shared_models),
+    };
     const struct CMUnitTest large_tests[] = {
         cmocka_unit_test(oracle_large_models),
     };
     /* ISEAM_ORACLE_TESTS=pattern runs only the matching tests (cmocka's filter). */
     if (getenv("ISEAM_ORACLE_TESTS")) cmocka_set_test_filter(getenv("ISEAM_ORACLE_TESTS"));
     if (argc > 1 && strcmp(argv[1], "--large") == 0) return cmocka_run_group_tests(large_tests, NULL, NULL);
+    if (argc > 1 && strcmp(argv[1], "--mip") == 0) return cmocka_run_group_tests(mip_tests, NULL, NULL);
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -248,6 +248,13 @@ typedef struct iseam_build_options {
                                   machine's physical memory (default), UINT64_MAX = no limit.
                                   An allocation that fails anyway gives
                                   ISEAM_STATUS_OUT_OF_MEMORY. */
+    uint32_t mip_levels;       /* seamless MIP levels L, 1 to ISEAM_MAX_STITCH_LEVELS (DESIGN §4.9);
+                                  default 1. L > 1: charts are made and packed at the coarsest
+                                  seamless level (scale k / 2^(L-1)) and kept for every finer
+                                  one; k, max_size (rounded down), fixed sizes and both atlas
+                                  sides are multiples of 2^(L-1), the stitch map has one level
+                                  per seamless MIP level. An explicit scale or fixed size that
+                                  is not a multiple: ISEAM_STATUS_INVALID_ARGUMENT. */
 } iseam_build_options;
 
 ISEAM_API void iseam_build_options_init(iseam_build_options* options);
@@ -305,6 +312,13 @@ typedef struct iseam_report {
     uint32_t stage_count;         /* entries of stage_names / stage_seconds, in order */
     const char* stage_names[ISEAM_REPORT_MAX_STAGES];
     double stage_seconds[ISEAM_REPORT_MAX_STAGES];
+    /* Seamless MIP levels (iseam_build_options.mip_levels) and, per level l < mip_levels
+     * (0 the finest), its size, the rows (constrained texels) and waves of its map. The
+     * texel and class counts above are those of level 0. */
+    uint32_t mip_levels;
+    uint32_t level_width[ISEAM_MAX_STITCH_LEVELS], level_height[ISEAM_MAX_STITCH_LEVELS];
+    uint64_t level_rows[ISEAM_MAX_STITCH_LEVELS];
+    uint32_t level_waves[ISEAM_MAX_STITCH_LEVELS];
 } iseam_report;
 ISEAM_API iseam_status iseam_atlas_get_report(const iseam_atlas* atlas, iseam_report* out_report);
 /* The same report as a JSON object (report.json). Free with iseam_free(). */
@@ -404,6 +418,16 @@ typedef struct iseam_image {
 ISEAM_API iseam_status iseam_image_read(const char* path, iseam_image* out_image);
 /* Writes an image (format chosen by extension); temporary file + rename. */
 ISEAM_API iseam_status iseam_image_write(const char* path, const iseam_image* image);
+/* Writes a MIP chain as one file, levels[0] first and each level max(1, W >> l) x
+ * max(1, H >> l) of it with its channels and format: a tiled, MIP-mapped TIFF
+ * (.tif, .tiff, .tx: the layout renderers' texture systems read) or OpenEXR
+ * (.exr); other extensions: ISEAM_STATUS_INVALID_ARGUMENT. Temporary file +
+ * rename: nothing is left behind on failure. */
+ISEAM_API iseam_status iseam_image_write_mip_chain(const char* path, const iseam_image* levels, uint32_t count);
+/* Reads MIP level `level` of an image file (0: the full-size image, as
+ * iseam_image_read() does); a level the file does not have:
+ * ISEAM_STATUS_INVALID_ARGUMENT naming the file's level count. */
+ISEAM_API iseam_status iseam_image_read_level(const char* path, uint32_t level, iseam_image* out_image);
 
 /* ------------------------------------------------------------- stitching */
 
@@ -442,6 +466,38 @@ typedef struct iseam_rect {
 ISEAM_API iseam_status iseam_stitch_map_apply_region(const iseam_stitch_map* map, uint32_t level,
                                                      const iseam_image* image, const iseam_rect* rects,
                                                      size_t rect_count, const iseam_stitch_options* options);
+
+/* -------------------------------------------------------------- MIP chains */
+
+/* MIP level l of a W x H image is max(1, W >> l) x max(1, H >> l); a full chain
+ * has floor(log2(max(W, H))) + 1 levels, which this returns (0 for an empty size). */
+ISEAM_API uint32_t iseam_mip_level_count(uint32_t width, uint32_t height);
+
+/* dst = the next MIP level of src: each texel the average of a 2x2 box, texels
+ * (2i, 2j) to (2i+1, 2j+1) of src in memory coordinates (a source side of 1 is
+ * repeated; a source side that is odd drops its last column or row). dst must be
+ * max(1, width / 2) x max(1, height / 2) with src's channels and format, else
+ * ISEAM_STATUS_SIZE_MISMATCH; src and dst sharing a byte: ISEAM_STATUS_INVALID_ARGUMENT.
+ * Arithmetic, a b c d in that order (top row first): uint8 / uint16 (a + b + c + d + 2) >> 2;
+ * float and half ((a + b) + (c + d)) * 0.25 in float, half rounded to nearest even, a NaN
+ * result written as the canonical quiet NaN (as weighted stitch rows do); with
+ * options->srgb, uint8 colour channels are decoded to linear, averaged as float and
+ * encoded as the weighted rows of a stitch are (alpha, channel 3 of RGBA, as without
+ * srgb). The OpenCL runtime gives the same bits. */
+ISEAM_API iseam_status iseam_image_downsample(const iseam_image* src, const iseam_image* dst,
+                                              const iseam_stitch_options* options);
+
+/* The stitched MIP chain of a painted texture (DESIGN §4.9): levels[0] holds level 0
+ * as painted; for l = 0 .. count-1 in order, levels[l] (l > 0) is first filled with
+ * iseam_image_downsample() of levels[l-1], then, while l is below the map's seamless
+ * levels, stitched with level l of the map. Levels past the seamless ones are
+ * ordinary MIP levels. levels[l] must be level l's size of levels[0] with its
+ * channels and format (ISEAM_STATUS_SIZE_MISMATCH naming the level, nothing
+ * written); count 1 .. iseam_mip_level_count() of level 0 (else INVALID_ARGUMENT; no
+ * level but levels[0] is read before count is checked); two levels sharing a byte of
+ * memory (rows may interleave, as in a packed MIP atlas): INVALID_ARGUMENT. */
+ISEAM_API iseam_status iseam_stitch_map_apply_mip_chain(const iseam_stitch_map* map, const iseam_image* levels,
+                                                        uint32_t count, const iseam_stitch_options* options);
 
 /* --------------------------------------------------------------- sampling */
 
@@ -740,6 +796,21 @@ ISEAM_API iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runti
                                                            uint32_t level, const iseam_cl_image* image,
                                                            const iseam_rect* rects, size_t rect_count,
                                                            const iseam_stitch_options* options);
+/* iseam_stitch_map_apply_mip_chain() on the device, bit for bit the same: images
+ * in host memory are uploaded once (level 0), downsampled and stitched on the
+ * device and every level read back before the call returns (rows' padding is not
+ * written). Bad arguments: as the reference, nothing written; on
+ * ISEAM_STATUS_DEVICE_ERROR the levels may be partly written. */
+ISEAM_API iseam_status iseam_runtime_apply_mip_chain(iseam_runtime* runtime, const iseam_device_map* map,
+                                                     const iseam_image* levels, uint32_t count,
+                                                     const iseam_stitch_options* options);
+/* The same for levels in cl_mem buffers (levels[0] painted on the device), enqueued
+ * like iseam_runtime_apply_cl_buffer(): nothing is copied to or from the host. Levels
+ * may share one buffer at different offsets; every buffer is checked (context, size,
+ * not read-only, messages naming the level) before anything is enqueued. */
+ISEAM_API iseam_status iseam_runtime_apply_mip_chain_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map,
+                                                               const iseam_cl_image* levels, uint32_t count,
+                                                               const iseam_stitch_options* options);
 /* Waits until everything enqueued on the runtime's queue has completed. */
 ISEAM_API iseam_status iseam_runtime_finish(iseam_runtime* runtime);
 

@@ -56,6 +56,21 @@ BuildOptions build_options_of(const iseam_build_options* o) {
                 "fixed size %ux%u exceeds max_size %u", o->fixed_width, o->fixed_height, o->max_size);
     ISEAM_CHECK(o->threads <= 1024, ISEAM_STATUS_INVALID_ARGUMENT, "threads %u is too many (at most 1024)",
                 o->threads);
+    ISEAM_CHECK(o->mip_levels >= 1 && o->mip_levels <= ISEAM_MAX_STITCH_LEVELS, ISEAM_STATUS_INVALID_ARGUMENT,
+                "mip_levels %u out of range [1, %u]", o->mip_levels, ISEAM_MAX_STITCH_LEVELS);
+    // Level l is the atlas halved l times (DESIGN §4.9): every size and the
+    // scale must halve exactly down to the coarsest seamless level.
+    const uint32_t align = 1u << (o->mip_levels - 1);
+    ISEAM_CHECK(o->max_size >= align, ISEAM_STATUS_INVALID_ARGUMENT,
+                "mip_levels %u needs atlas sides that are multiples of %u, more than max_size %u allows", o->mip_levels,
+                align, o->max_size);
+    ISEAM_CHECK(o->scale % align == 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                "scale %u is not a multiple of %u, as mip_levels %u needs (2^(mip_levels-1)); choose a multiple or "
+                "the automatic scale",
+                o->scale, align, o->mip_levels);
+    ISEAM_CHECK(o->fixed_width % align == 0 && o->fixed_height % align == 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                "fixed size %ux%u is not a multiple of %u, as mip_levels %u needs", o->fixed_width, o->fixed_height,
+                align, o->mip_levels);
     BuildOptions b;
     b.filter = o->filter;
     b.threads = o->threads;
@@ -73,6 +88,7 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     b.gpp_tolerance = o->gpp_tolerance;
     b.progress = o->progress;
     b.progress_user_data = o->progress_user_data;
+    b.mip_levels = o->mip_levels;
     return b;
 }
 
@@ -218,6 +234,7 @@ void iseam_build_options_init(iseam_build_options* o) {
     o->fixed_width = 0;
     o->fixed_height = 0;
     o->threads = 0;
+    o->mip_levels = 1;
 }
 
 iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_options* options,

@@ -3,6 +3,7 @@
 
 #include "build/budget.hpp"
 #include "build/build_stitch_map.hpp"
+#include "build/mip_levels.hpp"
 #include "build/parallel.hpp"
 #include "build/place.hpp"
 #include "build/segment.hpp"
@@ -66,35 +67,45 @@ void release_free_memory() {
 #endif
 }
 
-// One try of the scale-dependent stages (texels to packing) at base scale k.
+// One try of the scale-dependent stages (texels to packing) at base scale k
+// (of the coarsest seamless MIP level, DESIGN §4.9: level 0 has k 2^(L-1)).
 // The border texels and their classes are dropped once the charts' seam
 // classes and footprints are known: packing needs neither.
 struct ScaledStages {
     TexelFrame frame;
-    size_t border_texels = 0;
     Classes classes;  // counts only, by then
     Charts charts;
     ChartFootprints footprints;
     SeamClasses seams;
     FootprintPacking packing;
+    vector<LevelSeams> levels;  // per MIP level, 0 the finest; the packed one's seams are `seams`
 };
 
 ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp,
                                const Segmentation& regions, const FilterGeometry& g, uint32_t k,
                                const BuildOptions& o, unsigned threads, const Progress& progress, StageClock& clock) {
     ScaledStages s;
+    const unsigned coarser = o.mip_levels - 1;
     progress("texels", 0);
     s.frame = texel_frame(mesh, gpp, k);
     BorderTexels texels = border_texels(mesh, s.frame.corners, g, threads, progress);
-    s.border_texels = texels.size();
     clock.lap("texels");
 
     progress("classes", 0);
     s.classes = compute_classes(mesh, conn, s.frame, texels, g, threads, progress);
     clock.lap("classes");
 
+    // The finer MIP levels' texels and classes, so that charts hold at each.
+    vector<FinerLevel> finer;
+    if (coarser > 0) {
+        progress("mip texels", 0);
+        finer = finer_levels(mesh, conn, s.frame, g, coarser, threads, progress);
+        clock.lap("mip texels");
+    }
+
     progress("coalesce", 0);
-    s.charts = coalesce_charts(mesh, conn, s.frame, texels, s.classes, g, regions, o.coalesce, threads, progress);
+    s.charts = coalesce_charts(mesh, conn, s.frame, texels, s.classes, g, regions, o.coalesce, threads, progress,
+                               finer_texels(finer));
     release_free_memory();
     clock.lap("coalesce");
 
@@ -104,18 +115,25 @@ ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const
     clock.lap("footprints");
 
     progress("seams", 0);
+    s.levels.resize(o.mip_levels);
+    s.levels[coarser] = level_figures(texels, s.classes, s.footprints);
     s.seams = seam_classes(mesh, s.frame.corners, texels, s.classes, s.charts, s.footprints, g, threads);
     s.classes.of.clear();
     texels = BorderTexels();
+    for (FinerLevel& l : finer) {
+        s.levels[coarser - l.n] = finer_level_seams(mesh, l, s.charts, g, threads, progress);
+        l = FinerLevel();
+    }
     clock.lap("seams");
 
     progress("pack", 0);
+    // Every size of the coarsest level, 2^(L-1) times smaller.
     PackOptions po;
-    po.max_size = o.max_size;
+    po.max_size = o.max_size >> coarser;
     po.power_of_two = o.power_of_two;
     po.square = o.square;
-    po.fixed_width = o.fixed_width;
-    po.fixed_height = o.fixed_height;
+    po.fixed_width = o.fixed_width >> coarser;
+    po.fixed_height = o.fixed_height >> coarser;
     po.rotate = o.rotate_charts;
     po.threads = threads;
     s.packing = pack_footprints(s.footprints.chart, po, progress);
@@ -151,7 +169,11 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     const MeshMeasure measure = measure_mesh(mesh, gpp);
     const double area = measure.area;
     const FilterGeometry g = filter_geometry(o.filter);
-    uint32_t k = fit_scale(measure, g, automatic_scale(area, std::min(1024u, o.max_size)), o);
+    // k is level 0's scale; the stages up to packing run at the coarsest
+    // level's, k / align (DESIGN §4.9).
+    const unsigned coarser = o.mip_levels - 1;
+    const uint32_t align = 1u << coarser;
+    uint32_t k = fit_scale(measure, g, align * automatic_scale(area, std::min(1024u, o.max_size) >> coarser), o);
     clock.lap("transitions");
 
     progress("segment", 0);
@@ -172,41 +194,54 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     ScaledStages s;
     for (;;) {
         try {
-            s = run_scaled_stages(mesh, conn, gpp, regions, g, k, o, threads, progress, clock);
+            s = run_scaled_stages(mesh, conn, gpp, regions, g, k / align, o, threads, progress, clock);
             break;
         } catch (const Error& e) {
-            if (o.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == 1) throw;
-            k = k > 2 ? std::max(2u, (k / 2) & ~1u) : 1;
+            if (o.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == align) throw;
+            k = halve_scale(k, align);
             r.seconds.resize(laps_before);
         }
     }
 
     progress("stitch map", 0);
+    // One stitch level per seamless MIP level: the packed one's, then the
+    // finer ones over the same placement, refined.
     Placement place = place_charts(mesh, conn, s.frame, s.charts, s.packing, g);
-    a.width = s.packing.width;
-    a.height = s.packing.height;
-    a.stitch_map = build_uniform_stitch_map(o.filter, a.width, a.height, s.seams, place.chart_atlas, g);
+    vector<StitchLevel> levels(o.mip_levels);
+    levels[coarser] = std::move(build_uniform_stitch_map(o.filter, s.packing.width, s.packing.height, s.seams,
+                                                         place.chart_atlas, g).levels[0]);
+    for (unsigned n = 1; n <= coarser; ++n)
+        levels[coarser - n] = finer_stitch_level(o.filter, s.packing.width << n, s.packing.height << n,
+                                                 s.levels[coarser - n].seams, place.chart_atlas, g, n);
     clock.lap("stitch map");
+    a.width = levels[0].width;
+    a.height = levels[0].height;
+    a.stitch_map.width = a.width;
+    a.stitch_map.height = a.height;
+    a.stitch_map.levels = std::move(levels);
 
-    r.border_texels = s.border_texels;
-    for (uint64_t n : s.footprints.facet_required) r.required_texels += n;
-    r.classes = s.classes.count;
-    r.constrained_inner_classes = s.classes.constrained_inner_classes;
-    r.constrained_inner_texels = s.classes.constrained_inner_texels;
-    for (const StitchLevel& level : a.stitch_map.levels)
-        for (const StitchWave& wave : level.waves) r.constrained_texels += wave.dst.size();
+    // Texel figures are level 0's.
+    const LevelSeams& finest = s.levels[0];
+    r.border_texels = finest.border_texels;
+    r.required_texels = finest.required_texels;
+    r.classes = finest.classes;
+    r.constrained_inner_classes = finest.constrained_inner_classes;
+    r.constrained_inner_texels = finest.constrained_inner_texels;
+    for (const StitchLevel& level : a.stitch_map.levels) {
+        Report::Level l;
+        l.width = level.width;
+        l.height = level.height;
+        l.waves = level.waves.size();
+        for (const StitchWave& wave : level.waves) l.rows += wave.dst.size();
+        r.levels.push_back(l);
+    }
+    r.constrained_texels = r.levels[0].rows;
     r.charts = s.charts.count;
     vector<size_t> chart_facets(s.charts.count, 0);
     for (uint32_t f = 0; f < mesh.facet_count(); ++f) ++chart_facets[s.charts.facet_chart[f]];
     for (size_t n : chart_facets) r.largest_chart_facets = std::max(r.largest_chart_facets, n);
-    // Footprints never share an atlas texel: their sum counts the distinct
-    // atlas texels some facet requires.
-    uint64_t used = 0;
-    for (const SpanFootprint& fp : s.footprints.chart) {
-        const uint64_t n = span_texels(fp);
-        used += n;
-        r.largest_chart_texels = std::max<size_t>(r.largest_chart_texels, n);
-    }
+    const uint64_t used = finest.used_texels;
+    r.largest_chart_texels = finest.largest_chart_texels;
     r.seam_edges = place.seam_edges;
     const double atlas_area = double(a.width) * double(a.height);
     r.fill_ratio = area * double(k) * double(k) / atlas_area;
@@ -214,6 +249,10 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     r.texel_utilisation = double(used) / atlas_area;
 
     a.texel_coords = std::move(place.texel_coords);
+    // Level 0's coordinates: x_0 = 2^n x + h_n (lib/build/mip_levels.hpp), exact in double.
+    const double h0 = g.centred ? 0.0 : double(align - 1) / 2;
+    if (coarser > 0)
+        for (double& x : a.texel_coords) x = x * align + h0;
     mesh.uvs = std::move(place.uvs);
     a.facet_chart = s.charts.facet_chart;
     a.filter = o.filter;
@@ -280,6 +319,13 @@ iseam_report make_report(const Atlas& a) {
     o.texel_utilisation = r.texel_utilisation;
     o.memory_estimate_bytes = uint64_t(std::ceil(r.memory_estimate));
     o.stitch_waves = a.stitch_map.levels.empty() ? 0 : uint32_t(a.stitch_map.levels[0].waves.size());
+    o.mip_levels = uint32_t(r.levels.size());
+    for (size_t l = 0; l < r.levels.size() && l < ISEAM_MAX_STITCH_LEVELS; ++l) {
+        o.level_width[l] = r.levels[l].width;
+        o.level_height[l] = r.levels[l].height;
+        o.level_rows[l] = r.levels[l].rows;
+        o.level_waves[l] = uint32_t(r.levels[l].waves);
+    }
     ISEAM_CHECK(r.seconds.size() <= ISEAM_REPORT_MAX_STAGES, ISEAM_STATUS_INTERNAL_ERROR,
                 "%zu build stages, more than ISEAM_REPORT_MAX_STAGES", r.seconds.size());
     o.stage_count = uint32_t(r.seconds.size());
@@ -332,6 +378,12 @@ string report_json(const Atlas& a) {
     num("texel_utilisation", r.texel_utilisation);
     count("memory_estimate_bytes", r.memory_estimate_bytes);
     count("stitch_waves", r.stitch_waves);
+    count("mip_levels", r.mip_levels);
+    s += "  \"levels\": [";
+    for (uint32_t l = 0; l < r.mip_levels; ++l)
+        s += format("%s{\"width\": %u, \"height\": %u, \"rows\": %llu, \"waves\": %u}", l ? ", " : "",
+                    r.level_width[l], r.level_height[l], (unsigned long long)r.level_rows[l], r.level_waves[l]);
+    s += "],\n";
     s += "  \"seconds\": {";
     for (uint32_t i = 0; i < r.stage_count; ++i)
         s += format("%s\"%s\": %.6f", i ? ", " : "", r.stage_names[i], r.stage_seconds[i]);

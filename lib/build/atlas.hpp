@@ -23,6 +23,7 @@ struct BuildOptions {
     double gpp_tolerance = 1e-4;
     uint64_t max_memory = 0;  // bytes the build may estimate to need; 0 = default_memory_budget()
     unsigned threads = 0;  // 0 = all hardware threads; the result is the same for any count
+    uint32_t mip_levels = 1;  // seamless MIP levels (DESIGN §4.9); sizes and scale checked by the API
     iseam_progress_fn progress = nullptr;
     void* progress_user_data = nullptr;
 };
@@ -39,6 +40,11 @@ struct Report {
     double fill_ratio = 0, texel_utilisation = 0;
     double memory_estimate = 0;  // bytes, the up-front estimate at the final scale (lib/build/budget.hpp)
     vector<std::pair<string, double>> seconds;  // per stage, in order
+    struct Level {
+        uint32_t width = 0, height = 0;
+        size_t rows = 0, waves = 0;
+    };
+    vector<Level> levels;  // per seamless MIP level, 0 the finest
 };
 
 struct Atlas {

@@ -82,6 +82,11 @@ uint64_t default_memory_budget() {
     return total ? total / 2 : UINT64_MAX;
 }
 
+uint32_t halve_scale(uint32_t k, uint32_t align) {
+    const uint32_t coarse = k / align;
+    return align * (coarse > 2 ? std::max(2u, (coarse / 2) & ~1u) : 1);
+}
+
 namespace {
 
 string mebibytes(double bytes) {
@@ -94,9 +99,11 @@ string mebibytes(double bytes) {
 uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t automatic, const BuildOptions& o) {
     // The footprints cover at least the facets' area (every point of a facet
     // lies in the cell of a texel it requires), so a scale whose texel area
-    // exceeds the largest atlas cannot pack.
+    // exceeds the largest atlas cannot pack. With MIP levels, scale and sides
+    // are multiples of align = 2^(L-1) (the API checks explicit ones).
+    const uint32_t align = 1u << (o.mip_levels - 1);
     const bool fixed = o.fixed_width && o.fixed_height;
-    uint32_t side = o.max_size;
+    uint32_t side = o.max_size / align * align;
     if (o.power_of_two)
         while (side & (side - 1)) side &= side - 1;
     const double atlas_limit = fixed ? double(o.fixed_width) * o.fixed_height : double(side) * side;
@@ -111,7 +118,7 @@ uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t autom
     };
     uint32_t k = o.scale ? o.scale : automatic;
     if (o.scale == 0)
-        while (k > 1 && !fits(k)) k = k > 2 ? std::max(2u, (k / 2) & ~1u) : 1;
+        while (k > align && !fits(k)) k = halve_scale(k, align);
 
     const BuildEstimate e = estimate_build(m, g, k);
     const double side_needed = std::ceil(std::sqrt(e.required_texels));
@@ -128,10 +135,10 @@ uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t autom
                 "facet %zu spans %.0f texels at scale %u, more than the atlas's %s side of %.0f; lower the scale or "
                 "raise the maximum size",
                 m.max_extent_facet, facet_texels(k), k, fixed ? "longer fixed" : "maximum", side_limit);
-    ISEAM_CHECK(e.bytes <= budget || o.scale != 0 || k > 1, ISEAM_STATUS_LIMIT_EXCEEDED,
-                "the mesh needs about %s of memory even at scale 1 (%.0f border texels, %zu corners), more than the "
+    ISEAM_CHECK(e.bytes <= budget || o.scale != 0 || k > align, ISEAM_STATUS_LIMIT_EXCEEDED,
+                "the mesh needs about %s of memory even at scale %u (%.0f border texels, %zu corners), more than the "
                 "memory budget of %s; raise the budget (max_memory, --max-memory)",
-                mebibytes(e.bytes).c_str(), e.border_texels, m.corners, mebibytes(budget).c_str());
+                mebibytes(e.bytes).c_str(), k, e.border_texels, m.corners, mebibytes(budget).c_str());
     ISEAM_CHECK(e.bytes <= budget, ISEAM_STATUS_LIMIT_EXCEEDED,
                 "scale %u needs about %s of memory (%.0f border texels, %zu corners), more than the memory "
                 "budget of %s; lower the scale or raise the budget (max_memory, --max-memory)",

@@ -38,8 +38,12 @@ uint64_t default_memory_budget();
 // The scale the build runs at: an explicit o.scale is kept if the atlas
 // (max_size, or the fixed size) can hold its texels and its estimated memory
 // fits o.max_memory, else LIMIT_EXCEEDED names what it needs; an automatic
-// one, `automatic`, is halved (staying even) until both fit, as the pack
-// retry would.
+// one, `automatic`, is halved (halve_scale) until both fit, as the pack
+// retry would. Scales and sides are those of MIP level 0.
+// The next smaller automatic scale: the coarsest level's scale k / align
+// halved, staying even, down to 1 (align = 2^(mip_levels-1)).
+uint32_t halve_scale(uint32_t k, uint32_t align);
+
 uint32_t fit_scale(const MeshMeasure& m, const FilterGeometry& g, uint32_t automatic, const BuildOptions& o);
 
 }  // namespace iseam

@@ -147,8 +147,8 @@ struct Chart {
     vector<uint32_t> facets;
     bool indexed = false;
     // The chart's live texels: border texels that meet an open edge (below)
-    // or belong to a facet that is not simple.
-    PositionClasses live;
+    // or belong to a facet that is not simple; one set per MIP level.
+    vector<PositionClasses> live;
     FlatMap cells;     // coarse cell -> first node of its facet list
     struct Node {
         uint32_t facet, next;
@@ -167,7 +167,7 @@ struct Merge {
 struct Worker {
     vector<std::array<P2, 3>> tris, mine;
     vector<std::pair<uint32_t, uint8_t>> closing;
-    vector<uint64_t> added;
+    vector<std::pair<uint32_t, uint64_t>> added;  // (level, key)
     using Failed = std::tuple<uint32_t, uint32_t, int, i64, i64>;
     std::set<Failed, std::less<Failed>, Allocator<Failed>> failed;
 };
@@ -175,8 +175,11 @@ struct Worker {
 class Coalescer {
 public:
     Coalescer(const Mesh& m, const Connectivity& conn, const TexelFrame& frame, const BorderTexels& tx,
-              const Classes& cl, const FilterGeometry& g, const vector<uint8_t>& firewall)
-        : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), cl_(cl), g_(g), firewall_(firewall) {
+              const Classes& cl, const FilterGeometry& g, const vector<uint8_t>& firewall,
+              const vector<FinerTexels>& finer)
+        : m_(m), conn_(conn), frame_(frame), corners_(frame.corners), tx_(tx), g_(g), firewall_(firewall) {
+        levels_.push_back({&frame, &tx, &cl, 0});
+        levels_.insert(levels_.end(), finer.begin(), finer.end());
         const size_t nf = m.facet_count();
         chart_of_.resize(nf);
         xform_.assign(nf, Xform{});
@@ -184,6 +187,7 @@ public:
         for (uint32_t f = 0; f < nf; ++f) {
             chart_of_[f] = f;
             charts_[f].facets.push_back(f);
+            charts_[f].live.resize(levels_.size());
         }
         // Facets are indexed for overlap queries by square cells about the size
         // of an average facet, so a query meets a handful of candidates.
@@ -291,7 +295,13 @@ private:
             if (edge_open(c, mg)) open |= edge_bit(c - b);
         return open;
     }
-    bool live(uint32_t f, uint32_t t, uint8_t open) const { return !tx_.simple[f] || (tx_.edges[t] & open) != 0; }
+    // Facet simplicity and the texels' edge bits keep their meaning at every
+    // level (refine_frame scales and shifts a facet, never turns it over).
+    bool live(const BorderTexels& tx, uint32_t f, uint32_t t, uint8_t open) const {
+        return !tx.simple[f] || (tx.edges[t] & open) != 0;
+    }
+    // Facet frame -> chart frame of facet f at level l.
+    Xform level_xform(const FinerTexels& l, const Xform& x) const { return l.n ? refine_xform(g_, x, l.n) : x; }
     // Can facet f have a live texel with these open edges? A simple facet
     // whose edges are all closed has none (most facets inside a chart).
     bool may_have_live(uint32_t f, uint8_t open) const {
@@ -307,12 +317,18 @@ private:
         ch.indexed = true;
         for (uint32_t f : ch.facets) {
             const uint8_t open = open_edges(f);
-            if (may_have_live(f, open)) tx_.for_each(f, [&](uint32_t t, P2 at) {
-                if (!live(f, t, open)) return;
-                const P2 ij = apply_index(g_, xform_[f], at);
-                const bool one_class = ch.live.add(key_of(ij.x, ij.y), cl_.of[t]);
-                ISEAM_CHECK(one_class, ISEAM_STATUS_INTERNAL_ERROR, "chart %u holds two classes at one texel", chart);
-            });
+            if (may_have_live(f, open))
+                for (size_t l = 0; l < levels_.size(); ++l) {
+                    const FinerTexels& lv = levels_[l];
+                    const Xform x = level_xform(lv, xform_[f]);
+                    lv.texels->for_each(f, [&](uint32_t t, P2 at) {
+                        if (!live(*lv.texels, f, t, open)) return;
+                        const P2 ij = apply_index(g_, x, at);
+                        const bool one_class = ch.live[l].add(key_of(ij.x, ij.y), lv.classes->of[t]);
+                        ISEAM_CHECK(one_class, ISEAM_STATUS_INTERNAL_ERROR, "chart %u holds two classes at one texel",
+                                    chart);
+                    });
+                }
             index_cells(ch, f, w);
         }
     }
@@ -352,9 +368,11 @@ private:
                             fan(other_facet, xform_[other_facet], w.tris);
                             for (const auto& other : w.tris)
                                 if (triangle_interiors_overlap(tri.data(), other.data())) return false;
-                            if ((!tx_.simple[f] && !texels_agree(f, x, other_facet, xform_[other_facet])) ||
-                                (!tx_.simple[other_facet] && !texels_agree(other_facet, xform_[other_facet], f, x)))
-                                return false;
+                            for (const FinerTexels& lv : levels_)
+                                if ((!tx_.simple[f] && !texels_agree(lv, f, x, other_facet, xform_[other_facet])) ||
+                                    (!tx_.simple[other_facet] &&
+                                     !texels_agree(lv, other_facet, xform_[other_facet], f, x)))
+                                    return false;
                         }
                     }
             }
@@ -371,25 +389,29 @@ private:
     // same place. A small texel that is live after the merge landing on
     // another small texel meets its own class there (the small chart's live
     // set holds both). So the test decides as comparing every live texel of
-    // both charts did.
+    // both charts did. With MIP levels, at every level.
     bool add_live(uint32_t big, uint32_t small, const Xform& small_to_big, Worker& w) {
         Chart& B = charts_[big];
         const Merge mg{big, small, small_to_big};
         w.added.clear();
         for (uint32_t f : charts_[small].facets) {
-            const Xform x = compose(small_to_big, xform_[f]);
+            const Xform coarse = compose(small_to_big, xform_[f]);
             const uint8_t open = open_edges(f, mg);
             if (!may_have_live(f, open)) continue;
             bool agree = true;
-            tx_.for_each(f, [&](uint32_t t, P2 at) {
-                if (!agree || !live(f, t, open)) return;
-                const P2 ij = apply_index(g_, x, at);
-                const uint64_t key = key_of(ij.x, ij.y);
-                if (B.live.add(key, cl_.of[t])) w.added.push_back(key);
-                else agree = false;
-            });
+            for (uint32_t l = 0; l < levels_.size() && agree; ++l) {
+                const FinerTexels& lv = levels_[l];
+                const Xform x = level_xform(lv, coarse);
+                lv.texels->for_each(f, [&](uint32_t t, P2 at) {
+                    if (!agree || !live(*lv.texels, f, t, open)) return;
+                    const P2 ij = apply_index(g_, x, at);
+                    const uint64_t key = key_of(ij.x, ij.y);
+                    if (B.live[l].add(key, lv.classes->of[t])) w.added.push_back({l, key});
+                    else agree = false;
+                });
+            }
             if (!agree) {
-                for (uint64_t key : w.added) B.live.remove(key);
+                for (const auto& [l, key] : w.added) B.live[l].remove(key);
                 return false;
             }
         }
@@ -403,15 +425,17 @@ private:
     // facet and the facets whose texels it would meet unseen share a cell,
     // so the callers' cell walk reaches every pair.) xa, xb: the facets'
     // frames -> one chart frame.
-    bool texels_agree(uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
-        const Xform a_to_b = compose(inverse(xb), xa);
+    bool texels_agree(const FinerTexels& lv, uint32_t a, const Xform& xa, uint32_t b, const Xform& xb) const {
+        const Xform a_to_b = level_xform(lv, compose(inverse(xb), xa));
+        const BorderTexels& tx = *lv.texels;
+        const Classes& cl = *lv.classes;
         bool agree = true;
-        tx_.for_each(a, [&](uint32_t t, P2 at) {
+        tx.for_each(a, [&](uint32_t t, P2 at) {
             if (!agree) return;
             const P2 q = apply_index(g_, a_to_b, at);
-            if (!texel_meets_facet(g_, m_, corners_, b, q)) return;
-            const int32_t u = tx_.find(b, q.x, q.y);
-            if (u < 0 || cl_.of[uint32_t(u)] != cl_.of[t]) agree = false;
+            if (!texel_meets_facet(g_, m_, lv.frame->corners, b, q)) return;
+            const int32_t u = tx.find(b, q.x, q.y);
+            if (u < 0 || cl.of[uint32_t(u)] != cl.of[t]) agree = false;
         });
         return agree;
     }
@@ -441,12 +465,17 @@ private:
             uint8_t closed = 0;
             for (; i < w.closing.size() && w.closing[i].first == q; ++i) closed |= w.closing[i].second;
             const uint8_t before = open_edges(q), after = uint8_t(before & ~closed);
-            tx_.for_each(q, [&](uint32_t t, P2 at) {
-                if ((tx_.edges[t] & before) && !(tx_.edges[t] & after)) {
-                    const P2 ij = apply_index(g_, xform_[q], at);
-                    B.live.remove(key_of(ij.x, ij.y));
-                }
-            });
+            for (size_t l = 0; l < levels_.size(); ++l) {
+                const FinerTexels& lv = levels_[l];
+                const Xform x = level_xform(lv, xform_[q]);
+                const BorderTexels& tx = *lv.texels;
+                tx.for_each(q, [&](uint32_t t, P2 at) {
+                    if ((tx.edges[t] & before) && !(tx.edges[t] & after)) {
+                        const P2 ij = apply_index(g_, x, at);
+                        B.live[l].remove(key_of(ij.x, ij.y));
+                    }
+                });
+            }
         }
         for (uint32_t f : S.facets) {
             xform_[f] = compose(small_to_big, xform_[f]);
@@ -457,7 +486,7 @@ private:
             B.facets.push_back(f);
         }
         Chart().facets.swap(S.facets);
-        S.live.clear();
+        vector<PositionClasses>().swap(S.live);
         S.cells.clear();
         vector<Chart::Node>().swap(S.nodes);
     }
@@ -467,9 +496,9 @@ private:
     const TexelFrame& frame_;
     const vector<P2>& corners_;
     const BorderTexels& tx_;
-    const Classes& cl_;
     const FilterGeometry& g_;
     const vector<uint8_t>& firewall_;
+    vector<FinerTexels> levels_;  // the coarse level (n = 0), then the finer ones
     vector<uint32_t> chart_of_;
     vector<Xform> xform_;
     vector<Chart> charts_;
@@ -480,8 +509,8 @@ private:
 
 Charts coalesce_charts(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
                        const Classes& cl, const FilterGeometry& g, const Segmentation& regions, bool enabled,
-                       unsigned threads, const Progress& progress) {
-    Coalescer co(m, k, frame, tx, cl, g, regions.firewall);
+                       unsigned threads, const Progress& progress, const vector<FinerTexels>& finer) {
+    Coalescer co(m, k, frame, tx, cl, g, regions.firewall, finer);
     if (enabled) {
         // Charts never cross a firewall, so each region coalesces on its own:
         // the greedy order restricted to a region's edges, and its result, do

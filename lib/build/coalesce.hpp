@@ -27,8 +27,20 @@ struct Charts {
 // firewall). Regions (which firewalls separate) coalesce in parallel on
 // `threads` threads, with the same result for any count. With enabled =
 // false every facet stays its own chart.
+//
+// With seamless MIP levels (DESIGN §4.9) the charts must hold at every level:
+// `finer` lists the finer levels' texels and classes (frame: refine_frame of
+// `frame`, n levels finer), and a merge happens only if the class test passes
+// at each of them too (the overlap test does not depend on the level).
+struct FinerTexels {
+    const TexelFrame* frame;
+    const BorderTexels* texels;
+    const Classes* classes;
+    unsigned n;
+};
 Charts coalesce_charts(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
                        const BorderTexels& texels, const Classes& classes, const FilterGeometry& g,
-                       const Segmentation& regions, bool enabled, unsigned threads, const Progress& progress);
+                       const Segmentation& regions, bool enabled, unsigned threads, const Progress& progress,
+                       const vector<FinerTexels>& finer = vector<FinerTexels>());
 
 }  // namespace iseam

@@ -49,4 +49,37 @@ TexelFrame texel_frame(const Mesh& m, const Gpp& gpp, uint32_t scale) {
     return t;
 }
 
+namespace {
+
+P2 half_shift(const FilterGeometry& g, unsigned n) {
+    const i64 h = g.centred ? 0 : ((i64(1) << n) - 1) * (kTexelOne / 2);
+    return {h, h};
+}
+
+}  // namespace
+
+Xform refine_xform(const FilterGeometry& g, const Xform& x, unsigned n) {
+    const P2 h = half_shift(g, n), rh = rotate(h, x.r);
+    const i64 scale = i64(1) << n;  // multiplied, not shifted: shifts of negative values are undefined
+    return {x.r, x.tx * scale + (h.x - rh.x) / kTexelOne, x.ty * scale + (h.y - rh.y) / kTexelOne};
+}
+
+TexelFrame refine_frame(const FilterGeometry& g, const TexelFrame& coarse, unsigned n) {
+    TexelFrame t;
+    const P2 h = half_shift(g, n);
+    const i64 scale = i64(1) << n, limit = (kTexelLimit * kTexelOne - h.x) / scale;
+    t.corners.resize(coarse.corners.size());
+    for (size_t c = 0; c < t.corners.size(); ++c) {
+        const P2 x = coarse.corners[c];
+        ISEAM_CHECK(abs64(x.x) < limit && abs64(x.y) < limit, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "corner %zu lies beyond 2^30 texels from the origin %u MIP levels finer than the packed one; "
+                    "use fewer mip_levels or a smaller scale",
+                    c, n);
+        t.corners[c] = {x.x * scale + h.x, x.y * scale + h.y};
+    }
+    t.transition.resize(coarse.transition.size());
+    for (size_t c = 0; c < t.transition.size(); ++c) t.transition[c] = refine_xform(g, coarse.transition[c], n);
+    return t;
+}
+
 }  // namespace iseam

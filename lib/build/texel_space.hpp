@@ -49,4 +49,17 @@ constexpr i64 kTexelLimit = i64(1) << 30;
 // Throws ISEAM_STATUS_LIMIT_EXCEEDED when a corner lies beyond kTexelLimit.
 TexelFrame texel_frame(const Mesh& mesh, const Gpp& gpp, uint32_t scale);
 
+// Seamless MIP levels (DESIGN §4.9). The build packs at the coarsest one.
+// Level l - 1 has twice the texels of level l per grid unit, and the hardware
+// puts texel centres at (i + ½) / W at every level, so one surface point sits
+// at x_{l-1} = 2 x_l + ½ for the integer-texel filters and at 2 x_l for the
+// centred ones. n levels finer, every frame is x -> 2^n x + h_n (h_n = (2^n -
+// 1) / 2 texel in each coordinate, or 0), and a map between frames x -> R x +
+// t becomes R x + 2^n t + h_n - R h_n: still a whole-texel shift, so
+// transitions, chart transforms and placements stay grid-preserving, and a
+// finer level is a uniform build of the same charts at the same places.
+Xform refine_xform(const FilterGeometry& g, const Xform& x, unsigned n);
+// The frame n levels finer; LIMIT_EXCEEDED when a corner leaves kTexelLimit.
+TexelFrame refine_frame(const FilterGeometry& g, const TexelFrame& coarse, unsigned n);
+
 }  // namespace iseam
