@@ -29,6 +29,7 @@ add_library(iseam_objects OBJECT
   # run/: the appliers (the OpenCL one below)
   run/reference.cpp
   run/regions.cpp
+  run/downsample.cpp
   # tools/: sampler, seam metric, bake, render
   tools/sampler.cpp
   tools/seam_metric.cpp
@@ -37,6 +38,7 @@ add_library(iseam_objects OBJECT
   # api/: the extern "C" barrier
   api/api.cpp
   api/bake_api.cpp
+  api/mip_api.cpp
 )
 target_include_directories(iseam_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -67,7 +69,7 @@ if(NOT ISEAM_OPENCL_INCLUDE_DIR)
   message(FATAL_ERROR "iseam: no CL/cl.h: install the Khronos OpenCL headers (Debian: opencl-headers)")
 endif()
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedCL.cmake)
-set(ISEAM_CL_SOURCES ${PROJECT_SOURCE_DIR}/cl/common.cl ${PROJECT_SOURCE_DIR}/cl/stitch.cl)
+set(ISEAM_CL_SOURCES ${PROJECT_SOURCE_DIR}/cl/common.cl ${PROJECT_SOURCE_DIR}/cl/stitch.cl ${PROJECT_SOURCE_DIR}/cl/mip.cl)
 iseam_embed_cl(${CMAKE_CURRENT_BINARY_DIR}/cl_sources.cpp ${ISEAM_CL_SOURCES})
 target_sources(iseam_objects PRIVATE
   run/cl_loader.cpp

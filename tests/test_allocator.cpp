@@ -139,8 +139,20 @@ long long round_trip(unsigned threads, bool opencl) {
     image.height = h;
     image.channels = 3;
     image.format = ISEAM_FORMAT_FLOAT32;
+    // A MIP chain of it (its levels' memory is the test's, made before the watch).
+    const uint32_t levels = iseam_mip_level_count(w, h) < 4 ? iseam_mip_level_count(w, h) : 4;
+    std::vector<std::vector<float>> level_pixels(levels);
+    std::vector<iseam_image> chain(levels);
+    for (uint32_t l = 0; l < levels; ++l) {
+        chain[l] = image;
+        chain[l].width = w >> l ? w >> l : 1;
+        chain[l].height = h >> l ? h >> l : 1;
+        level_pixels[l] = l == 0 ? pixels : std::vector<float>(size_t(chain[l].width) * chain[l].height * 3);
+        chain[l].data = level_pixels[l].data();
+    }
 
     Watch watch2;
+    assert_int_equal(iseam_stitch_map_apply_mip_chain(loaded, chain.data(), levels, nullptr), ISEAM_STATUS_OK);
     assert_int_equal(iseam_stitch_map_apply(loaded, 0, &image, nullptr), ISEAM_STATUS_OK);
     iseam_mesh_desc atlas_mesh;
     assert_int_equal(iseam_atlas_get_mesh(atlas, &atlas_mesh), ISEAM_STATUS_OK);
@@ -158,6 +170,7 @@ long long round_trip(unsigned threads, bool opencl) {
         assert_int_equal(iseam_runtime_upload(rt, loaded, &dmap), ISEAM_STATUS_OK);
         assert_int_equal(iseam_runtime_apply(rt, dmap, 0, &image, nullptr), ISEAM_STATUS_OK);
         assert_memory_equal(copy.data(), pixels.data(), pixels.size() * sizeof(float));
+        assert_int_equal(iseam_runtime_apply_mip_chain(rt, dmap, chain.data(), levels, nullptr), ISEAM_STATUS_OK);
         iseam_device_map_destroy(dmap);
         iseam_runtime_destroy(rt);
     }

@@ -3,6 +3,7 @@
 #include "iseam/iseam.h"
 
 #include "api/map_handles.hpp"
+#include "api/mip_checks.hpp"
 #include "api/runtime_handles.hpp"
 #include "error.hpp"
 #include "map/stitch_map.hpp"
@@ -44,14 +45,14 @@ bool srgb_of(const iseam_stitch_options* o) {
 
 
 // An iseam_cl_image's geometry, row_pitch resolved, checked like an iseam_image.
-opencl::ImageGeometry geometry_of(const iseam_cl_image& image) {
+opencl::ImageGeometry geometry_of(const iseam_cl_image& image, const char* what = "iseam_cl_image") {
     opencl::ImageGeometry g;
     g.width = image.width;
     g.height = image.height;
     g.channels = image.channels;
     g.format = image.format;
     g.row_pitch = image.row_pitch ? image.row_pitch : size_t(image.width) * g.pixel();
-    check_image_layout(g.width, g.height, g.channels, g.format, g.row_pitch, "iseam_cl_image");
+    check_image_layout(g.width, g.height, g.channels, g.format, g.row_pitch, what);
     return g;
 }
 
@@ -205,6 +206,60 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
         selection.levels.push_back(select_rows(l, host.index->select(l, r)));
         const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection));
         runtime->rt->apply_buffer(*device, 0, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_mip_chain(iseam_runtime* runtime, const iseam_device_map* map,
+                                           const iseam_image* levels, uint32_t count,
+                                           const iseam_stitch_options* options) {
+    return guarded([&] {
+        static const char* const kFunction = "iseam_runtime_apply_mip_chain";
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && levels != nullptr);
+        const bool srgb = srgb_of(options);
+        ISEAM_CHECK(count >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count is 0 (at least level 0)", kFunction);
+        const ImageView v0 = view_of(&levels[0], "levels[0]");
+        const uint32_t full = mip_level_count(v0.width, v0.height);
+        ISEAM_CHECK(count <= full, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count %u: a %ux%u image has a chain of %u levels",
+                    kFunction, count, v0.width, v0.height, full);
+        vector<ImageView> views(count);
+        vector<ChainLevel> chain(count);
+        for (uint32_t l = 0; l < count; ++l) {
+            const ImageView v = l == 0 ? v0 : view_of(&levels[l], format("levels[%u]", l).c_str());
+            views[l] = v;
+            chain[l] = ChainLevel{v.width, v.height, v.channels, v.format, v.row_pitch, nullptr,
+                                  uint64_t(reinterpret_cast<uintptr_t>(v.data))};
+        }
+        check_chain(chain.data(), count, kFunction);
+        const uint32_t stitched = checked_stitched_levels(*map->map, chain.data(), count);
+        runtime->rt->apply_mip_chain_host(*map->map, views.data(), count, stitched, srgb);
+    });
+}
+
+iseam_status iseam_runtime_apply_mip_chain_cl_buffer(iseam_runtime* runtime, const iseam_device_map* map,
+                                                     const iseam_cl_image* levels, uint32_t count,
+                                                     const iseam_stitch_options* options) {
+    return guarded([&] {
+        static const char* const kFunction = "iseam_runtime_apply_mip_chain_cl_buffer";
+        ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && levels != nullptr);
+        const bool srgb = srgb_of(options);
+        ISEAM_CHECK(count >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count is 0 (at least level 0)", kFunction);
+        const opencl::ImageGeometry g0 = geometry_of(levels[0], "levels[0]");
+        const uint32_t full = mip_level_count(g0.width, g0.height);
+        ISEAM_CHECK(count <= full, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count %u: a %ux%u image has a chain of %u levels",
+                    kFunction, count, g0.width, g0.height, full);
+        vector<opencl::ChainImage> images(count);
+        vector<ChainLevel> chain(count);
+        for (uint32_t l = 0; l < count; ++l) {
+            opencl::ChainImage& c = images[l];
+            c.buffer = static_cast<cl_mem>(levels[l].buffer);
+            c.offset = levels[l].offset;
+            c.geometry = l == 0 ? g0 : geometry_of(levels[l], format("levels[%u]", l).c_str());
+            const opencl::ImageGeometry& g = c.geometry;
+            chain[l] = ChainLevel{g.width, g.height, g.channels, g.format, g.row_pitch, levels[l].buffer, c.offset};
+        }
+        check_chain(chain.data(), count, kFunction);
+        const uint32_t stitched = checked_stitched_levels(*map->map, chain.data(), count);
+        runtime->rt->apply_mip_chain_buffers(*map->map, images.data(), count, stitched, srgb);
     });
 }
 

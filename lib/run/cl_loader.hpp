@@ -16,6 +16,7 @@ namespace opencl {
 #define ISEAM_CL_FUNCTIONS(X)                                                                          \
     X(clBuildProgram) X(clCreateBuffer) X(clCreateCommandQueue) X(clCreateContext) X(clCreateKernel)     \
     X(clCreateProgramWithSource) X(clEnqueueMapBuffer) X(clEnqueueNDRangeKernel) X(clEnqueueReadBuffer)  \
+    X(clEnqueueReadBufferRect) X(clEnqueueWriteBuffer) X(clEnqueueWriteBufferRect)                    \
     X(clEnqueueUnmapMemObject) X(clFinish) X(clFlush) X(clGetCommandQueueInfo) X(clGetDeviceIDs)         \
     X(clGetDeviceInfo) X(clGetKernelWorkGroupInfo) X(clGetMemObjectInfo) X(clGetPlatformIDs)              \
     X(clGetPlatformInfo) X(clGetProgramBuildInfo) X(clReleaseCommandQueue) X(clReleaseContext)           \

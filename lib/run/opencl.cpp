@@ -416,6 +416,9 @@ void Runtime::init_program() {
         for (int i = 0; i < 3; ++i) copy_tight_[i] = make(copy_tight_names[i]);
         for (int i = 0; i < 4; ++i) weighted_[i] = make(weighted_names[i]);
         weighted_rgba8_tight_ = make("stitch_weighted_rgba8_tight");
+        static const char* const downsample_names[4] = {"downsample_u8", "downsample_u16", "downsample_f16",
+                                                        "downsample_f32"};
+        for (int i = 0; i < 4; ++i) downsample_[i] = make(downsample_names[i]);
         // a power of two no larger than every kernel's limit
         local_size_ = 1;
         while (local_size_ * 2 <= local) local_size_ *= 2;
@@ -429,6 +432,8 @@ void Runtime::init_program() {
         for (cl_kernel& k : weighted_)
             if (k) cl().clReleaseKernel(k);
         if (weighted_rgba8_tight_) cl().clReleaseKernel(weighted_rgba8_tight_);
+        for (cl_kernel& k : downsample_)
+            if (k) cl().clReleaseKernel(k);
         release_program(context_, device_.device);
         throw;
     }
@@ -443,6 +448,8 @@ Runtime::~Runtime() {
     for (cl_kernel k : weighted_)
         if (k) cl().clReleaseKernel(k);
     if (weighted_rgba8_tight_) cl().clReleaseKernel(weighted_rgba8_tight_);
+    for (cl_kernel k : downsample_)
+        if (k) cl().clReleaseKernel(k);
     release_program(context_, device_.device);
     if (queue_) cl().clReleaseCommandQueue(queue_);
     if (context_) cl().clReleaseContext(context_);
@@ -663,10 +670,8 @@ void Runtime::apply_host(const DeviceMap& map, uint32_t level, const ImageView& 
     check(cl().clFinish(queue_), "clFinish");
 }
 
-void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
-                           const ImageGeometry& g, bool srgb) {
+void Runtime::check_buffer(cl_mem buffer, size_t offset, const ImageGeometry& g) const {
     ISEAM_CHECK(buffer != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_cl_image.buffer is NULL");
-    check_level(map, level, g);
     cl_context buffer_context = nullptr;
     check(cl().clGetMemObjectInfo(buffer, CL_MEM_CONTEXT, sizeof buffer_context, &buffer_context, nullptr),
           "clGetMemObjectInfo(CL_MEM_CONTEXT)");
@@ -680,8 +685,118 @@ void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, 
     check(cl().clGetMemObjectInfo(buffer, CL_MEM_FLAGS, sizeof flags, &flags, nullptr), "clGetMemObjectInfo(CL_MEM_FLAGS)");
     ISEAM_CHECK(!(flags & CL_MEM_READ_ONLY), ISEAM_STATUS_INVALID_ARGUMENT,
                 "the cl_mem buffer is CL_MEM_READ_ONLY; stitching writes to it");
+}
+
+void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
+                           const ImageGeometry& g, bool srgb) {
+    ISEAM_CHECK(buffer != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_cl_image.buffer is NULL");
+    check_level(map, level, g);
+    check_buffer(buffer, offset, g);
     launch(map, level, buffer, offset, g, 0, srgb);
     check(cl().clFlush(queue_), "clFlush");
+}
+
+void Runtime::downsample(const ChainImage& src, const ChainImage& dst, bool srgb) {
+    const ImageGeometry& s = src.geometry;
+    const ImageGeometry& d = dst.geometry;
+    cl_kernel k = downsample_[s.format];
+    cl_uint i = 0;
+    set_arg(k, i++, src.buffer);
+    set_arg(k, i++, cl_ulong(src.offset));
+    set_arg(k, i++, cl_ulong(s.row_pitch));
+    set_arg(k, i++, cl_uint(s.width));
+    set_arg(k, i++, cl_uint(s.height));
+    set_arg(k, i++, dst.buffer);
+    set_arg(k, i++, cl_ulong(dst.offset));
+    set_arg(k, i++, cl_ulong(d.row_pitch));
+    set_arg(k, i++, cl_uint(d.width));
+    set_arg(k, i++, cl_uint(d.height));
+    set_arg(k, i++, cl_uint(s.pixel()));
+    set_arg(k, i++, cl_uint(s.channels));
+    set_arg(k, i++, cl_int(srgb && s.format == ISEAM_FORMAT_UINT8));
+    set_arg(k, i++, lut_);
+    const size_t global[2] = {d.width, d.height};
+    check(cl().clEnqueueNDRangeKernel(queue_, k, 2, nullptr, global, nullptr, 0, nullptr, nullptr),
+          "clEnqueueNDRangeKernel(downsample)");
+}
+
+void Runtime::enqueue_chain(const DeviceMap& map, const ChainImage* levels, uint32_t count, uint32_t stitched,
+                            bool srgb) {
+    for (uint32_t l = 0; l < count; ++l) {
+        if (l > 0) downsample(levels[l - 1], levels[l], srgb);
+        if (l < stitched) launch(map, l, levels[l].buffer, levels[l].offset, levels[l].geometry, 0, srgb);
+    }
+}
+
+void Runtime::apply_mip_chain_buffers(const DeviceMap& map, const ChainImage* levels, uint32_t count,
+                                      uint32_t stitched, bool srgb) {
+    for (uint32_t l = 0; l < count; ++l) {
+        try {
+            if (l < stitched) check_level(map, l, levels[l].geometry);
+            check_buffer(levels[l].buffer, levels[l].offset, levels[l].geometry);
+        } catch (const Error& error) {  // the same message, naming the level
+            fail(error.status(), format("levels[%u]: %s", l, error.what()));
+        }
+    }
+    enqueue_chain(map, levels, count, stitched, srgb);
+    check(cl().clFlush(queue_), "clFlush");
+}
+
+void Runtime::apply_mip_chain_host(const DeviceMap& map, const ImageView* levels, uint32_t count, uint32_t stitched,
+                                   bool srgb) {
+    // The chain in one device buffer, each level's rows tightly packed from
+    // an offset of a multiple of 64 bytes (whole words for the copy kernels).
+    vector<ChainImage> chain(count);
+    size_t total = 0;
+    for (uint32_t l = 0; l < count; ++l) {
+        ImageGeometry& g = chain[l].geometry;
+        g.width = levels[l].width;
+        g.height = levels[l].height;
+        g.channels = levels[l].channels;
+        g.format = levels[l].format;
+        g.row_pitch = size_t(g.width) * g.pixel();
+        chain[l].offset = total;
+        total += (g.span() + 63) / 64 * 64;
+        if (l < stitched) check_level(map, l, g);
+    }
+    cl_int e = CL_SUCCESS;
+    cl_mem buffer = cl().clCreateBuffer(context_, CL_MEM_READ_WRITE, total, nullptr, &e);
+    check(e, "clCreateBuffer(MIP chain)");
+    // Whatever happens, nothing of ours is in flight when we return.
+    struct Guard {
+        cl_command_queue q;
+        cl_mem b;
+        ~Guard() {
+            cl().clFinish(q);
+            cl().clReleaseMemObject(b);
+        }
+    } guard{queue_, buffer};
+    for (ChainImage& c : chain) c.buffer = buffer;
+    // Host rows have the image's pitch, device rows none: rectangle copies
+    // where they differ (the padding of host rows is never written).
+    auto transfer = [&](uint32_t l, bool write) {
+        const ImageView& v = levels[l];
+        const ImageGeometry& g = chain[l].geometry;
+        const size_t row = g.row_pitch;
+        if (v.row_pitch == row) {
+            e = write ? cl().clEnqueueWriteBuffer(queue_, buffer, CL_FALSE, chain[l].offset, g.span(), v.data, 0,
+                                                  nullptr, nullptr)
+                      : cl().clEnqueueReadBuffer(queue_, buffer, CL_FALSE, chain[l].offset, g.span(), v.data, 0,
+                                                 nullptr, nullptr);
+        } else {
+            const size_t buffer_origin[3] = {chain[l].offset, 0, 0}, host_origin[3] = {0, 0, 0};
+            const size_t region[3] = {row, g.height, 1};
+            e = write ? cl().clEnqueueWriteBufferRect(queue_, buffer, CL_FALSE, buffer_origin, host_origin, region,
+                                                      row, 0, v.row_pitch, 0, v.data, 0, nullptr, nullptr)
+                      : cl().clEnqueueReadBufferRect(queue_, buffer, CL_FALSE, buffer_origin, host_origin, region, row,
+                                                     0, v.row_pitch, 0, v.data, 0, nullptr, nullptr);
+        }
+        check(e, write ? "clEnqueueWriteBuffer(MIP level 0)" : "clEnqueueReadBuffer(MIP level)");
+    };
+    transfer(0, true);
+    enqueue_chain(map, chain.data(), count, stitched, srgb);
+    for (uint32_t l = 0; l < count; ++l) transfer(l, false);
+    check(cl().clFinish(queue_), "clFinish");
 }
 
 void Runtime::finish() { check(cl().clFinish(queue_), "clFinish"); }

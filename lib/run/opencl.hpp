@@ -90,6 +90,13 @@ struct ImageGeometry {
     size_t span() const;  // bytes from row 0 to the end of the last pixel
 };
 
+// One level of a MIP chain in a buffer (iseam_cl_image, row_pitch resolved).
+struct ChainImage {
+    cl_mem buffer = nullptr;
+    size_t offset = 0;
+    ImageGeometry geometry;
+};
+
 class Runtime : public Allocated {
 public:
     // On the device `selection` picks, with our own context and queue.
@@ -114,6 +121,18 @@ public:
     // Application buffer: enqueues and returns.
     void apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
                       const ImageGeometry& image, bool srgb);
+    // MIP chains (iseam.h "MIP chains"): level 0 stitched, then level l
+    // (0 < l < count) downsampled from level l - 1 (cl/mip.cl) and, while
+    // l < stitched, stitched with level l of map. The levels' sizes, formats
+    // and disjointness were checked at the barrier (api/mip_checks.hpp);
+    // buffers and map levels are checked here, all before anything is
+    // enqueued. Buffers: enqueues and returns.
+    void apply_mip_chain_buffers(const DeviceMap& map, const ChainImage* levels, uint32_t count, uint32_t stitched,
+                                 bool srgb);
+    // Host images: level 0 is uploaded into one device buffer that holds the
+    // whole chain, and every level is read back before this returns.
+    void apply_mip_chain_host(const DeviceMap& map, const ImageView* levels, uint32_t count, uint32_t stitched,
+                              bool srgb);
     void finish();
     // Tests: run the kernels with another work split (e.g. the GPU one on a CPU).
     void set_launch_shape(uint32_t rows_per_item, size_t local_size);
@@ -131,6 +150,11 @@ public:
 private:
     void init_program();
     void check_level(const DeviceMap& map, uint32_t level, const ImageGeometry& image) const;
+    // An application's buffer for an image: this context's, large enough, writable.
+    void check_buffer(cl_mem buffer, size_t offset, const ImageGeometry& image) const;
+    // The launches of a chain, levels checked (apply_mip_chain_*).
+    void enqueue_chain(const DeviceMap& map, const ChainImage* levels, uint32_t count, uint32_t stitched, bool srgb);
+    void downsample(const ChainImage& src, const ChainImage& dst, bool srgb);
     void launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
                 size_t alignment_hint, bool srgb);
 
@@ -145,6 +169,7 @@ private:
     cl_kernel copy_tight_[3] = {nullptr, nullptr, nullptr};  // pitch = width * pixel
     cl_kernel weighted_[4] = {nullptr, nullptr, nullptr, nullptr};  // by iseam_format
     cl_kernel weighted_rgba8_tight_ = nullptr;  // RGBA8, pitch = width * 4, 4-byte aligned
+    cl_kernel downsample_[4] = {nullptr, nullptr, nullptr, nullptr};  // cl/mip.cl, by iseam_format
     size_t local_size_ = 64;
     cl_uint rows_per_item_ = 1;  // consecutive rows per work-item (cl/stitch.cl)
     size_t local_size_max_ = 1;  // CL_KERNEL_WORK_GROUP_SIZE over the kernels

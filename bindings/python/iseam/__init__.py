@@ -26,7 +26,7 @@ from .images import Format, format_size, read_image, sample, write_image
 from .mesh import Mesh, MeshArrays, read_mesh
 from .metric import SeamError, seam_error
 from .runtime import Device, DeviceMap, DeviceType, Runtime, RuntimeInformation, devices
-from .stitch import StitchMap, StitchMapInfoResult as StitchMapInfo, Wave
+from .stitch import StitchMap, StitchMapInfoResult as StitchMapInfo, Wave, downsample, mip_level_count
 
 __version__ = ".".join(map(str, HEADER_VERSION))
 
@@ -67,6 +67,8 @@ __all__ = [
     "HEADER_VERSION", "library_candidates", "load_library", "version", "version_number", "last_error",
     "status_name",
     "Filter", "filter_name", "Format", "format_size", "read_image", "write_image", "sample",
+    "downsample",
+    "mip_level_count",
     "Mesh", "MeshArrays", "read_mesh", "SeamError", "seam_error", "StitchMap", "StitchMapInfo", "Wave",
     "Device", "DeviceMap", "DeviceType", "Runtime", "RuntimeInformation", "devices",
 ]

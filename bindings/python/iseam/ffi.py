@@ -316,6 +316,10 @@ FUNCTIONS = {
     "iseam_stitch_map_apply": (_STATUS, [StitchMapRef, c_uint32, POINTER(Image), POINTER(StitchOptions)]),
     "iseam_stitch_map_apply_region": (_STATUS, [StitchMapRef, c_uint32, POINTER(Image), POINTER(Rect), c_size_t,
                                                 POINTER(StitchOptions)]),
+    # MIP chains
+    "iseam_mip_level_count": (c_uint32, [c_uint32, c_uint32]),
+    "iseam_image_downsample": (_STATUS, [POINTER(Image), POINTER(Image), POINTER(StitchOptions)]),
+    "iseam_stitch_map_apply_mip_chain": (_STATUS, [StitchMapRef, POINTER(Image), c_uint32, POINTER(StitchOptions)]),
     # sampling
     "iseam_sample": (_STATUS, [POINTER(Image), c_enum, c_double, c_double, POINTER(c_float)]),
     # seam metric
@@ -350,6 +354,10 @@ FUNCTIONS = {
                                                 POINTER(StitchOptions)]),
     "iseam_runtime_apply_cl_buffer_region": (_STATUS, [RuntimeRef, DeviceMapRef, c_uint32, POINTER(ClImage),
                                                        POINTER(Rect), c_size_t, POINTER(StitchOptions)]),
+    "iseam_runtime_apply_mip_chain": (_STATUS, [RuntimeRef, DeviceMapRef, POINTER(Image), c_uint32,
+                                                POINTER(StitchOptions)]),
+    "iseam_runtime_apply_mip_chain_cl_buffer": (_STATUS, [RuntimeRef, DeviceMapRef, POINTER(ClImage), c_uint32,
+                                                          POINTER(StitchOptions)]),
     "iseam_runtime_finish": (_STATUS, [RuntimeRef]),
 }
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from .ffi import (ClImage, DeviceInfo, DeviceMapRef, ObjectRef, RuntimeInfo, RuntimeRef, init_struct, lib)
 from .images import DTYPE_OF_FORMAT, FORMAT_OF_DTYPE, Format
-from .stitch import StitchMap, _u32, as_rects, stitch_into, stitch_options
+from .stitch import StitchMap, _u32, as_rects, mip_chain_into, stitch_into, stitch_options
 
 
 class DeviceType(enum.IntEnum):
@@ -178,6 +178,16 @@ class Runtime(ObjectRef):
         return stitch_into(image, out, level, srgb, dmap.level_size,
                            lambda lvl, view, opts: lib.iseam_runtime_apply_region(rt, dptr, lvl, view, rects[0],
                                                                                   rects[1], opts))
+
+    def apply_mip_chain(self, stitch_map, image, count=None, srgb=False):
+        """Like StitchMap.apply_mip_chain(), on the device, bit for bit the
+        same: level 0 is uploaded once, every level downsampled and stitched
+        there and read back into the returned arrays. stitch_map: a DeviceMap
+        or a StitchMap (uploaded on first use, as in apply())."""
+        dmap = self._device_map(stitch_map)
+        rt, dptr = self._ptr, dmap._ptr
+        return mip_chain_into(image, count, srgb,
+                              lambda views, n, opts: lib.iseam_runtime_apply_mip_chain(rt, dptr, views, n, opts))
 
     def apply_cl_buffer(self, stitch_map, buffer, width, height, channels, format, *, offset=0, row_pitch=0,
                         level=0, srgb=False, region=None, regions=None):

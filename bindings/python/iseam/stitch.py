@@ -7,8 +7,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .ffi import (Rect, StitchMapInfo, StitchMapRef, WaveView, ObjectRef, address_of, as_uint, borrowed_array,
-                  fsencode, init_struct, lib)
+from .ffi import (Image, Rect, StitchMapInfo, StitchMapRef, WaveView, ObjectRef, address_of, as_uint,
+                  borrowed_array, fsencode, init_struct, lib)
 from .filters import Filter, as_filter
 from .images import image_format, image_view
 
@@ -186,6 +186,21 @@ class StitchMap(ObjectRef):
                            lambda lvl, view, opts: lib.iseam_stitch_map_apply_region(ptr, lvl, view, rects[0],
                                                                                      rects[1], opts))
 
+    def apply_mip_chain(self, image, count=None, srgb=False, runtime=None):
+        """The stitched MIP chain of a painted texture (DESIGN.md §4.9), as a
+        list of new arrays, level 0 first: a stitched copy of `image`, then
+        each level downsampled from the one before (iseam.downsample()) and,
+        while the map has seamless levels, stitched with the map's level.
+        Levels past the map's are ordinary MIP levels. count: levels to make,
+        1 to iseam.mip_level_count(W, H); None = the full chain down to 1 x 1.
+        `image` is left alone. runtime: an iseam.Runtime to run the chain on
+        the device (same bits); default the C++ reference path."""
+        if runtime is not None:
+            return runtime.apply_mip_chain(self, image, count=count, srgb=srgb)
+        ptr = self._ptr
+        return mip_chain_into(image, count, srgb,
+                              lambda views, n, opts: lib.iseam_stitch_map_apply_mip_chain(ptr, views, n, opts))
+
     def __repr__(self):
         if self.closed:
             return "<iseam.StitchMap closed>"
@@ -255,4 +270,53 @@ def stitch_into(image, out, level, srgb, level_size, call):
             call(level, ctypes.byref(view), opts)
         np.copyto(out, image)
     call(level, ctypes.byref(view), opts)
+    return out
+
+
+def mip_chain_into(image, count, srgb, call):
+    """apply_mip_chain() for any chain stitcher: new arrays for the levels
+    (level 0 a copy of image), then `call(levels pointer, count, options
+    pointer)` fills them in place."""
+    h, w, _, _ = image_format(image, "image")
+    full = lib.iseam_mip_level_count(w, h)
+    count = full if count is None else _u32(count, "count")
+    levels = [np.array(image, order="C", copy=True)]
+    # A count past the full chain is refused by the library, which reads no
+    # level but levels[0] before it checks.
+    levels += [np.empty(mip_level_shape(image, l), image.dtype) for l in range(1, min(count, full))]
+    views = (Image * len(levels))(*[image_view(a, f"levels[{l}]", writable=True) for l, a in enumerate(levels)])
+    call(views, count, stitch_options(bool(srgb)))
+    return levels
+
+
+def mip_level_count(width, height):
+    """Levels of a full MIP chain of a width x height image:
+    floor(log2(max(width, height))) + 1 (iseam_mip_level_count); 0 when a side is 0."""
+    return lib.iseam_mip_level_count(as_uint(width, "width"), as_uint(height, "height"))
+
+
+def mip_level_shape(image, level):
+    """The shape of MIP level `level` of an H x W (x C) array: max(1, H >> level)
+    x max(1, W >> level), channels kept."""
+    h, w = image.shape[:2]
+    return (max(1, h >> level), max(1, w >> level)) + tuple(image.shape[2:])
+
+
+def downsample(image, srgb=False):
+    """The next MIP level of `image` (iseam_image_downsample), as a new array
+    of the same dtype and channels, max(1, H // 2) x max(1, W // 2): each
+    texel the average of a 2x2 box of image (a side of 1 is repeated, an odd
+    side drops its last row or column); uint8 / uint16 rounded in integers,
+    float16 / float32 averaged in float32. srgb: uint8 colour channels are
+    averaged in linear light, as the stitch's weighted rows do. The same
+    bits as the OpenCL runtime's levels."""
+    image_format(image, "image")
+    try:
+        src = image_view(image, "image")
+    except ValueError:  # pixels not packed within a row: a packed copy
+        image = np.ascontiguousarray(image)
+        src = image_view(image, "image")
+    out = np.empty(mip_level_shape(image, 1), image.dtype)
+    dst = image_view(out, "out", writable=True)
+    lib.iseam_image_downsample(ctypes.byref(src), ctypes.byref(dst), stitch_options(bool(srgb)))
     return out
