@@ -25,6 +25,8 @@ target_link_libraries(iseam_demo PRIVATE iseam::iseam iseam_models m)
 # Benchmarks (not tests): benchmarks/*.c against the public header.
 add_executable(bench_build ${PROJECT_SOURCE_DIR}/benchmarks/bench_build.c)
 target_link_libraries(bench_build PRIVATE iseam::iseam iseam_models m)
+add_executable(bench_mip ${PROJECT_SOURCE_DIR}/benchmarks/bench_mip.c)
+target_link_libraries(bench_mip PRIVATE iseam::iseam iseam_models m)
 add_executable(bench_scale ${PROJECT_SOURCE_DIR}/benchmarks/bench_scale.c)
 target_link_libraries(bench_scale PRIVATE iseam::iseam iseam_models m)
 target_compile_definitions(bench_scale PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp")

@@ -1,5 +1,6 @@
 /* iseam_atlas_get_report(): the struct and report.json say the same (the
- * JSON is printed from the struct), on models with and without a quad split;
+ * JSON is printed from the struct), on models with and without a quad split
+ * and with seamless MIP levels (per-level sizes, rows and waves);
  * a wrong struct_size or a NULL argument is refused. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -23,11 +24,12 @@ static double json_number(const char* json, const char* name) {
     return strtod(p + strlen(key), NULL);
 }
 
-static void check_model(const model_mesh* model, iseam_filter filter, int split) {
+static void check_model(const model_mesh* model, iseam_filter filter, int split, uint32_t mip_levels) {
     iseam_mesh_desc d = model_desc(model);
     iseam_build_options o;
     iseam_build_options_init(&o);
     o.filter = filter;
+    o.mip_levels = mip_levels;
     iseam_atlas* atlas = NULL;
     assert_int_equal(iseam_atlas_build(&d, &o, &atlas), ISEAM_STATUS_OK);
     iseam_report r;
@@ -55,7 +57,31 @@ static void check_model(const model_mesh* model, iseam_filter filter, int split)
     SAME(constrained_inner_classes); SAME(constrained_inner_texels); SAME(regions); SAME(non_disk_regions);
     SAME(firewall_edges); SAME(charts); SAME(largest_chart_facets); SAME(largest_chart_texels);
     SAME(fill_ratio); SAME(texel_utilisation); SAME(memory_estimate_bytes); SAME(stitch_waves);
+    SAME(mip_levels);
 #undef SAME
+    /* per MIP level: size, rows and waves, as the stitch map has them */
+    assert_int_equal(r.mip_levels, mip_levels);
+    const char* level_json = strstr(json, "\"levels\": [");
+    assert_non_null(level_json);
+    uint64_t rows = 0;
+    for (uint32_t l = 0; l < r.mip_levels; ++l) {
+        char entry[160];
+        snprintf(entry, sizeof entry, "{\"width\": %u, \"height\": %u, \"rows\": %llu, \"waves\": %u}",
+                 r.level_width[l], r.level_height[l], (unsigned long long)r.level_rows[l], r.level_waves[l]);
+        const char* p = strstr(level_json, entry);
+        if (!p) fail_msg("level %u (%s) is not in report.json's levels", l, entry);
+        level_json = p;
+        assert_int_equal(r.level_width[l], r.width >> l);
+        assert_int_equal(r.level_height[l], r.height >> l);
+        assert_int_equal(r.level_waves[l], iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), l));
+        rows += r.level_rows[l];
+    }
+    assert_int_equal(r.constrained_texels, r.level_rows[0]);
+    iseam_stitch_map_info info;
+    info.struct_size = sizeof info;
+    assert_int_equal(iseam_stitch_map_get_info(iseam_atlas_stitch_map(atlas), &info), ISEAM_STATUS_OK);
+    assert_int_equal(info.rows, rows);
+    assert_int_equal(info.levels, mip_levels);
     /* the facet count is the built mesh's, charts those of facet_charts */
     iseam_mesh_desc m;
     iseam_mesh_desc_init(&m);
@@ -96,10 +122,11 @@ static void report_struct_and_json_agree(void** state) {
     (void)state;
     model_mesh m;
     assert_int_equal(model_cube_sphere(4, &m), 0);
-    check_model(&m, ISEAM_FILTER_BICUBIC, 0);
+    check_model(&m, ISEAM_FILTER_BICUBIC, 0, 1);
+    check_model(&m, ISEAM_FILTER_NEAREST, 0, 3); /* seamless MIP levels */
     model_free(&m);
     assert_int_equal(model_mixed_polygons(&m), 0); /* no UVs, not all quads: split into quads */
-    check_model(&m, ISEAM_FILTER_BILINEAR, 1);
+    check_model(&m, ISEAM_FILTER_BILINEAR, 1, 1);
     model_free(&m);
 }
 
