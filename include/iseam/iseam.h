@@ -316,7 +316,8 @@ typedef struct iseam_report {
      * (0 the finest), its size, the rows (constrained texels) and waves of its map. The
      * texel and class counts above are those of level 0. */
     uint32_t mip_levels;
-    uint32_t level_width[ISEAM_MAX_STITCH_LEVELS], level_height[ISEAM_MAX_STITCH_LEVELS];
+    uint32_t level_width[ISEAM_MAX_STITCH_LEVELS];
+    uint32_t level_height[ISEAM_MAX_STITCH_LEVELS];
     uint64_t level_rows[ISEAM_MAX_STITCH_LEVELS];
     uint32_t level_waves[ISEAM_MAX_STITCH_LEVELS];
 } iseam_report;

@@ -34,6 +34,7 @@ _OPTIONS = {
     "fixed_height": as_uint,
     "threads": as_uint,
     "max_memory": lambda v, name: as_uint(v, name, 64),
+    "mip_levels": as_uint,
 }
 _FLAGS = {name for name, conv in _OPTIONS.items() if conv is _flag}
 
@@ -92,7 +93,7 @@ def _install_unraisable_hook():
 def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, filter=None, scale=None,
           max_size=None, coalesce=None, gpp_tolerance=None, firewalls=None, region_facets=None, rotate_charts=None,
           power_of_two=None, square=None, fixed_width=None, fixed_height=None, threads=None,
-          max_memory=None):
+          max_memory=None, mip_levels=None):
     """Builds a seamless atlas and its stitch map.
 
     mesh: a path (OBJ, PLY, OFF, OM), an iseam.Mesh, or (positions, facets, uvs);
@@ -118,6 +119,10 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
       max_memory     memory budget in bytes for the build's up-front estimate
                      (LimitExceededError above it, before any per-texel work);
                      0 = half the machine's memory, 2**64 - 1 = no limit
+      mip_levels     seamless MIP levels L (default 1): charts are packed at the
+                     coarsest level and the stitch map has one level per MIP level;
+                     scale and atlas sides become multiples of 2**(L-1) (an explicit
+                     scale or fixed size that is not: InvalidArgumentError)
       progress       callable(stage: str, fraction: float); raising inside it
                      cancels the build and the exception propagates from build();
                      returning True cancels with iseam.CancelledError.

@@ -77,10 +77,12 @@ class BuildOptions(Structure):
         ("fixed_height", c_uint32),
         ("threads", c_uint32),
         ("max_memory", c_uint64),
+        ("mip_levels", c_uint32),
     ]
 
 
 REPORT_MAX_STAGES = 24  # ISEAM_REPORT_MAX_STAGES (checked against the header by the tests)
+MAX_STITCH_LEVELS = 17  # ISEAM_MAX_STITCH_LEVELS (checked against the header by the tests)
 
 
 class Report(Structure):
@@ -107,6 +109,10 @@ class Report(Structure):
         ("stage_count", c_uint32),
         ("stage_names", c_char_p * REPORT_MAX_STAGES),
         ("stage_seconds", c_double * REPORT_MAX_STAGES),
+        ("mip_levels", c_uint32),
+        ("level_width", c_uint32 * MAX_STITCH_LEVELS), ("level_height", c_uint32 * MAX_STITCH_LEVELS),
+        ("level_rows", c_uint64 * MAX_STITCH_LEVELS),
+        ("level_waves", c_uint32 * MAX_STITCH_LEVELS),
     ]
 
 

@@ -19,7 +19,7 @@ def test_default_options_come_from_c(library):
     assert d == {"filter": iseam.Filter.BILINEAR, "scale": 0, "max_size": 16384, "coalesce": True,
                  "gpp_tolerance": 1e-4, "firewalls": True, "region_facets": 0, "rotate_charts": True,
                  "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0, "threads": 0,
-                 "max_memory": 0}
+                 "max_memory": 0, "mip_levels": 1}
     import inspect
 
     # Every C option is a keyword of build(), and build() has no option C lacks.
@@ -383,3 +383,17 @@ def test_interpreter_exit_with_live_handles_is_quiet(library, tmp_path):
     env = dict(os.environ, PYTHONPATH=str(Path(iseam.__file__).resolve().parents[1]), ISEAM_LIBRARY=library)
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and r.stdout == "ok\n" and r.stderr == "", r.stderr
+
+
+def test_mip_levels_build_one_stitch_level_per_mip_level(library):
+    atlas = iseam.build(models.cube_sphere(2), mip_levels=3, filter="bicubic")
+    r = atlas.report
+    assert r["mip_levels"] == 3 and atlas.stitch_map.info.levels == 3
+    assert atlas.scale % 4 == 0 and atlas.width % 4 == 0 and atlas.height % 4 == 0
+    for level, entry in enumerate(r["levels"]):
+        assert (entry["width"], entry["height"]) == (atlas.width >> level, atlas.height >> level)
+        assert entry["rows"] > 0 and entry["waves"] == 1
+    with pytest.raises(iseam.InvalidArgumentError, match="scale 6 is not a multiple of 4"):
+        iseam.build(models.cube_sphere(2), mip_levels=3, scale=6)
+    with pytest.raises(iseam.InvalidArgumentError, match="mip_levels 0"):
+        iseam.build(models.cube_sphere(2), mip_levels=0)

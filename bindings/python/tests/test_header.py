@@ -120,7 +120,7 @@ def array_length(text):
     """An array's length: a number, or a macro #defined to one in the header."""
     if text.isdigit():
         return int(text)
-    m = re.search(rf"#define\s+{text}\s+(\d+)\b", header_text())
+    m = re.search(rf"#define\s+{text}\s+(\d+)u?\b", header_text())
     assert m, f"array length {text}: no #define of it in iseam.h"
     return int(m.group(1))
 
