@@ -106,6 +106,16 @@ if(ISEAM_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
 endif()
 add_test(NAME io COMMAND test_io)
 set_tests_properties(io PROPERTIES LABELS "io" TIMEOUT 60)
+# MIP chains in files (iseam_image_write_mip_chain, iseam_image_read_level):
+# read back through the library, OpenImageIO's ImageInput and its
+# TextureSystem (what renderers read .tx files with).
+if(ISEAM_WITH_IO)
+  add_executable(test_mip_io test_mip_io.cpp)
+  target_compile_options(test_mip_io PRIVATE ${ISEAM_WARNING_FLAGS})
+  target_link_libraries(test_mip_io PRIVATE iseam::iseam PkgConfig::OIIO PkgConfig::CMOCKA)
+  add_test(NAME mip_io COMMAND test_mip_io)
+  set_tests_properties(mip_io PROPERTIES LABELS "io" TIMEOUT 60)
+endif()
 
 # Shell tests of the command-line tool (tests/cli/*.sh, fixtures written
 # inline). Each bad input is its own test: non-zero exit below 128, a specific

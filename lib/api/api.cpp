@@ -18,6 +18,7 @@
 #include "tools/sampler.hpp"
 #include "tools/seam_metric.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -89,6 +90,20 @@ BuildOptions build_options_of(const iseam_build_options* o) {
     b.progress = o->progress;
     b.progress_user_data = o->progress_user_data;
     b.mip_levels = o->mip_levels;
+    ISEAM_CHECK(o->max_level <= ISEAM_MAX_FACET_LEVEL, ISEAM_STATUS_INVALID_ARGUMENT,
+                "max_level %u out of range [0, %u]", o->max_level, ISEAM_MAX_FACET_LEVEL);
+    ISEAM_CHECK(std::isfinite(o->texel_density) && (o->texel_density >= 0 || o->texel_density == ISEAM_TEXEL_DENSITY_AUTO),
+                ISEAM_STATUS_INVALID_ARGUMENT,
+                "texel_density %g: expected a finite density > 0 (texels per world unit), "
+                "ISEAM_TEXEL_DENSITY_AUTO, or 0 (off)",
+                o->texel_density);
+    ISEAM_CHECK(o->facet_levels != nullptr || o->facet_level_count == 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                "facet_level_count %zu with no facet_levels", o->facet_level_count);
+    ISEAM_CHECK(o->facet_levels == nullptr || o->texel_density == 0, ISEAM_STATUS_INVALID_ARGUMENT,
+                "facet_levels and texel_density are alternatives: give one");
+    if (o->facet_levels) b.facet_levels.assign(o->facet_levels, o->facet_levels + o->facet_level_count);
+    b.max_level = o->max_level;
+    b.texel_density = o->texel_density;
     return b;
 }
 
@@ -235,6 +250,10 @@ void iseam_build_options_init(iseam_build_options* o) {
     o->fixed_height = 0;
     o->threads = 0;
     o->mip_levels = 1;
+    o->facet_levels = nullptr;
+    o->facet_level_count = 0;
+    o->max_level = ISEAM_MAX_FACET_LEVEL;
+    o->texel_density = 0;
 }
 
 iseam_status iseam_atlas_build(const iseam_mesh_desc* desc, const iseam_build_options* options,
@@ -277,6 +296,7 @@ size_t iseam_atlas_corner_count(const iseam_atlas* a) { return a ? a->atlas.mesh
 const double* iseam_atlas_uvs(const iseam_atlas* a) { return a ? a->atlas.mesh.uvs.data() : nullptr; }
 const double* iseam_atlas_texel_coords(const iseam_atlas* a) { return a ? a->atlas.texel_coords.data() : nullptr; }
 const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* a) { return a ? a->atlas.facet_chart.data() : nullptr; }
+const uint8_t* iseam_atlas_facet_levels(const iseam_atlas* a) { return a ? a->atlas.facet_levels.data() : nullptr; }
 
 iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out_desc) {
     return guarded([&] {
@@ -446,22 +466,39 @@ iseam_status iseam_stitch_map_create(iseam_filter filter, uint32_t width, uint32
 size_t iseam_format_size(iseam_format format) { return format_bytes(format); }
 
 iseam_status iseam_image_read(const char* path, iseam_image* out_image) {
-    return guarded([&] {
-        ISEAM_REQUIRE_ARG(path != nullptr && out_image != nullptr);
-        io::Image img = io::read_image(path);
-        out_image->data = copy_to_blob(img.pixels.data(), img.pixels.size());
-        out_image->width = img.width;
-        out_image->height = img.height;
-        out_image->channels = img.channels;
-        out_image->format = img.format;
-        out_image->row_pitch = size_t(img.width) * img.channels * iseam_format_size(img.format);
-    });
+    return iseam_image_read_level(path, 0, out_image);
 }
 
 iseam_status iseam_image_write(const char* path, const iseam_image* image) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(path != nullptr);
         io::write_image(path, view_of(image));
+    });
+}
+
+iseam_status iseam_image_write_mip_chain(const char* path, const iseam_image* levels, uint32_t count) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(path != nullptr && levels != nullptr);
+        // Bounded before any level is read: no image side exceeds 2^32 - 1, so
+        // no chain has more than 32 levels (the writer checks the exact count).
+        ISEAM_CHECK(count >= 1 && count <= 32, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_image_write_mip_chain: count %u: expected 1 to 32 levels", count);
+        vector<ImageView> views(count);
+        for (uint32_t l = 0; l < count; ++l) views[l] = view_of(&levels[l], format("levels[%u]", l).c_str());
+        io::write_mip_chain(path, views.data(), count);
+    });
+}
+
+iseam_status iseam_image_read_level(const char* path, uint32_t level, iseam_image* out_image) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(path != nullptr && out_image != nullptr);
+        io::Image img = io::read_image_level(path, level);
+        out_image->data = copy_to_blob(img.pixels.data(), img.pixels.size());
+        out_image->width = img.width;
+        out_image->height = img.height;
+        out_image->channels = img.channels;
+        out_image->format = img.format;
+        out_image->row_pitch = size_t(img.width) * img.channels * iseam_format_size(img.format);
     });
 }
 

@@ -29,5 +29,9 @@ void write_gltf(const string& path, const Mesh&, iseam_filter, const string&) {
 }
 Image read_image(const string& path) { unsupported(path, "reading an image"); }
 void write_image(const string& path, const ImageView&) { unsupported(path, "writing an image"); }
+Image read_image_level(const string& path, uint32_t level) {
+    unsupported(path, level ? "reading a MIP level" : "reading an image");
+}
+void write_mip_chain(const string& path, const ImageView*, uint32_t) { unsupported(path, "writing a MIP chain"); }
 
 }  // namespace iseam::io
