@@ -131,12 +131,14 @@ foreach(case IN LISTS ISEAM_CLI_BAD_INPUTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:iseam_cli> ${case})
   list(APPEND ISEAM_CLI_TESTS cli_bad_${case})
 endforeach()
-foreach(script usage stitch_roundtrip determinism)
+foreach(script usage stitch_roundtrip stitch_mip determinism)
   add_test(NAME cli_${script}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:iseam_cli>)
   list(APPEND ISEAM_CLI_TESTS cli_${script})
 endforeach()
 set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES LABELS "cli;io" TIMEOUT 60 SKIP_RETURN_CODE 77)
+# About 50 runs of iseam and oiiotool (each ~0.4 s of start-up): more room.
+set_tests_properties(cli_stitch_mip PROPERTIES TIMEOUT 180)
 if(ISEAM_SANITIZE)
   # Relaxes the time and memory bounds of expect_quick_failure (common.sh) and
   # skips what the sanitizers' runtime cannot run (address-space limits).

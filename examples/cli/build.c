@@ -102,6 +102,12 @@ static const cli_option kOptions[] = {
      "fail at once if the build's estimate of its memory exceeds SIZE\n(bytes, or with K, M, G, T: 512M, 4G; 'none': "
      "no limit); default\nhalf of this machine's memory",
      NULL, NULL},
+    {"--mip-levels", NULL, "L", CLI_U32, &g_options.mip_levels, 1, ISEAM_MAX_STITCH_LEVELS, 0, NULL, NULL, NULL,
+     "keep L MIP levels seamless (default 1: level 0 only): charts are\n"
+     "packed for the coarsest, the stitch map gets one level per MIP\n"
+     "level, for 'iseam stitch --mip'; the scale, --max-size and --size\n"
+     "must then be multiples of 2^(L-1) (the automatic scale is one)",
+     NULL, NULL},
     {"--quiet", "-q", NULL, CLI_FLAG, &g_quiet, 0, 0, 1, NULL, NULL, NULL,
      "print nothing but errors (no progress, no summary)", NULL, NULL},
 };
@@ -186,10 +192,14 @@ static int run(int argc, char** argv) {
     } else {
         /* Summary, from the build report. */
         iseam_report r;
+        memset(&r, 0, sizeof r);
         r.struct_size = sizeof r;
         if (iseam_atlas_get_report(atlas, &r) == ISEAM_STATUS_OK) {
             printf("atlas %u x %u texels, filter %s, scale %u\n", r.width, r.height, iseam_filter_name(r.filter),
                    r.scale);
+            if (r.mip_levels > 1 && r.mip_levels <= ISEAM_MAX_STITCH_LEVELS)
+                printf("%u seamless MIP levels, down to %u x %u\n", r.mip_levels, r.level_width[r.mip_levels - 1],
+                       r.level_height[r.mip_levels - 1]);
             printf("%llu facets%s, %llu chart%s, fill ratio %.3f\n", (unsigned long long)r.facets,
                    r.quad_split ? " (the input split into quads: it has no UVs and is not all quads)" : "",
                    (unsigned long long)r.charts, r.charts == 1 ? "" : "s", r.fill_ratio);
