@@ -23,6 +23,7 @@ add_library(iseam_objects OBJECT
   build/place.cpp
   build/build_stitch_map.cpp
   build/mip_levels.cpp
+  build/levels.cpp
   build/atlas.cpp
   # map/: the stitch map and its file format, shared by both halves
   map/stitch_map.cpp

@@ -255,7 +255,25 @@ typedef struct iseam_build_options {
                                   sides are multiples of 2^(L-1), the stitch map has one level
                                   per seamless MIP level. An explicit scale or fixed size that
                                   is not a multiple: ISEAM_STATUS_INVALID_ARGUMENT. */
+    /* Adaptive resolution (DESIGN §4.5): facet f is sampled at scale * 2^r_f texels per
+     * grid unit, r_f its level. Not with mip_levels > 1 (the paper's limit). */
+    const uint8_t* facet_levels; /* r_f per input facet (a mesh without UVs that is split into
+                                  quads: per input facet, given to each of its quads), NULL =
+                                  every level 0 (default) */
+    size_t facet_level_count;  /* entries of facet_levels: the input's facet count */
+    uint32_t max_level;        /* highest level, 0 to ISEAM_MAX_FACET_LEVEL; default
+                                  ISEAM_MAX_FACET_LEVEL */
+    double texel_density;      /* > 0: levels from a target texel density (texels per world
+                                  unit) instead of facet_levels: r_f is the smallest level whose
+                                  texel spacing on the surface (from facet f's 3D area over its
+                                  GPP area) is at most 1 / texel_density, clamped to max_level;
+                                  ISEAM_TEXEL_DENSITY_AUTO: the area-weighted median facet keeps
+                                  level 0 and the scale is chosen so that the atlas aims at the
+                                  automatic scale's side; 0 = off (default) */
 } iseam_build_options;
+
+#define ISEAM_MAX_FACET_LEVEL 8u
+#define ISEAM_TEXEL_DENSITY_AUTO (-1.0)
 
 ISEAM_API void iseam_build_options_init(iseam_build_options* options);
 
@@ -285,6 +303,9 @@ ISEAM_API const double* iseam_atlas_uvs(const iseam_atlas* atlas);
 ISEAM_API const double* iseam_atlas_texel_coords(const iseam_atlas* atlas);
 /* Chart index of each facet (#F uint32), owned by the atlas. */
 ISEAM_API const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* atlas);
+/* Level r_f of each facet (#F uint8, DESIGN §4.5): facet f has scale * 2^r_f texels per
+ * grid unit. */
+ISEAM_API const uint8_t* iseam_atlas_facet_levels(const iseam_atlas* atlas);
 /* The input mesh (positions, facets) with the final UVs; owned by the atlas. */
 ISEAM_API iseam_status iseam_atlas_get_mesh(const iseam_atlas* atlas, iseam_mesh_desc* out_desc);
 /* The build report (README "report.json": what each field means). Versioned
@@ -320,6 +341,10 @@ typedef struct iseam_report {
     uint32_t level_height[ISEAM_MAX_STITCH_LEVELS];
     uint64_t level_rows[ISEAM_MAX_STITCH_LEVELS];
     uint32_t level_waves[ISEAM_MAX_STITCH_LEVELS];
+    /* Adaptive resolution: facets per facet level, and the weighted rows of level 0's
+     * map (rows of more than one term or a weight other than 1) and their terms. */
+    uint64_t facets_per_level[ISEAM_MAX_FACET_LEVEL + 1];
+    uint64_t weighted_rows, weighted_terms;
 } iseam_report;
 ISEAM_API iseam_status iseam_atlas_get_report(const iseam_atlas* atlas, iseam_report* out_report);
 /* The same report as a JSON object (report.json). Free with iseam_free(). */

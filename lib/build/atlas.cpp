@@ -3,6 +3,7 @@
 
 #include "build/budget.hpp"
 #include "build/build_stitch_map.hpp"
+#include "build/levels.hpp"
 #include "build/mip_levels.hpp"
 #include "build/parallel.hpp"
 #include "build/place.hpp"
@@ -79,11 +80,73 @@ struct ScaledStages {
     SeamClasses seams;
     FootprintPacking packing;
     vector<LevelSeams> levels;  // per MIP level, 0 the finest; the packed one's seams are `seams`
+    bool adaptive = false;      // facet levels not all 0 (DESIGN §4.5)
+    AdaptiveTexels at;          // then: the real texels, classes and refinements
 };
+
+// Cross-level edges separate charts: a chart has one level, one frame.
+Segmentation with_level_firewalls(const Segmentation& regions, const Connectivity& conn,
+                                  const vector<uint8_t>& levels) {
+    Segmentation out = regions;
+    if (out.firewall.empty()) out.firewall.assign(conn.opposite.size(), 0);
+    for (uint32_t c = 0; c < conn.opposite.size(); ++c) {
+        const int32_t o = conn.opposite[c];
+        if (o >= 0 && levels[conn.corner_facet[c]] != levels[conn.corner_facet[uint32_t(o)]]) out.firewall[c] = 1;
+    }
+    return out;
+}
+
+// The same stages for facets of several levels (lib/build/levels.hpp).
+ScaledStages run_adaptive_stages(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp,
+                                 const Segmentation& regions, const FilterGeometry& g, uint32_t k,
+                                 const vector<uint8_t>& levels, const BuildOptions& o, unsigned threads,
+                                 const Progress& progress, StageClock& clock) {
+    ScaledStages s;
+    s.adaptive = true;
+    progress("texels", 0);
+    s.frame = texel_frame(mesh, gpp, k);
+    s.at = adaptive_texels(mesh, conn, s.frame, levels, g, threads, progress);
+    s.frame = s.at.frame;
+    clock.lap("levels");
+
+    progress("coalesce", 0);
+    s.charts = coalesce_charts(mesh, conn, s.at.frame, s.at.texels, s.at.classes, g,
+                               with_level_firewalls(regions, conn, levels), o.coalesce, threads, progress);
+    release_free_memory();
+    clock.lap("coalesce");
+
+    progress("footprints", 0);
+    s.footprints = chart_footprints(g, mesh, s.at.frame.corners, s.at.texels, s.charts.facet_chart,
+                                    s.charts.facet_xform, s.charts.count, threads, progress);
+    clock.lap("footprints");
+
+    progress("seams", 0);
+    s.levels.resize(1);
+    s.levels[0] = level_figures(s.at.texels, s.at.classes, s.footprints);
+    s.seams = seam_classes(mesh, s.at.frame.corners, s.at.texels, s.at.classes, s.charts, s.footprints, g, threads,
+                           false, s.at.determined);
+    clock.lap("seams");
+
+    progress("pack", 0);
+    PackOptions po;
+    po.max_size = o.max_size;
+    po.power_of_two = o.power_of_two;
+    po.square = o.square;
+    po.fixed_width = o.fixed_width;
+    po.fixed_height = o.fixed_height;
+    po.rotate = o.rotate_charts;
+    po.threads = threads;
+    s.packing = pack_footprints(s.footprints.chart, po, progress);
+    clock.lap("pack");
+    return s;
+}
 
 ScaledStages run_scaled_stages(const Mesh& mesh, const Connectivity& conn, const Gpp& gpp,
                                const Segmentation& regions, const FilterGeometry& g, uint32_t k,
-                               const BuildOptions& o, unsigned threads, const Progress& progress, StageClock& clock) {
+                               const vector<uint8_t>& levels, const BuildOptions& o, unsigned threads,
+                               const Progress& progress, StageClock& clock) {
+    if (*std::max_element(levels.begin(), levels.end()) > 0)
+        return run_adaptive_stages(mesh, conn, gpp, regions, g, k, levels, o, threads, progress, clock);
     ScaledStages s;
     const unsigned coarser = o.mip_levels - 1;
     progress("texels", 0);
@@ -149,8 +212,12 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
 
     progress("input", 0);
     validate_mesh(mesh);
+    const size_t input_facets = mesh.facet_count();
+    vector<uint32_t> input_offsets;  // of a quad split's input, whose levels its quads take
     if (!mesh.has_uvs()) {
+        const vector<uint32_t> before = mesh.facet_offsets;
         r.quad_split = split_into_quads(mesh);
+        if (r.quad_split) input_offsets = before;
         assign_quad_uvs(mesh);
     }
     const Connectivity conn = build_connectivity(mesh);
@@ -166,14 +233,35 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     r.gpp_stats = gpp.stats;
     // Fail fast, before any per-texel work (lib/build/budget.hpp): a scale the
     // atlas or the memory budget cannot hold is an error naming what it needs.
-    const MeshMeasure measure = measure_mesh(mesh, gpp);
-    const double area = measure.area;
     const FilterGeometry g = filter_geometry(o.filter);
     // k is level 0's scale; the stages up to packing run at the coarsest
     // level's, k / align (DESIGN §4.9).
     const unsigned coarser = o.mip_levels - 1;
     const uint32_t align = 1u << coarser;
-    uint32_t k = fit_scale(measure, g, align * automatic_scale(area, std::min(1024u, o.max_size) >> coarser), o);
+    // Facet levels (DESIGN §4.5), which the measure counts: an automatic
+    // scale then aims the levelled atlas at the usual side. Levels from a
+    // density follow the scale, so halving it would not shrink the atlas:
+    // that scale is kept (and a size it cannot hold is an error).
+    BuildOptions fit = o;
+    vector<uint8_t> levels;
+    uint32_t k = 0;
+    if (o.texel_density > 0) {
+        k = o.scale ? o.scale : automatic_scale(measure_mesh(mesh, gpp).area, std::min(1024u, o.max_size));
+        levels = facet_levels(mesh, gpp, input_offsets, input_facets, o, k);
+        fit.scale = k;
+    } else if (o.texel_density == ISEAM_TEXEL_DENSITY_AUTO) {
+        levels = automatic_density_levels(mesh, gpp, o);
+    } else {
+        levels = facet_levels(mesh, gpp, input_offsets, input_facets, o, 0);
+    }
+    const bool adaptive = *std::max_element(levels.begin(), levels.end()) > 0;
+    ISEAM_CHECK(!adaptive || o.mip_levels == 1, ISEAM_STATUS_INVALID_ARGUMENT,
+                "facet levels other than 0 and mip_levels %u: seamless MIP levels need one resolution "
+                "(refinement and MIP alignment disagree, DESIGN §4.9)",
+                o.mip_levels);
+    const MeshMeasure measure = measure_mesh(mesh, gpp, adaptive ? levels : vector<uint8_t>());
+    const double area = measure.area;
+    k = fit_scale(measure, g, align * automatic_scale(area, std::min(1024u, o.max_size) >> coarser), fit);
     clock.lap("transitions");
 
     progress("segment", 0);
@@ -194,10 +282,10 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     ScaledStages s;
     for (;;) {
         try {
-            s = run_scaled_stages(mesh, conn, gpp, regions, g, k / align, o, threads, progress, clock);
+            s = run_scaled_stages(mesh, conn, gpp, regions, g, k / align, levels, o, threads, progress, clock);
             break;
         } catch (const Error& e) {
-            if (o.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == align) throw;
+            if (fit.scale != 0 || e.status() != ISEAM_STATUS_LIMIT_EXCEEDED || k == align) throw;
             k = halve_scale(k, align);
             r.seconds.resize(laps_before);
         }
@@ -207,18 +295,29 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     // One stitch level per seamless MIP level: the packed one's, then the
     // finer ones over the same placement, refined.
     Placement place = place_charts(mesh, conn, s.frame, s.charts, s.packing, g);
-    vector<StitchLevel> levels(o.mip_levels);
-    levels[coarser] = std::move(build_uniform_stitch_map(o.filter, s.packing.width, s.packing.height, s.seams,
-                                                         place.chart_atlas, g).levels[0]);
+    vector<StitchLevel> map_levels(o.mip_levels);
+    if (s.adaptive) {
+        AdaptiveRows rows;
+        map_levels[0] = std::move(adaptive_stitch_map(o.filter, s.packing.width, s.packing.height, mesh, s.at,
+                                                      s.seams, place, g, rows).levels[0]);
+        r.weighted_rows = rows.weighted_rows;
+        r.weighted_terms = rows.weighted_terms;
+        s.at = AdaptiveTexels();
+    } else {
+        map_levels[coarser] = std::move(build_uniform_stitch_map(o.filter, s.packing.width, s.packing.height, s.seams,
+                                                                 place.chart_atlas, g).levels[0]);
+    }
     for (unsigned n = 1; n <= coarser; ++n)
-        levels[coarser - n] = finer_stitch_level(o.filter, s.packing.width << n, s.packing.height << n,
-                                                 s.levels[coarser - n].seams, place.chart_atlas, g, n);
+        map_levels[coarser - n] = finer_stitch_level(o.filter, s.packing.width << n, s.packing.height << n,
+                                                     s.levels[coarser - n].seams, place.chart_atlas, g, n);
     clock.lap("stitch map");
-    a.width = levels[0].width;
-    a.height = levels[0].height;
+    a.width = map_levels[0].width;
+    a.height = map_levels[0].height;
     a.stitch_map.width = a.width;
     a.stitch_map.height = a.height;
-    a.stitch_map.levels = std::move(levels);
+    a.stitch_map.levels = std::move(map_levels);
+    for (uint8_t l : levels) ++r.facets_per_level[l];
+    a.facet_levels = std::move(levels);
 
     // Texel figures are level 0's.
     const LevelSeams& finest = s.levels[0];
@@ -319,6 +418,9 @@ iseam_report make_report(const Atlas& a) {
     o.texel_utilisation = r.texel_utilisation;
     o.memory_estimate_bytes = uint64_t(std::ceil(r.memory_estimate));
     o.stitch_waves = a.stitch_map.levels.empty() ? 0 : uint32_t(a.stitch_map.levels[0].waves.size());
+    for (uint32_t l = 0; l <= ISEAM_MAX_FACET_LEVEL; ++l) o.facets_per_level[l] = r.facets_per_level[l];
+    o.weighted_rows = r.weighted_rows;
+    o.weighted_terms = r.weighted_terms;
     o.mip_levels = uint32_t(r.levels.size());
     for (size_t l = 0; l < r.levels.size() && l < ISEAM_MAX_STITCH_LEVELS; ++l) {
         o.level_width[l] = r.levels[l].width;
@@ -378,6 +480,12 @@ string report_json(const Atlas& a) {
     num("texel_utilisation", r.texel_utilisation);
     count("memory_estimate_bytes", r.memory_estimate_bytes);
     count("stitch_waves", r.stitch_waves);
+    s += "  \"facets_per_level\": [";
+    for (uint32_t l = 0; l <= ISEAM_MAX_FACET_LEVEL; ++l)
+        s += format("%s%llu", l ? ", " : "", (unsigned long long)r.facets_per_level[l]);
+    s += "],\n";
+    count("weighted_rows", r.weighted_rows);
+    count("weighted_terms", r.weighted_terms);
     count("mip_levels", r.mip_levels);
     s += "  \"levels\": [";
     for (uint32_t l = 0; l < r.mip_levels; ++l)

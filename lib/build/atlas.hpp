@@ -24,6 +24,11 @@ struct BuildOptions {
     uint64_t max_memory = 0;  // bytes the build may estimate to need; 0 = default_memory_budget()
     unsigned threads = 0;  // 0 = all hardware threads; the result is the same for any count
     uint32_t mip_levels = 1;  // seamless MIP levels (DESIGN §4.9); sizes and scale checked by the API
+    // Adaptive resolution (DESIGN §4.5): levels per input facet (empty: all 0,
+    // unless texel_density > 0 or == ISEAM_TEXEL_DENSITY_AUTO sets them).
+    vector<uint8_t> facet_levels;
+    uint32_t max_level = ISEAM_MAX_FACET_LEVEL;
+    double texel_density = 0;
     iseam_progress_fn progress = nullptr;
     void* progress_user_data = nullptr;
 };
@@ -45,12 +50,15 @@ struct Report {
         size_t rows = 0, waves = 0;
     };
     vector<Level> levels;  // per seamless MIP level, 0 the finest
+    size_t facets_per_level[ISEAM_MAX_FACET_LEVEL + 1] = {};
+    size_t weighted_rows = 0, weighted_terms = 0;
 };
 
 struct Atlas {
     Mesh mesh;                         // input positions and facets, final UVs
     vector<double> texel_coords;  // 2 per corner, exact atlas texel space
     vector<uint32_t> facet_chart; // #F
+    vector<uint8_t> facet_levels; // #F (DESIGN §4.5)
     iseam_filter filter = ISEAM_FILTER_BILINEAR;
     uint32_t scale = 0, width = 0, height = 0;
     StitchMap stitch_map;

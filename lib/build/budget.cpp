@@ -15,25 +15,26 @@
 
 namespace iseam {
 
-MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp) {
+MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp, const vector<uint8_t>& levels) {
     MeshMeasure m;
     m.facets = mesh.facet_count();
     m.corners = mesh.corner_count();
     const double unit = double(kFixedOne);
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
         const uint32_t b = mesh.facet_offsets[f], e = mesh.facet_offsets[f + 1];
+        const double scale = levels.empty() ? 1.0 : double(1u << levels[f]);
         i128 twice = 0;
         for (uint32_t c = b + 1; c + 1 < e; ++c) twice += orient(gpp.fixed_uv[b], gpp.fixed_uv[c], gpp.fixed_uv[c + 1]);
-        m.area += std::fabs(double(twice)) / 2 / unit / unit;
+        m.area += std::fabs(double(twice)) / 2 / unit / unit * scale * scale;
         i64 lox = gpp.fixed_uv[b].x, hix = lox, loy = gpp.fixed_uv[b].y, hiy = loy;
         for (uint32_t c = b; c < e; ++c) {
             const P2 p = gpp.fixed_uv[c], q = gpp.fixed_uv[c + 1 < e ? c + 1 : b];
             lox = std::min(lox, p.x), hix = std::max(hix, p.x), loy = std::min(loy, p.y), hiy = std::max(hiy, p.y);
-            const double l1 = (std::fabs(double(q.x - p.x)) + std::fabs(double(q.y - p.y))) / unit;
+            const double l1 = (std::fabs(double(q.x - p.x)) + std::fabs(double(q.y - p.y))) / unit * scale;
             m.perimeter_l1 += l1;
             if (q.x == p.x || q.y == p.y) m.aligned_l1 += l1;
         }
-        const double extent = double(std::max(hix - lox, hiy - loy)) / unit;
+        const double extent = double(std::max(hix - lox, hiy - loy)) / unit * scale;
         if (extent > m.max_extent) m.max_extent = extent, m.max_extent_facet = f;
     }
     return m;

@@ -21,7 +21,9 @@ struct MeshMeasure {
     size_t max_extent_facet = 0;
     size_t facets = 0, corners = 0;
 };
-MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp);
+// levels (non-empty): facet f counts as sampled 2^levels[f] times finer
+// (adaptive resolution): its area times 4^r, its lengths times 2^r.
+MeshMeasure measure_mesh(const Mesh& mesh, const Gpp& gpp, const vector<uint8_t>& levels = vector<uint8_t>());
 
 struct BuildEstimate {
     double required_texels = 0;  // a lower bound on the footprints' area (the facets' texel area)

@@ -143,7 +143,7 @@ private:
 
 Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& frame, const BorderTexels& tx,
                         const FilterGeometry& g, unsigned threads, const Progress& progress,
-                        PointSets point_sets) {
+                        PointSets point_sets, const vector<uint8_t>& active) {
     const size_t n = tx.size();
     const vector<P2>& corners = frame.corners;
     DisjointSets classes(n);
@@ -158,6 +158,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
                 const uint32_t p = k.corner_facet[c], q = k.corner_facet[uint32_t(o)];
+                if (!active.empty() && (!active[p] || !active[q])) continue;
                 const P2 a = corners[c], b = corners[k.next[c]];
                 const Xform& tau = frame.transition[c];
                 const uint8_t bit = edge_bit(c - m.facet_offsets[p]);

@@ -14,6 +14,12 @@ class Labels {
 public:
     uint32_t operator[](size_t i) const { return v_[i].load(std::memory_order_relaxed); }
     size_t size() const { return v_.size(); }
+    static Labels of(const vector<uint32_t>& labels) {
+        Labels l;
+        l.v_ = vector<std::atomic<uint32_t>>(labels.size());
+        for (size_t i = 0; i < labels.size(); ++i) l.v_[i].store(labels[i], std::memory_order_relaxed);
+        return l;
+    }
     void clear() { vector<std::atomic<uint32_t>>().swap(v_); }
 
 private:
@@ -36,9 +42,12 @@ struct Classes {
 // Texels whose centres coincide on an edge (one surface point) are kept in
 // sparse sets when they are few, else one set per texel; tests force either.
 enum class PointSets { automatic, sparse, dense };
+// active (non-empty): only edges between two facets with active[f] unite
+// (one level of an adaptive build: the texels of border_texels(active)).
 Classes compute_classes(const Mesh& mesh, const Connectivity& conn, const TexelFrame& frame,
                         const BorderTexels& texels, const FilterGeometry& g, unsigned threads,
-                        const Progress& progress, PointSets point_sets = PointSets::automatic);
+                        const Progress& progress, PointSets point_sets = PointSets::automatic,
+                        const vector<uint8_t>& active = vector<uint8_t>());
 
 // A member of a class: a border texel and its facet.
 struct ClassMember {

@@ -21,7 +21,7 @@ struct Member {
 // every chart texel key fits, else 64.
 template <class Key, class KeyOf>
 vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes& cl, const KeyOf& key_of,
-                                 unsigned threads) {
+                            unsigned threads, const vector<uint8_t>& skip) {
     // Pass 1, per class: does it reach two chart texels? One word a class
     // holds the key a member wrote first, with kTwo set once another
     // member's differs; the flag does not depend on the order of the writes.
@@ -32,6 +32,7 @@ vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes
     parallel_chunks(facets, chunks, threads, [&](size_t, size_t begin, size_t end) {
         for (uint32_t f = uint32_t(begin); f < end; ++f)
             tx.for_each(f, [&](uint32_t t, P2 at) {
+                if (!skip.empty() && skip[cl.of[t]]) return;
                 const Key key = Key(key_of(f, at));
                 std::atomic<Key>& r = reach[cl.of[t]];
                 Key seen = r.load(std::memory_order_relaxed);
@@ -62,7 +63,7 @@ vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes
 
 SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderTexels& tx, const Classes& cl,
                          const Charts& charts, const ChartFootprints& footprints, const FilterGeometry& g,
-                         unsigned threads, bool wide_keys) {
+                         unsigned threads, bool wide_keys, const vector<uint8_t>& skip) {
     const size_t nf = m.facet_count(), nc = charts.count;
     // A key per chart texel: the chart's place in the concatenated bounding
     // boxes of all footprints, then the texel's row-major offset in its box.
@@ -89,8 +90,8 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
         return ChartTexel{c, int32_t(i0[c] + i64(off % uint64_t(width[c]))), int32_t(j0[c] + i64(off / uint64_t(width[c])))};
     };
     vector<Member> members = !wide_keys && base[nc] < (uint64_t(1) << 31) - 1
-                                      ? seam_members<uint32_t>(nf, tx, cl, key_of, threads)
-                                      : seam_members<uint64_t>(nf, tx, cl, key_of, threads);
+                                      ? seam_members<uint32_t>(nf, tx, cl, key_of, threads, skip)
+                                      : seam_members<uint64_t>(nf, tx, cl, key_of, threads, skip);
     // Grouped by class, in texel id order within a class.
     std::sort(members.begin(), members.end(),
               [](const Member& a, const Member& b) { return a.cls != b.cls ? a.cls < b.cls : a.texel < b.texel; });
@@ -103,7 +104,7 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
     // classes, concatenated in order.
     const size_t seams = group.size() - 1, seam_chunks = chunk_count(seams, 4096, threads);
     struct Part {
-        vector<uint32_t> sizes;
+        vector<uint32_t> sizes, cls;
         vector<ChartTexel> texel;
     };
     vector<Part> parts(seam_chunks);
@@ -124,6 +125,7 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
             for (uint64_t key : keys)
                 if (key != value) part.texel.push_back(texel_of(key));
             part.sizes.push_back(uint32_t(keys.size()));
+            part.cls.push_back(members[group[s]].cls);
         }
     });
     SeamClasses out;
@@ -131,6 +133,7 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
     for (Part& p : parts) {
         for (uint32_t n : p.sizes) out.start.push_back(out.start.back() + n);
         out.texel.insert(out.texel.end(), p.texel.begin(), p.texel.end());
+        out.cls.insert(out.cls.end(), p.cls.begin(), p.cls.end());
         p = Part();
     }
     return out;

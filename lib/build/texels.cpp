@@ -152,7 +152,7 @@ void union_runs(const vector<EdgeSpan>& spans, RunFn&& run) {
 }  // namespace
 
 BorderTexels border_texels(const Mesh& m, const vector<P2>& corners, const FilterGeometry& g, unsigned threads,
-                           const Progress& progress) {
+                           const Progress& progress, const vector<uint8_t>& active) {
     const size_t nf = m.facet_count();
     BorderTexels t;
     t.first.assign(nf + 1, 0);
@@ -175,6 +175,7 @@ BorderTexels border_texels(const Mesh& m, const vector<P2>& corners, const Filte
             vector<Span> scratch;
             vector<EdgeSpan> spans;
             for (uint32_t f = uint32_t(begin); f < end; ++f) {
+                if (!active.empty() && !active[f]) continue;
                 check_facet_extent(g, m, corners, f);
                 t.simple[f] = facet_is_simple(m, corners, f);
                 facet_border_spans(g, m, corners, f, t.simple[f], scratch, spans);

@@ -76,7 +76,10 @@ void facet_required_spans(const FilterGeometry& g, const Mesh& mesh, const vecto
                           const Xform& x, vector<Span>& out);
 
 // Border texels of every facet, on `threads` threads (byte-identical for any count).
+// active (non-empty): only facets with active[f] get texels (one level of an
+// adaptive build, DESIGN §4.5); the others have none.
 BorderTexels border_texels(const Mesh& mesh, const vector<P2>& corners, const FilterGeometry& g,
-                           unsigned threads, const Progress& progress);
+                           unsigned threads, const Progress& progress,
+                           const vector<uint8_t>& active = vector<uint8_t>());
 
 }  // namespace iseam

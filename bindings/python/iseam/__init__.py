@@ -22,7 +22,7 @@ from .errors import (CancelledError, DeviceError, Error, InternalError, InvalidA
                      NotGridPreservingError, OutOfMemoryError, SizeMismatchError, Status, UnsupportedError)
 from .ffi import HEADER_VERSION, library_candidates, load_library
 from .filters import Filter, filter_name
-from .images import Format, format_size, read_image, sample, write_image
+from .images import Format, format_size, read_image, sample, write_image, write_mip_chain
 from .mesh import Mesh, MeshArrays, read_mesh
 from .metric import SeamError, seam_error
 from .runtime import Device, DeviceMap, DeviceType, Runtime, RuntimeInformation, devices
@@ -66,7 +66,7 @@ __all__ = [
     "NoDeviceError", "DeviceError", "InternalError",
     "HEADER_VERSION", "library_candidates", "load_library", "version", "version_number", "last_error",
     "status_name",
-    "Filter", "filter_name", "Format", "format_size", "read_image", "write_image", "sample",
+    "Filter", "filter_name", "Format", "format_size", "read_image", "write_image", "write_mip_chain", "sample",
     "downsample",
     "mip_level_count",
     "Mesh", "MeshArrays", "read_mesh", "SeamError", "seam_error", "StitchMap", "StitchMapInfo", "Wave",

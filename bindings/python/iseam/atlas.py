@@ -7,7 +7,8 @@ import sys
 
 import numpy as np
 
-from .errors import CancelledError, InternalError
+from . import ffi
+from .errors import CancelledError, InternalError, InvalidArgumentError
 from .ffi import (AtlasRef, ObjectRef, ProgressFn, as_uint, borrowed_array, fsencode, init_struct, last_error_text,
                   lib)
 from .filters import Filter, as_filter
@@ -35,6 +36,7 @@ _OPTIONS = {
     "threads": as_uint,
     "max_memory": lambda v, name: as_uint(v, name, 64),
     "mip_levels": as_uint,
+    "max_level": as_uint,
 }
 _FLAGS = {name for name, conv in _OPTIONS.items() if conv is _flag}
 
@@ -93,7 +95,7 @@ def _install_unraisable_hook():
 def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, filter=None, scale=None,
           max_size=None, coalesce=None, gpp_tolerance=None, firewalls=None, region_facets=None, rotate_charts=None,
           power_of_two=None, square=None, fixed_width=None, fixed_height=None, threads=None,
-          max_memory=None, mip_levels=None):
+          max_memory=None, mip_levels=None, facet_levels=None, max_level=None, texel_density=None):
     """Builds a seamless atlas and its stitch map.
 
     mesh: a path (OBJ, PLY, OFF, OM), an iseam.Mesh, or (positions, facets, uvs);
@@ -123,6 +125,12 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
                      coarsest level and the stitch map has one level per MIP level;
                      scale and atlas sides become multiples of 2**(L-1) (an explicit
                      scale or fixed size that is not: InvalidArgumentError)
+      facet_levels   adaptive resolution: a level r per input facet (array of
+                     #F integers 0..8): facet f gets scale * 2**r texels per grid unit
+      max_level      highest accepted level (default 8)
+      texel_density  levels from a target density instead, texels per world unit,
+                     or "auto" (the median facet keeps level 0, the atlas aims at
+                     the automatic side)
       progress       callable(stage: str, fraction: float); raising inside it
                      cancels the build and the exception propagates from build();
                      returning True cancels with iseam.CancelledError.
@@ -132,6 +140,19 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
     for name, value in given.items():
         if value is not None:
             setattr(options, name, _OPTIONS[name](value, name))
+    levels_array = None
+    if facet_levels is not None:
+        raw = np.asarray(facet_levels)
+        if raw.ndim != 1 or not np.issubdtype(raw.dtype, np.integer):
+            raise TypeError(f"facet_levels must be a 1-D integer array, not {raw.dtype} of shape {raw.shape}")
+        if raw.size and (raw.min() < 0 or raw.max() > 255):
+            raise InvalidArgumentError(f"facet_levels: level {int(raw.max() if raw.max() > 255 else raw.min())} "
+                                       f"out of range [0, {ffi.MAX_FACET_LEVEL}]")
+        levels_array = np.ascontiguousarray(raw, dtype=np.uint8)
+        options.facet_levels = levels_array.ctypes.data
+        options.facet_level_count = levels_array.size
+    if texel_density is not None:
+        options.texel_density = ffi.TEXEL_DENSITY_AUTO if texel_density == "auto" else float(texel_density)
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be callable(stage, fraction), not {type(progress).__name__}")
     # Installed even without a Python callback, so Ctrl-C reaches the build
@@ -225,6 +246,11 @@ class Atlas(ObjectRef):
     @property
     def facet_count(self):
         return self.mesh.facet_count
+
+    @property
+    def facet_levels(self):
+        """Level r of each facet (#F uint8): scale * 2**r texels per grid unit."""
+        return borrowed_array(lib.iseam_atlas_facet_levels(self._ptr), np.uint8, (self.facet_count,), self._keep())
 
     @property
     def facet_charts(self):

@@ -78,9 +78,15 @@ class BuildOptions(Structure):
         ("threads", c_uint32),
         ("max_memory", c_uint64),
         ("mip_levels", c_uint32),
+        ("facet_levels", c_void_p),
+        ("facet_level_count", c_size_t),
+        ("max_level", c_uint32),
+        ("texel_density", c_double),
     ]
 
 
+MAX_FACET_LEVEL = 8  # ISEAM_MAX_FACET_LEVEL
+TEXEL_DENSITY_AUTO = -1.0  # ISEAM_TEXEL_DENSITY_AUTO
 REPORT_MAX_STAGES = 24  # ISEAM_REPORT_MAX_STAGES (checked against the header by the tests)
 MAX_STITCH_LEVELS = 17  # ISEAM_MAX_STITCH_LEVELS (checked against the header by the tests)
 
@@ -113,6 +119,8 @@ class Report(Structure):
         ("level_width", c_uint32 * MAX_STITCH_LEVELS), ("level_height", c_uint32 * MAX_STITCH_LEVELS),
         ("level_rows", c_uint64 * MAX_STITCH_LEVELS),
         ("level_waves", c_uint32 * MAX_STITCH_LEVELS),
+        ("facets_per_level", c_uint64 * (MAX_FACET_LEVEL + 1)),
+        ("weighted_rows", c_uint64), ("weighted_terms", c_uint64),
     ]
 
 
@@ -295,6 +303,7 @@ FUNCTIONS = {
     "iseam_atlas_uvs": (c_void_p, [AtlasRef]),
     "iseam_atlas_texel_coords": (c_void_p, [AtlasRef]),
     "iseam_atlas_facet_charts": (c_void_p, [AtlasRef]),
+    "iseam_atlas_facet_levels": (c_void_p, [AtlasRef]),
     "iseam_atlas_get_mesh": (_STATUS, [AtlasRef, POINTER(MeshDesc)]),
     # A void pointer, not c_char_p: the blob must go back to iseam_free().
     "iseam_atlas_get_report": (_STATUS, [AtlasRef, POINTER(Report)]),
@@ -317,6 +326,8 @@ FUNCTIONS = {
     "iseam_format_size": (c_size_t, [c_enum]),
     "iseam_image_read": (_STATUS, [c_char_p, POINTER(Image)]),
     "iseam_image_write": (_STATUS, [c_char_p, POINTER(Image)]),
+    "iseam_image_write_mip_chain": (_STATUS, [c_char_p, POINTER(Image), c_uint32]),
+    "iseam_image_read_level": (_STATUS, [c_char_p, c_uint32, POINTER(Image)]),
     # stitching
     "iseam_stitch_options_init": (None, [POINTER(StitchOptions)]),
     "iseam_stitch_map_apply": (_STATUS, [StitchMapRef, c_uint32, POINTER(Image), POINTER(StitchOptions)]),

@@ -12,7 +12,8 @@ import enum
 
 import numpy as np
 
-from .ffi import Image, Resource, borrowed_array, fsencode, lib
+from .errors import InvalidArgumentError
+from .ffi import Image, Resource, as_uint, borrowed_array, fsencode, lib
 from .filters import as_filter
 
 
@@ -87,12 +88,13 @@ def image_view(array, name="image", writable=False):
     return Image(array.ctypes.data, w, h, c, fmt, pitch)
 
 
-def read_image(path):
+def read_image(path, level=0):
     """Reads an image file (PNG, TIFF, EXR, ... through OpenImageIO) as an
-    H x W x C array of the file's format, C in 1..4 (extra channels dropped).
+    H x W x C array of the file's format, C in 1..4 (extra channels dropped);
+    level: a MIP level of a MIP-mapped file (iseam_image_read_level).
     The array owns the library's buffer: nothing is copied."""
     img = Image()
-    lib.iseam_image_read(fsencode(path), ctypes.byref(img))
+    lib.iseam_image_read_level(fsencode(path), as_uint(level, "level"), ctypes.byref(img))
     keep = Resource(img.data, lib.iseam_free)
     fmt = Format(img.format)
     dtype = DTYPE_OF_FORMAT[fmt]
@@ -104,6 +106,17 @@ def write_image(path, image):
     extension (temporary file + rename)."""
     view = image_view(image, "image")
     lib.iseam_image_write(fsencode(path), ctypes.byref(view))
+
+
+def write_mip_chain(path, levels):
+    """Writes a MIP chain (a list of arrays, level 0 first, each the next
+    level's size) as one tiled, MIP-mapped .tx / .tif / .exr file
+    (iseam_image_write_mip_chain)."""
+    levels = list(levels)
+    if not levels:
+        raise InvalidArgumentError("write_mip_chain: no levels")
+    views = (Image * len(levels))(*[image_view(im, f"levels[{k}]") for k, im in enumerate(levels)])
+    lib.iseam_image_write_mip_chain(fsencode(path), views, len(levels))
 
 
 def sample(image, filter, x, y):

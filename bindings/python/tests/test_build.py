@@ -19,11 +19,12 @@ def test_default_options_come_from_c(library):
     assert d == {"filter": iseam.Filter.BILINEAR, "scale": 0, "max_size": 16384, "coalesce": True,
                  "gpp_tolerance": 1e-4, "firewalls": True, "region_facets": 0, "rotate_charts": True,
                  "power_of_two": False, "square": False, "fixed_width": 0, "fixed_height": 0, "threads": 0,
-                 "max_memory": 0, "mip_levels": 1}
+                 "max_memory": 0, "mip_levels": 1, "max_level": 8}
     import inspect
 
     # Every C option is a keyword of build(), and build() has no option C lacks.
-    params = set(inspect.signature(iseam.build).parameters) - {"mesh", "positions", "facets", "uvs", "progress"}
+    params = set(inspect.signature(iseam.build).parameters) - {"mesh", "positions", "facets", "uvs", "progress",
+                                                                "facet_levels", "texel_density"}
     assert params == set(d)
 
 
@@ -397,3 +398,24 @@ def test_mip_levels_build_one_stitch_level_per_mip_level(library):
         iseam.build(models.cube_sphere(2), mip_levels=3, scale=6)
     with pytest.raises(iseam.InvalidArgumentError, match="mip_levels 0"):
         iseam.build(models.cube_sphere(2), mip_levels=0)
+
+
+def test_facet_levels_build_an_adaptive_atlas(library):
+    V, F, UV = models.cube_sphere(3)
+    levels = (V[F].mean(axis=1)[:, 0] > 0).astype(np.int64)  # two levels split by a plane
+    atlas = iseam.build((V, F, UV), facet_levels=levels, filter="bicubic")
+    np.testing.assert_array_equal(atlas.facet_levels, levels)
+    r = atlas.report
+    assert r["facets_per_level"][:2] == [int((levels == 0).sum()), int((levels == 1).sum())]
+    assert r["weighted_rows"] > 0 and r["weighted_terms"] > r["weighted_rows"]
+    image = np.random.default_rng(1).random((atlas.height, atlas.width, 4), dtype=np.float32)
+    atlas.stitch_map.apply(image)
+    assert iseam.seam_error(atlas, image).max_error < 1e-6
+    with pytest.raises(iseam.InvalidArgumentError, match="facet_levels has 3 entries"):
+        iseam.build((V, F, UV), facet_levels=[0, 1, 0])
+    with pytest.raises(iseam.InvalidArgumentError, match="above max_level 1"):
+        iseam.build((V, F, UV), facet_levels=levels * 2, max_level=1)
+    with pytest.raises(iseam.InvalidArgumentError, match="mip_levels 2"):
+        iseam.build((V, F, UV), facet_levels=levels, mip_levels=2)
+    auto = iseam.build((V, F, UV), texel_density="auto")
+    assert auto.report["facets_per_level"][0] > 0

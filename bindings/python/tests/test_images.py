@@ -152,3 +152,20 @@ def test_sample_normalises_integer_formats(library):
 def test_sample_rejects_bad_filters(library):
     with pytest.raises(iseam.InvalidArgumentError):
         iseam.sample(np.zeros((2, 2), np.float32), "cubic", 0, 0)
+
+
+def test_mip_chain_file_round_trips_every_level(library, tmp_path):
+    rng = np.random.default_rng(3)
+    levels = [rng.integers(0, 256, (40 >> l or 1, 96 >> l, 4), dtype=np.uint8) for l in range(7)]
+    levels[6] = rng.integers(0, 256, (1, 1, 4), dtype=np.uint8)
+    for name in ("chain.tx", "chain.exr"):
+        path = tmp_path / name
+        chain = levels if name.endswith(".tx") else [im.astype(np.float32) / 255 for im in levels]
+        iseam.write_mip_chain(path, chain)
+        for l, expected in enumerate(chain):
+            np.testing.assert_array_equal(iseam.read_image(path, level=l), expected)
+        with pytest.raises(iseam.InvalidArgumentError):
+            iseam.read_image(path, level=len(chain))
+    with pytest.raises(iseam.Error):
+        iseam.write_mip_chain(tmp_path / "bad.tx", [levels[0], levels[0]])
+    assert not (tmp_path / "bad.tx").exists()

@@ -1,0 +1,420 @@
+// Stage 5 (DESIGN §4.5): adaptive resolution.
+#include "build/levels.hpp"
+
+#include "build/parallel.hpp"
+#include "error.hpp"
+#include "map/stitch_map.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace iseam {
+
+namespace {
+
+// One-step refinement (DESIGN §4.5) in one dimension: the level l - 1
+// indices and weights that give level l's texel index f. Integer-texel
+// filters: coarse texel i sits at fine 2i; centred ones: coarse cell i is
+// fine cells 2i and 2i + 1.
+struct Mask {
+    int n = 0;
+    i64 index[3];
+    float weight[3];
+    void add(i64 i, float w) { index[n] = i, weight[n] = w, ++n; }
+};
+
+Mask refinement_mask(iseam_filter filter, i64 f) {
+    const i64 i = floor_div(f, 2);
+    const bool even = f - 2 * i == 0;
+    Mask m;
+    switch (filter) {
+        case ISEAM_FILTER_NEAREST: m.add(i, 1.0f); break;
+        case ISEAM_FILTER_BILINEAR:
+            if (even) m.add(i, 1.0f);
+            else m.add(i, 0.5f), m.add(i + 1, 0.5f);
+            break;
+        case ISEAM_FILTER_BIQUADRATIC:  // Chaikin
+            if (even) m.add(i - 1, 0.25f), m.add(i, 0.75f);
+            else m.add(i, 0.75f), m.add(i + 1, 0.25f);
+            break;
+        default:  // cubic B-spline: vertex and edge points
+            if (even) m.add(i - 1, 0.125f), m.add(i, 0.75f), m.add(i + 1, 0.125f);
+            else m.add(i, 0.5f), m.add(i + 1, 0.5f);
+            break;
+    }
+    return m;
+}
+
+// Does texel t (at ij) of facet p meet the closed edge from corner c? The
+// test of compute_classes.
+bool meets_edge(const Mesh& m, const Connectivity& k, const vector<P2>& corners, const BorderTexels& tx,
+                const FilterGeometry& g, uint32_t p, uint32_t c, uint32_t t, P2 ij) {
+    const uint8_t bit = edge_bit(c - m.facet_offsets[p]);
+    const bool all = !tx.simple[p];
+    if (!all && !(tx.edges[t] & bit)) return false;
+    if (!all && bit != 0x80) return true;
+    return square_meets_segment(texel_centre(g, ij.x, ij.y), g.half_width, g.closed, corners[c], corners[k.next[c]]);
+}
+
+}  // namespace
+
+TexelFrame scale_frame(const TexelFrame& base, unsigned l) {
+    TexelFrame t;
+    const i64 s = i64(1) << l, limit = kTexelLimit * kTexelOne / s;
+    t.corners.resize(base.corners.size());
+    for (size_t c = 0; c < t.corners.size(); ++c) {
+        const P2 x = base.corners[c];
+        ISEAM_CHECK(abs64(x.x) < limit && abs64(x.y) < limit, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "corner %zu lies beyond 2^30 texels from the origin at facet level %u; lower the scale or the "
+                    "levels",
+                    c, l);
+        t.corners[c] = {x.x * s, x.y * s};
+    }
+    t.transition.resize(base.transition.size());
+    for (size_t c = 0; c < t.transition.size(); ++c) {
+        const Xform& x = base.transition[c];
+        t.transition[c] = {x.r, x.tx * s, x.ty * s};
+    }
+    return t;
+}
+
+AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const TexelFrame& base,
+                               const vector<uint8_t>& levels, const FilterGeometry& g, unsigned threads,
+                               const Progress& progress) {
+    const size_t nf = m.facet_count();
+    const unsigned top = *std::max_element(levels.begin(), levels.end());
+    AdaptiveTexels out;
+    struct Level {
+        TexelFrame frame;
+        BorderTexels texels;
+        Classes classes;
+    };
+    vector<Level> lv(top + 1);
+    out.offset.push_back(0);
+    for (unsigned l = 0; l <= top; ++l) {
+        vector<uint8_t> active(nf);
+        for (size_t f = 0; f < nf; ++f) active[f] = levels[f] >= l;
+        lv[l].frame = scale_frame(base, l);
+        lv[l].texels = border_texels(m, lv[l].frame.corners, g, threads, progress, active);
+        lv[l].classes = compute_classes(m, k, lv[l].frame, lv[l].texels, g, threads, progress,
+                                        PointSets::automatic, active);
+        out.offset.push_back(out.offset.back() + uint32_t(lv[l].classes.count));
+        out.constrained_inner_classes += lv[l].classes.constrained_inner_classes;
+        out.constrained_inner_texels += lv[l].classes.constrained_inner_texels;
+    }
+    const uint32_t classes = out.offset.back();
+
+    // Determined classes, and per class the member that gives its formula:
+    // the smallest texel id meeting an edge to a lower level.
+    out.determined.assign(classes, 0);
+    out.determined_index.assign(classes, UINT32_MAX);
+    out.formula_start.push_back(0);
+    for (unsigned l = 1; l <= top; ++l) {
+        const Level& L = lv[l];
+        vector<std::atomic<uint32_t>> source(L.classes.count);
+        for (auto& s : source) s.store(UINT32_MAX, std::memory_order_relaxed);
+        const size_t chunks = chunk_count(nf, 4096, threads);
+        parallel_chunks(nf, chunks, threads, [&](size_t, size_t begin, size_t end) {
+            for (uint32_t p = uint32_t(begin); p < end; ++p) {
+                if (levels[p] < l) continue;
+                for (uint32_t c = m.facet_offsets[p]; c < m.facet_offsets[p + 1]; ++c) {
+                    const int32_t o = k.opposite[c];
+                    if (o < 0 || levels[k.corner_facet[uint32_t(o)]] >= l) continue;
+                    L.texels.for_each(p, [&](uint32_t t, P2 ij) {
+                        if (!meets_edge(m, k, L.frame.corners, L.texels, g, p, c, t, ij)) return;
+                        std::atomic<uint32_t>& s = source[L.classes.of[t]];
+                        uint32_t seen = s.load(std::memory_order_relaxed);
+                        while (t < seen && !s.compare_exchange_weak(seen, t, std::memory_order_relaxed)) {
+                        }
+                    });
+                }
+            }
+        });
+        const Level& C = lv[l - 1];
+        for (uint32_t cls = 0; cls < L.classes.count; ++cls) {
+            const uint32_t t = source[cls].load(std::memory_order_relaxed);
+            if (t == UINT32_MAX) continue;
+            const uint32_t global = out.offset[l] + cls, p = L.texels.facet_of(t);
+            out.determined[global] = 1;
+            out.determined_index[global] = uint32_t(out.formula_start.size() - 1);
+            const P2 ij = L.texels.at(p, t);
+            const Mask mx = refinement_mask(g.filter, ij.x), my = refinement_mask(g.filter, ij.y);
+            const size_t first = out.formula.size();
+            for (int b = 0; b < my.n; ++b)
+                for (int a = 0; a < mx.n; ++a) {
+                    const int32_t u = C.texels.find(p, mx.index[a], my.index[b]);
+                    ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
+                                "facet %u: texel (%lld, %lld) of level %u refines texel (%lld, %lld) of level %u, "
+                                "which is not a border texel there",
+                                p, (long long)ij.x, (long long)ij.y, l, (long long)mx.index[a],
+                                (long long)my.index[b], l - 1);
+                    const uint32_t h = out.offset[l - 1] + C.classes.of[uint32_t(u)];
+                    const float w = mx.weight[a] * my.weight[b];
+                    bool merged = false;
+                    for (size_t q = first; q < out.formula.size() && !merged; ++q)
+                        if (out.formula[q].first == h) out.formula[q].second += w, merged = true;
+                    if (!merged) out.formula.push_back({h, w});
+                }
+            out.formula_start.push_back(uint32_t(out.formula.size()));
+        }
+        progress("levels", double(l) / top);
+    }
+
+    // Real texels: facet f's own level, gathered facet by facet.
+    BorderTexels& R = out.texels;
+    R.first.assign(nf + 1, 0);
+    R.run_first.assign(nf + 1, 0);
+    R.simple.assign(nf, 0);
+    vector<uint32_t> labels;
+    out.frame.corners.resize(m.corner_count());
+    out.frame.transition.resize(m.corner_count());
+    for (uint32_t f = 0; f < nf; ++f) {
+        const Level& L = lv[levels[f]];
+        const BorderTexels& T = L.texels;
+        R.simple[f] = T.simple[f];
+        const uint32_t shift = uint32_t(R.edges.size()) - T.first[f];
+        for (uint32_t r = T.run_first[f]; r < T.run_first[f + 1]; ++r)
+            R.runs.push_back({T.runs[r].i, T.runs[r].j, T.runs[r].start + shift});
+        for (uint32_t t = T.first[f]; t < T.first[f + 1]; ++t) {
+            R.edges.push_back(T.edges[t]);
+            labels.push_back(out.offset[levels[f]] + L.classes.of[t]);
+        }
+        R.first[f + 1] = uint32_t(R.edges.size());
+        R.run_first[f + 1] = uint32_t(R.runs.size());
+        for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
+            out.frame.corners[c] = L.frame.corners[c];
+            out.frame.transition[c] = L.frame.transition[c];
+        }
+    }
+    R.runs.push_back({0, 0, uint32_t(R.edges.size())});
+    out.classes.of = Labels::of(labels);
+    out.classes.count = classes;
+    out.classes.constrained_inner_classes = out.constrained_inner_classes;
+    out.classes.constrained_inner_texels = out.constrained_inner_texels;
+    return out;
+}
+
+StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const Mesh& m, const AdaptiveTexels& at,
+                              const SeamClasses& seams, const Placement& place, const FilterGeometry& g,
+                              AdaptiveRows& stats) {
+    const size_t nf = m.facet_count();
+    const uint32_t classes = at.offset.back();
+    constexpr uint32_t kNone = UINT32_MAX;
+    auto memory_of = [&](uint32_t f, P2 ij) {
+        const P2 a = apply_index(g, place.facet_atlas[f], ij);
+        ISEAM_CHECK(a.x >= 0 && a.y >= 0 && a.x < W && a.y < H, ISEAM_STATUS_INTERNAL_ERROR,
+                    "texel of facet %u placed outside the atlas at (%lld, %lld)", f, (long long)a.x, (long long)a.y);
+        return uint32_t((int64_t(H) - 1 - a.y) * W + a.x);
+    };
+    auto memory_of_chart = [&](const ChartTexel& t) {
+        const P2 a = apply_index(g, place.chart_atlas[t.chart], P2{t.i, t.j});
+        return uint32_t((int64_t(H) - 1 - a.y) * W + a.x);
+    };
+    // The atlas texel holding each class's value: the seam classes' value
+    // texel, else the one chart texel all real members share. Determined
+    // classes: the smallest atlas texel of their real members (rows write
+    // them all), and the (dst, class) of every real member.
+    vector<uint32_t> value(classes, kNone);
+    vector<std::pair<uint32_t, uint32_t>> writes;
+    for (uint32_t f = 0; f < nf; ++f)
+        at.texels.for_each(f, [&](uint32_t t, P2 ij) {
+            const uint32_t c = at.classes.of[t], a = memory_of(f, ij);
+            if (at.determined[c]) {
+                writes.push_back({a, c});
+                value[c] = std::min(value[c], a);
+            } else if (value[c] == kNone) {
+                value[c] = a;
+            }
+        });
+    for (size_t s = 0; s < seams.count(); ++s) value[seams.cls[s]] = memory_of_chart(seams.texel[seams.start[s]]);
+    std::sort(writes.begin(), writes.end());
+    writes.erase(std::unique(writes.begin(), writes.end()), writes.end());
+    for (size_t i = 1; i < writes.size(); ++i)
+        ISEAM_CHECK(writes[i].first != writes[i - 1].first, ISEAM_STATUS_INTERNAL_ERROR,
+                    "atlas texel %u holds two determined classes", writes[i].first);
+
+    // Each determined class's terms over atlas texels: a determined class
+    // with real texels is read where a row writes it (one wave later), one
+    // without is expanded (its own terms, weights multiplied); any other class
+    // is read at its value texel. Terms of a class of level l lie below l, so
+    // classes in id order (level by level) find their terms' waves known.
+    vector<vector<std::pair<uint32_t, float>>> terms(at.formula_start.size() - 1);
+    vector<uint32_t> wave(classes, 0);
+    vector<std::pair<uint32_t, float>> stack;
+    for (uint32_t c = 0; c < classes; ++c) {
+        if (!at.determined[c]) continue;
+        const uint32_t d = at.determined_index[c];
+        vector<std::pair<uint32_t, float>>& out = terms[d];
+        // Depth-first over formulas without real texels.
+        stack.assign(1, {c, 1.0f});
+        uint32_t w = 0;
+        while (!stack.empty()) {
+            const auto [cls, weight] = stack.back();
+            stack.pop_back();
+            const uint32_t di = at.determined_index[cls];
+            for (uint32_t q = at.formula_start[di]; q < at.formula_start[di + 1]; ++q) {
+                const uint32_t h = at.formula[q].first;
+                const float wh = weight * at.formula[q].second;
+                ISEAM_CHECK(h < cls, ISEAM_STATUS_INTERNAL_ERROR, "class %u refines class %u of no lower level", cls, h);
+                if (at.determined[h] && value[h] == kNone) {
+                    stack.push_back({h, wh});
+                    continue;
+                }
+                ISEAM_CHECK(value[h] != kNone, ISEAM_STATUS_INTERNAL_ERROR,
+                            "class %u is read by a refinement but has no atlas texel", h);
+                if (at.determined[h]) w = std::max(w, wave[h] + 1);
+                out.push_back({value[h], wh});
+            }
+        }
+        std::sort(out.begin(), out.end());
+        size_t n = 0;
+        for (size_t q = 0; q < out.size(); ++q) {
+            if (n > 0 && out[n - 1].first == out[q].first) out[n - 1].second += out[q].second;
+            else out[n++] = out[q];
+        }
+        out.resize(n);
+        ISEAM_CHECK(n <= ISEAM_MAX_ROW_TERMS, ISEAM_STATUS_LIMIT_EXCEEDED,
+                    "a refined texel reads %zu texels, more than %u; use fewer level differences between neighbours",
+                    n, ISEAM_MAX_ROW_TERMS);
+        wave[c] = w;
+    }
+
+    // Rows, wave by wave, each sorted by destination: copies in wave 0.
+    struct Row {
+        uint32_t wave, dst, cls;  // cls kNone: a copy from src
+        uint32_t src;
+    };
+    vector<Row> rows;
+    for (size_t s = 0; s < seams.count(); ++s) {
+        const uint32_t src = value[seams.cls[s]];
+        for (uint32_t q = seams.start[s] + 1; q < seams.start[s + 1]; ++q)
+            rows.push_back({0, memory_of_chart(seams.texel[q]), kNone, src});
+    }
+    for (const auto& [dst, c] : writes) rows.push_back({wave[c], dst, c, 0});
+    std::sort(rows.begin(), rows.end(),
+              [](const Row& a, const Row& b) { return a.wave != b.wave ? a.wave < b.wave : a.dst < b.dst; });
+    StitchMap map;
+    map.filter = filter;
+    map.width = W;
+    map.height = H;
+    StitchLevel level;
+    level.width = W;
+    level.height = H;
+    for (size_t i = 0; i < rows.size();) {
+        StitchWave sw;
+        sw.offsets.push_back(0);
+        const uint32_t w = rows[i].wave;
+        for (; i < rows.size() && rows[i].wave == w; ++i) {
+            const Row& r = rows[i];
+            sw.dst.push_back(r.dst);
+            if (r.cls == kNone) {
+                sw.src.push_back(r.src);
+                sw.weights.push_back(1.0f);
+            } else {
+                const auto& t = terms[at.determined_index[r.cls]];
+                for (const auto& [src, weight] : t) sw.src.push_back(src), sw.weights.push_back(weight);
+                if (t.size() > 1 || t[0].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += t.size();
+            }
+            sw.offsets.push_back(uint32_t(sw.src.size()));
+        }
+        level.waves.push_back(std::move(sw));
+    }
+    map.levels.push_back(std::move(level));
+    try {
+        validate_stitch_map(map);
+    } catch (const Error& e) {
+        fail(ISEAM_STATUS_INTERNAL_ERROR, string("built an invalid stitch map: ") + e.what());
+    }
+    return map;
+}
+
+}  // namespace iseam
+
+namespace iseam {
+
+namespace {
+
+// Per facet: world units per grid unit, the square root of its 3D area over
+// its GPP area (0 for a facet of no GPP area).
+vector<double> surface_per_grid(const Mesh& m, const Gpp& gpp, vector<double>& gpp_area) {
+    const size_t nf = m.facet_count();
+    vector<double> s(nf, 0);
+    gpp_area.assign(nf, 0);
+    const double unit = double(kFixedOne);
+    for (size_t f = 0; f < nf; ++f) {
+        const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];
+        double area3 = 0;
+        i128 twice = 0;
+        const double* o = &m.positions[3 * size_t(m.corners[b])];
+        for (uint32_t c = b + 1; c + 1 < e; ++c) {
+            const double* p = &m.positions[3 * size_t(m.corners[c])];
+            const double* q = &m.positions[3 * size_t(m.corners[c + 1])];
+            const double u[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]}, v[3] = {q[0] - o[0], q[1] - o[1], q[2] - o[2]};
+            const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+            area3 += std::sqrt(x * x + y * y + z * z) / 2;
+            twice += orient(gpp.fixed_uv[b], gpp.fixed_uv[c], gpp.fixed_uv[c + 1]);
+        }
+        gpp_area[f] = std::fabs(double(twice)) / 2 / unit / unit;
+        s[f] = gpp_area[f] > 0 ? std::sqrt(area3 / gpp_area[f]) : 0;
+    }
+    return s;
+}
+
+// The smallest level r <= top with s / 2^r <= target (0 when s is 0).
+uint8_t level_for(double s, double target, uint32_t top) {
+    uint32_t r = 0;
+    while (r < top && s > target * double(1u << r)) ++r;
+    return uint8_t(r);
+}
+
+}  // namespace
+
+vector<uint8_t> facet_levels(const Mesh& m, const Gpp& gpp, const vector<uint32_t>& input_offsets,
+                             size_t input_facets, const BuildOptions& o, uint32_t k) {
+    const size_t nf = m.facet_count();
+    vector<uint8_t> levels(nf, 0);
+    if (!o.facet_levels.empty()) {
+        ISEAM_CHECK(o.facet_levels.size() == input_facets, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "facet_levels has %zu entries, the mesh has %zu facets", o.facet_levels.size(), input_facets);
+        for (size_t f = 0; f < input_facets; ++f)
+            ISEAM_CHECK(o.facet_levels[f] <= o.max_level, ISEAM_STATUS_INVALID_ARGUMENT,
+                        "facet %zu has level %u, above max_level %u", f, unsigned(o.facet_levels[f]), o.max_level);
+        if (input_offsets.empty()) {
+            levels = o.facet_levels;
+        } else {
+            // One quad per input corner, in corner order (split_into_quads).
+            for (size_t f = 0; f < input_facets; ++f)
+                for (uint32_t q = input_offsets[f]; q < input_offsets[f + 1]; ++q) levels[q] = o.facet_levels[f];
+        }
+    } else if (o.texel_density > 0) {
+        vector<double> area;
+        const vector<double> s = surface_per_grid(m, gpp, area);
+        // Level-0 spacing on the surface is s / k world units; at most 1 / density.
+        const double target = double(k) / o.texel_density;
+        for (size_t f = 0; f < nf; ++f) levels[f] = level_for(s[f], target, o.max_level);
+    }
+    return levels;
+}
+
+vector<uint8_t> automatic_density_levels(const Mesh& m, const Gpp& gpp, const BuildOptions& o) {
+    vector<double> area;
+    const vector<double> s = surface_per_grid(m, gpp, area);
+    vector<uint32_t> order(s.size());
+    for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return s[a] != s[b] ? s[a] < s[b] : a < b; });
+    double total = 0, run = 0, median = 0;
+    for (double a : area) total += a;
+    for (uint32_t f : order) {
+        run += area[f];
+        if (run >= total / 2) {
+            median = s[f];
+            break;
+        }
+    }
+    vector<uint8_t> levels(s.size(), 0);
+    for (size_t f = 0; f < s.size(); ++f) levels[f] = median > 0 ? level_for(s[f], median, o.max_level) : 0;
+    return levels;
+}
+
+}  // namespace iseam
