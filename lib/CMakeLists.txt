@@ -31,11 +31,12 @@ add_library(iseam_objects OBJECT
   run/reference.cpp
   run/regions.cpp
   run/downsample.cpp
-  # tools/: sampler, seam metric, bake, render
+  # tools/: sampler, seam metric, bake, render, transfer
   tools/sampler.cpp
   tools/seam_metric.cpp
   tools/bake.cpp
   tools/render.cpp
+  tools/transfer.cpp
   # api/: the extern "C" barrier
   api/api.cpp
   api/bake_api.cpp

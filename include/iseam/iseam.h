@@ -633,6 +633,27 @@ ISEAM_API iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam
                                               const iseam_bake_source* source, const iseam_bake_options* options,
                                               const iseam_image* out);
 
+/* Transfer (the paper's editing case, DESIGN §4.5): resamples a painted atlas into
+ * another atlas of the same mesh (same facets in the same order, other levels or
+ * another packing). old_mesh and new_mesh carry each atlas's final UVs
+ * (iseam_atlas_get_mesh(), or atlas.obj), old_image and new_image are the two atlas
+ * images (same channels and format), filter the atlas filter. Every texel some facet
+ * of the new atlas requires is written from the old texels of that facet: a copy
+ * where the facet keeps its texel size, the filter's refinement where it gets finer,
+ * the filter's average where it gets coarser; other texels are left as they are.
+ * new_map, if not NULL, is then applied (level 0), so the result is seamless. A mesh
+ * pair that is not the same facets, or facets whose two UV maps are not related by a
+ * quarter turn, a power-of-two scale and a shift: ISEAM_STATUS_INVALID_ARGUMENT
+ * naming the facet. */
+ISEAM_API iseam_status iseam_transfer(const iseam_mesh_desc* old_mesh, const iseam_image* old_image,
+                                      const iseam_mesh_desc* new_mesh, iseam_filter filter,
+                                      const iseam_stitch_map* new_map, const iseam_image* new_image,
+                                      const iseam_stitch_options* options);
+/* The same between two atlases (their meshes, filter and the new atlas's map). */
+ISEAM_API iseam_status iseam_atlas_transfer(const iseam_atlas* old_atlas, const iseam_image* old_image,
+                                            const iseam_atlas* new_atlas, const iseam_image* new_image,
+                                            const iseam_stitch_options* options);
+
 /* Per-vertex colours of a mesh read from a file ("v x y z r g b" in OBJ), #V
  * by 3 floats owned by the mesh; NULL when the file had none. */
 ISEAM_API const float* iseam_mesh_vertex_colors(const iseam_mesh* mesh);

@@ -4,8 +4,10 @@
 // untouched.
 #include "api/handles.hpp"
 #include "build/input.hpp"
+#include "run/reference.hpp"
 #include "tools/bake.hpp"
 #include "tools/render.hpp"
+#include "tools/transfer.hpp"
 
 #include <cstring>
 
@@ -34,6 +36,31 @@ void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pat
     check_filter(filter);
     const ImageView v = view_of(out, "bake");
     store_rgba(bake_procedural(mesh, filter, v.width, v.height, p), v);
+}
+
+// Transfer, then new_map's level 0 (checked first, so a map of another size
+// fails before the new image is written).
+void transfer_into(const Mesh& old_mesh, const iseam_image* old_image, const Mesh& new_mesh, iseam_filter filter,
+                   const StitchMap* new_map, const iseam_image* new_image, const iseam_stitch_options* options) {
+    const bool srgb = options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
+    check_filter(filter);
+    const ImageView from = view_of(old_image, "old image");
+    const ImageView to = view_of(new_image, "new image");
+    const StitchLevel* level = nullptr;
+    if (new_map) {
+        ISEAM_CHECK(new_map->filter == filter, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "transfer: the new stitch map is for the %s filter, not %s", iseam_filter_name(new_map->filter),
+                    iseam_filter_name(filter));
+        level = &checked_level(*new_map, 0, to);
+    }
+    transfer(old_mesh, from, new_mesh, to, filter, srgb);
+    if (level) stitch_level_reference(*level, to, srgb);
+}
+
+Mesh transfer_mesh(const iseam_mesh_desc* desc, const char* which) {
+    ISEAM_CHECK(desc != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_transfer: the %s mesh is NULL", which);
+    ISEAM_CHECK(desc->uvs != nullptr, ISEAM_STATUS_INVALID_MESH, "transfer: the %s atlas mesh has no UVs", which);
+    return mesh_from_desc(*desc);
 }
 
 }  // namespace
@@ -105,6 +132,37 @@ iseam_status iseam_bake_from_source(const iseam_mesh_desc* mesh, iseam_filter fi
         }
         const ImageView v = view_of(out, "bake");
         store_rgba(bake_from_source(target, filter, v.width, v.height, s, o.max_distance), v);
+    });
+}
+
+iseam_status iseam_transfer(const iseam_mesh_desc* old_mesh, const iseam_image* old_image,
+                            const iseam_mesh_desc* new_mesh, iseam_filter filter, const iseam_stitch_map* new_map,
+                            const iseam_image* new_image, const iseam_stitch_options* options) {
+    return guarded([&] {
+        const Mesh from = transfer_mesh(old_mesh, "old");
+        const Mesh to = transfer_mesh(new_mesh, "new");
+        transfer_into(from, old_image, to, filter, new_map ? &new_map->map : nullptr, new_image, options);
+    });
+}
+
+iseam_status iseam_atlas_transfer(const iseam_atlas* old_atlas, const iseam_image* old_image,
+                                  const iseam_atlas* new_atlas, const iseam_image* new_image,
+                                  const iseam_stitch_options* options) {
+    return guarded([&] {
+        ISEAM_REQUIRE_ARG(old_atlas != nullptr && new_atlas != nullptr);
+        ISEAM_REQUIRE_ARG(old_image != nullptr && new_image != nullptr);
+        const Atlas& from = old_atlas->atlas;
+        const Atlas& to = new_atlas->atlas;
+        ISEAM_CHECK(from.filter == to.filter, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "transfer: the old atlas is for the %s filter and the new one for %s: they must agree",
+                    iseam_filter_name(from.filter), iseam_filter_name(to.filter));
+        ISEAM_CHECK(old_image->width == from.width && old_image->height == from.height, ISEAM_STATUS_SIZE_MISMATCH,
+                    "transfer: the old image is %ux%u but the old atlas is %ux%u", old_image->width,
+                    old_image->height, from.width, from.height);
+        ISEAM_CHECK(new_image->width == to.width && new_image->height == to.height, ISEAM_STATUS_SIZE_MISMATCH,
+                    "transfer: the new image is %ux%u but the new atlas is %ux%u", new_image->width,
+                    new_image->height, to.width, to.height);
+        transfer_into(from.mesh, old_image, to.mesh, from.filter, &to.stitch_map, new_image, options);
     });
 }
 

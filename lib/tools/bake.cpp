@@ -182,7 +182,18 @@ void eval_pattern(const Pattern& pattern, const double p[3], float rgb[3]) {
     }
 }
 
-vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height) {
+namespace {
+
+// The required texels of DESIGN §2 for every facet of mesh (skip[f] != 0: left
+// out; skip may be empty), each given to the facet nearest in the L-infinity
+// sense (0 = inside), ties to the lower facet: owner[index] (UINT32_MAX: no
+// facet requires it). on_best(index, facet, c, t, cs) is called each time a
+// texel gets a nearer facet (c its texel-space point, t and cs the fan
+// triangle in texel space and its corners), so the last call for an index is
+// its owner's.
+template <class OnBest>
+vector<uint32_t> enumerate_required(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+                                    const vector<uint8_t>& skip, OnBest&& on_best) {
     ISEAM_CHECK(mesh.has_uvs(), ISEAM_STATUS_INVALID_MESH, "bake: the atlas mesh has no UVs");
     ISEAM_CHECK(width >= 1 && height >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "bake: empty atlas %ux%u", width, height);
     const double h = influence_half_width(filter);
@@ -192,10 +203,10 @@ vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t w
     const size_t n = size_t(width) * height;
     vector<double> best(n, std::numeric_limits<double>::infinity());
     vector<uint32_t> owner(n, UINT32_MAX);
-    vector<double> point(3 * n);
     const double tolerance = 1e-9 * std::max(width, height);
     const bool closed = filter_traits(filter).closed;
     for (size_t f = 0; f < mesh.facet_count(); ++f) {
+        if (!skip.empty() && skip[f]) continue;
         const uint32_t c0 = mesh.facet_offsets[f];
         for (uint32_t k = 1; k + 1 < mesh.facet_size(f); ++k) {
             const uint32_t cs[3] = {c0, c0 + k, c0 + k + 1};
@@ -222,16 +233,29 @@ vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t w
                     if (!(s < best[index])) continue;
                     best[index] = s;
                     owner[index] = uint32_t(f);
-                    double bary[3];
-                    closest_on_triangle<2>(c, t[0], t[1], t[2], bary);
-                    for (int a = 0; a < 3; ++a) {
-                        double v = 0;
-                        for (int b = 0; b < 3; ++b) v += bary[b] * mesh.positions[3 * size_t(mesh.corners[cs[b]]) + a];
-                        point[3 * index + a] = v;
-                    }
+                    on_best(index, f, c, t, cs);
                 }
         }
     }
+    return owner;
+}
+
+}  // namespace
+
+vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height) {
+    const size_t n = size_t(width) * height;
+    vector<double> point;
+    auto on_best = [&](size_t index, size_t, const double c[2], const double t[3][2], const uint32_t cs[3]) {
+        if (point.empty()) point.resize(3 * n);
+        double bary[3];
+        closest_on_triangle<2>(c, t[0], t[1], t[2], bary);
+        for (int a = 0; a < 3; ++a) {
+            double v = 0;
+            for (int b = 0; b < 3; ++b) v += bary[b] * mesh.positions[3 * size_t(mesh.corners[cs[b]]) + a];
+            point[3 * index + a] = v;
+        }
+    };
+    const vector<uint32_t> owner = enumerate_required(mesh, filter, width, height, {}, on_best);
     vector<TexelPoint> out;
     for (size_t index = 0; index < n; ++index) {
         if (owner[index] == UINT32_MAX) continue;
@@ -242,6 +266,12 @@ vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t w
         out.push_back(tp);
     }
     return out;
+}
+
+vector<uint32_t> required_texel_owners(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+                                       const vector<uint8_t>& skip) {
+    return enumerate_required(mesh, filter, width, height, skip,
+                              [](size_t, size_t, const double*, const double (*)[2], const uint32_t*) {});
 }
 
 vector<float> bake_procedural(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,

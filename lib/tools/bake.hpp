@@ -41,6 +41,11 @@ struct TexelPoint {
 // the lower facet; its point is the closest point of that facet's UV triangle,
 // mapped to 3D by the triangle's barycentric map. Sorted by index.
 vector<TexelPoint> bake_points(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height);
+// The same choice of facet without the points: for each memory index the
+// facet bake_points() gives the texel, UINT32_MAX where no facet needs it.
+// Facets f with skip[f] != 0 are left out (skip: empty, or one per facet).
+vector<uint32_t> required_texel_owners(const Mesh& mesh, iseam_filter filter, uint32_t width, uint32_t height,
+                                       const vector<uint8_t>& skip);
 
 // A source surface for bake_from_source(): triangles (fans of the facets) of
 // mesh, with either a texture looked up bilinearly at the mesh's hardware UVs

@@ -409,7 +409,7 @@ def test_facet_levels_build_an_adaptive_atlas(library):
     assert r["facets_per_level"][:2] == [int((levels == 0).sum()), int((levels == 1).sum())]
     assert r["weighted_rows"] > 0 and r["weighted_terms"] > r["weighted_rows"]
     image = np.random.default_rng(1).random((atlas.height, atlas.width, 4), dtype=np.float32)
-    atlas.stitch_map.apply(image)
+    image = atlas.stitch_map.apply(image)
     assert iseam.seam_error(atlas, image).max_error < 1e-6
     with pytest.raises(iseam.InvalidArgumentError, match="facet_levels has 3 entries"):
         iseam.build((V, F, UV), facet_levels=[0, 1, 0])
