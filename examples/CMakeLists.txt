@@ -1,7 +1,7 @@
 # The command-line tool: C99 against the public header only (DESIGN §7), so it
 # is also an example of the C API; one file per command (cli/). Installed as `iseam`.
 add_executable(iseam_cli cli/main.c cli/cli.c cli/build.c cli/stitch.c cli/bake.c cli/render.c cli/check.c
-  cli/export.c cli/info.c)
+  cli/export.c cli/transfer.c cli/info.c)
 set_target_properties(iseam_cli PROPERTIES
   OUTPUT_NAME iseam
   C_STANDARD 99

@@ -214,9 +214,10 @@ add_test(NAME segment COMMAND test_segment)
 set_tests_properties(segment PROPERTIES TIMEOUT 60)
 
 # Bake tests
-# Baking into an atlas and the software renderer (lib/tools/bake.*, lib/tools/render.*)
-# through the public API; the CLI's bake and render commands (tests/cli/bake_render.sh).
-foreach(name bake render)
+# Baking into an atlas, the software renderer and the transfer between atlases
+# (lib/tools/bake.*, render.*, transfer.*) through the public API; the CLI's bake
+# and render commands (tests/cli/bake_render.sh).
+foreach(name bake render transfer)
   add_executable(test_${name} test_${name}.c)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
   target_compile_options(test_${name} PRIVATE ${ISEAM_WARNING_FLAGS})
@@ -226,6 +227,8 @@ foreach(name bake render)
 endforeach()
 add_test(NAME cli_bake_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bake_render.sh $<TARGET_FILE:iseam_cli>)
 set_tests_properties(cli_bake_render PROPERTIES LABELS "bake;cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME cli_transfer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/transfer.sh $<TARGET_FILE:iseam_cli>)
+set_tests_properties(cli_transfer PROPERTIES LABELS "bake;cli" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # Limits tests: the header's limits, the memory budget, NULL handles (issue 14)
 add_executable(test_limits test_limits.c)

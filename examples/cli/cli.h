@@ -123,6 +123,6 @@ int atlas_map_info(const char* mesh_path, const char* map_path, int quiet, iseam
 
 /* One per file; an option table's targets are that file's statics (a command
  * runs once per process), so that `iseam help CMD` prints it without running. */
-extern const cli_command kBuild, kStitch, kBake, kRender, kCheck, kExport, kInfo;
+extern const cli_command kBuild, kStitch, kBake, kRender, kCheck, kExport, kTransfer, kInfo;
 
 #endif

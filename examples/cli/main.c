@@ -10,6 +10,7 @@
  *   iseam bake ATLAS -o IMAGE   fill an atlas image (pattern, textured mesh, vertex colours)
  *   iseam render ATLAS IMAGE -o PNG   draw the textured mesh in software
  *   iseam export DIR IMAGE -o OUT.glb   the atlas and its texture as glTF
+ *   iseam transfer OLD_DIR OLD_IMAGE NEW_DIR -o NEW_IMAGE   a painted atlas into another atlas
  *   iseam info --devices        list the OpenCL devices `stitch --device` can use
  *
  * Exit status: 0 success, 1 error (message "iseam: ..." on stderr, from
@@ -22,7 +23,8 @@
 #include <string.h>
 
 /* `iseam --help` lists them in this order. */
-static const cli_command* const kCommands[] = {&kBuild, &kStitch, &kBake, &kRender, &kCheck, &kExport, &kInfo};
+static const cli_command* const kCommands[] = {&kBuild, &kStitch, &kBake, &kRender, &kCheck,
+                                               &kExport, &kTransfer, &kInfo};
 #define COMMAND_COUNT (sizeof kCommands / sizeof kCommands[0])
 
 static void help_main(FILE* out) {

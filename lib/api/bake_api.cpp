@@ -149,8 +149,10 @@ iseam_status iseam_atlas_transfer(const iseam_atlas* old_atlas, const iseam_imag
                                   const iseam_atlas* new_atlas, const iseam_image* new_image,
                                   const iseam_stitch_options* options) {
     return guarded([&] {
-        ISEAM_REQUIRE_ARG(old_atlas != nullptr && new_atlas != nullptr);
-        ISEAM_REQUIRE_ARG(old_image != nullptr && new_image != nullptr);
+        ISEAM_CHECK(old_atlas != nullptr && new_atlas != nullptr, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_atlas_transfer: the %s atlas is NULL", old_atlas ? "new" : "old");
+        ISEAM_CHECK(old_image != nullptr && new_image != nullptr, ISEAM_STATUS_INVALID_ARGUMENT,
+                    "iseam_atlas_transfer: the %s image is NULL", old_image ? "new" : "old");
         const Atlas& from = old_atlas->atlas;
         const Atlas& to = new_atlas->atlas;
         ISEAM_CHECK(from.filter == to.filter, ISEAM_STATUS_INVALID_ARGUMENT,

@@ -3,7 +3,7 @@
 
 run --help
 [ "$RC" -eq 0 ] || fail "iseam --help exits $RC"
-for cmd in build stitch check export; do grep -q "^  $cmd " out.txt || fail "iseam --help does not list $cmd"; done
+for cmd in build stitch check export transfer; do grep -q "^  $cmd " out.txt || fail "iseam --help does not list $cmd"; done
 
 expect_flags() {
     local cmd=$1
@@ -16,6 +16,7 @@ expect_flags build -o --filter --scale --max-size --no-coalesce --mip-levels --q
 expect_flags stitch -o --srgb --device --region --level --mip --mip-dir --mip-count
 expect_flags check --filter --samples --seed --max-error
 expect_flags export -o --output
+expect_flags transfer -o --output --srgb --no-stitch
 
 run
 [ "$RC" -eq 2 ] || fail "iseam without arguments exits $RC, expected 2"

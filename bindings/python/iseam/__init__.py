@@ -16,7 +16,7 @@ the source tree's build/lib, then the system (see iseam.ffi.library_candidates).
 """
 
 from .atlas import Atlas, build, default_build_options
-from .bake import bake_from_source, bake_procedural, render
+from .bake import bake_from_source, bake_procedural, render, transfer
 from .errors import (CancelledError, DeviceError, Error, InternalError, InvalidArgumentError, InvalidMeshError,
                      InvalidStitchMapError, IoError, LibraryError, LimitExceededError, NoDeviceError,
                      NotGridPreservingError, OutOfMemoryError, SizeMismatchError, Status, UnsupportedError)
@@ -60,7 +60,7 @@ def status_name(status):
 
 
 __all__ = [
-    "Atlas", "build", "default_build_options",
+    "Atlas", "build", "default_build_options", "transfer",
     "Error", "LibraryError", "Status", "InvalidArgumentError", "IoError", "InvalidMeshError", "NotGridPreservingError",
     "LimitExceededError", "InvalidStitchMapError", "SizeMismatchError", "CancelledError", "OutOfMemoryError",
     "NoDeviceError", "DeviceError", "InternalError",

@@ -278,6 +278,13 @@ class Atlas(ObjectRef):
             self._stitch_map = StitchMap(lib.iseam_atlas_stitch_map(self._ptr), owner=keep)
         return self._stitch_map
 
+    def transfer(self, old_atlas, old_image, **options):
+        """old_image, painted for old_atlas (another atlas of the same mesh),
+        moved into this atlas and stitched: a new image (iseam.transfer())."""
+        from .bake import transfer  # bake imports this module
+
+        return transfer(old_atlas, old_image, self, **options)
+
     def write_obj(self, path):
         """Writes the mesh with its final UVs as OBJ (temporary file + rename)."""
         lib.iseam_atlas_write_obj(self._ptr, fsencode(path))

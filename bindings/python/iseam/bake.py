@@ -86,6 +86,53 @@ def bake_from_source(mesh, source_mesh, *, texture=None, vertex_colors=None, fil
     return image
 
 
+def transfer(old, old_image, new, *, filter=None, new_map=None, shape=None, out=None, stitch=True, srgb=False):
+    """Moves old_image, painted for the atlas `old`, into the atlas `new` of the
+    same mesh (other scale or facet levels, other packing) and returns the new
+    image (a new array with old_image's dtype and channels, or `out`, which is
+    written in place). old and new: iseam.Atlas objects, or meshes with each
+    atlas's final UVs (then give filter=, shape=(H, W) or out=, and new_map=
+    to stitch). Each facet's texels move through the map between its two UV
+    layouts, which must be a quarter turn, a scale 2**d (|d| <= 8) and a
+    whole-texel shift: copied bits for d = 0, the filter's refinement for d > 0,
+    its average for d < 0; texels no facet of `new` needs are left as they
+    are (0 in a new array). Then the new atlas's stitch map is applied (unless
+    stitch=False), so the result is seamless. srgb: refine and average uint8
+    colour channels in linear light. Another mesh, image sizes or formats, or a
+    facet whose UVs do not map that way raise (InvalidArgumentError naming the
+    facet, SizeMismatchError) before anything is written."""
+    both_atlases = isinstance(old, Atlas) and isinstance(new, Atlas)
+    if filter is None:
+        if isinstance(new, Atlas) or isinstance(old, Atlas):
+            filter = (new if isinstance(new, Atlas) else old).filter
+        else:
+            raise TypeError("give filter= when neither old nor new is an iseam.Atlas")
+    if out is None:
+        if shape is None:
+            if not isinstance(new, Atlas):
+                raise TypeError("give shape=(height, width) or out= when new is not an iseam.Atlas")
+            shape = new.shape
+        channels = old_image.shape[2:] if isinstance(old_image, np.ndarray) else ()
+        out = np.zeros((int(shape[0]), int(shape[1])) + tuple(channels), dtype=getattr(old_image, "dtype", None))
+    options = init_struct("iseam_stitch_options_init")
+    options.srgb = int(bool(srgb))
+    old_view = image_view(old_image, "old_image")
+    new_view = image_view(out, "out", writable=True)
+    if both_atlases and stitch and new_map is None:
+        lib.iseam_atlas_transfer(old._ptr, ctypes.byref(old_view), new._ptr, ctypes.byref(new_view),
+                                 ctypes.byref(options))
+        return out
+    if new_map is None and stitch and isinstance(new, Atlas):
+        new_map = new.stitch_map
+    old_desc, old_keep = mesh_desc_of(old)
+    new_desc, new_keep = mesh_desc_of(new)
+    map_ptr = new_map._ptr if (stitch and new_map is not None) else None
+    lib.iseam_transfer(ctypes.byref(old_desc), ctypes.byref(old_view), ctypes.byref(new_desc), as_filter(filter),
+                       map_ptr, ctypes.byref(new_view), ctypes.byref(options))
+    del old_keep, new_keep
+    return out
+
+
 def render(mesh, texture, *, width=640, height=480, filter=None, azimuth=None, elevation=None, fov=None,
            zoom_on_seams=False, diff_pattern=None, diff_gain=None, frequency=None, pattern_size=None, shading=True):
     """Renders mesh (hardware-convention UVs into texture) in software with the
