@@ -199,9 +199,11 @@ add_test(NAME seam_oracle_large COMMAND test_seam_oracle --large)
 set_tests_properties(seam_oracle_large PROPERTIES LABELS "oracle;large" TIMEOUT 900)
 add_test(NAME seam_oracle_mip COMMAND test_seam_oracle --mip)
 set_tests_properties(seam_oracle_mip PROPERTIES LABELS "oracle" TIMEOUT 900)
+add_test(NAME seam_oracle_levels COMMAND test_seam_oracle --levels)
+set_tests_properties(seam_oracle_levels PROPERTIES LABELS "oracle" TIMEOUT 900)
 if(ISEAM_SANITIZE)
   # ASan + UBSan make the oracle 3-5x slower: the trimmed model list.
-  set_tests_properties(seam_oracle seam_oracle_mip PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")
+  set_tests_properties(seam_oracle seam_oracle_mip seam_oracle_levels PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")
 endif()
 
 # Segment tests

@@ -158,9 +158,12 @@ static void seam_sample(const seam_sampler* s, double x, double y, double* out) 
  * integer shift, exactly. NEAREST: x is moved off the edge by a perpendicular
  * offset of 1e-3 (random side), points within 1e-2 of a grid line crossing the
  * edge are redrawn, so side 1's texel and side 2's texel both touch the edge. */
+/* scaled (not NULL): edges between facets of different levels (DESIGN §4.5),
+ * where side 2 is 2^s R side 1 + t with s != 0, are sampled too and counted
+ * there; with scaled NULL such an edge is an error (check_transitions). */
 static oracle_stats exact_seams_with(const mc_topology* t, const uint32_t* corners, const double* tc,
                                      const seam_sampler* sampler, uint32_t samples_per_edge, uint64_t seed,
-                                     int check_transitions) {
+                                     int check_transitions, oracle_stats* scaled) {
     const iseam_image* image = sampler->image;
     const iseam_filter filter = sampler->filter;
     oracle_stats st = {0, 0, 0, 0.0};
@@ -171,11 +174,12 @@ static oracle_stats exact_seams_with(const mc_topology* t, const uint32_t* corne
         const uint32_t c1 = t->edge_corner[k], n1 = t->next[c1];
         const uint32_t c2 = (uint32_t)t->opposite[c1], n2 = t->next[c2];
         const double *a1 = tc + 2 * c1, *b1 = tc + 2 * n1, *a2 = tc + 2 * n2, *b2 = tc + 2 * c2;
-        const double d[2] = {b1[0] - a1[0], b1[1] - a1[1]};
-        int r;
+        double d[2] = {b1[0] - a1[0], b1[1] - a1[1]};
+        int r, e = 0;
         double shift[2];
         uint32_t s;
-        if (!mc_transition(a1, b1, a2, b2, &r, shift)) {
+        oracle_stats* into = &st;
+        if (!mc_transition(a1, b1, a2, b2, &r, shift) && !(scaled && mc_similarity(a1, b1, a2, b2, &r, &e, shift))) {
             if (check_transitions)
                 ORACLE_CHECK(0,
                              "edge %u-%u (facets %u, %u): side 1 (%.17g, %.17g)-(%.17g, %.17g), side 2 (%.17g, "
@@ -184,10 +188,22 @@ static oracle_stats exact_seams_with(const mc_topology* t, const uint32_t* corne
                              b1[1], a2[0], a2[1], b2[0], b2[1]);
             continue;
         }
-        if (r == 0 && shift[0] == 0 && shift[1] == 0) continue; /* same chart */
-        ++st.seam_edges;
+        if (e == 0 && r == 0 && shift[0] == 0 && shift[1] == 0) continue; /* same chart */
+        if (e > 0) {
+            /* Sample from the finer side: the coarser side's grid lines are
+             * among its own, which the nearest offsets keep clear of. */
+            const double *ta = a1, *tb = b1;
+            a1 = a2, b1 = b2, a2 = ta, b2 = tb;
+            d[0] = b1[0] - a1[0], d[1] = b1[1] - a1[1];
+            if (!mc_similarity(a1, b1, a2, b2, &r, &e, shift)) continue;
+        }
+        /* A zero-length edge (two singular vertices on one point) near a level
+         * change: its sides are texels of distinct classes that refine to one
+         * exact value, which uint8 may round apart. */
+        if (e != 0 || (scaled && d[0] == 0 && d[1] == 0)) into = scaled;
+        ++into->seam_edges;
         if (filter == ISEAM_FILTER_NEAREST && d[0] == 0 && d[1] == 0) {
-            ++st.skipped_edges; /* no direction to offset along */
+            ++into->skipped_edges; /* no direction to offset along */
             continue;
         }
         for (s = 0; s < samples_per_edge; ++s) {
@@ -220,15 +236,21 @@ static oracle_stats exact_seams_with(const mc_topology* t, const uint32_t* corne
                 }
                 if (!found) continue;
             }
-            mc_apply(r, shift, x1, x2);
+            {
+                const double zero[2] = {0, 0};
+                mc_apply(r, zero, x1, x2);
+                x2[0] = ldexp(x2[0], e) + shift[0];
+                x2[1] = ldexp(x2[1], e) + shift[1];
+            }
             seam_sample(sampler, x1[0], x1[1], v1);
             seam_sample(sampler, x2[0], x2[1], v2);
-            ++st.samples;
+            ++into->samples;
             {
                 uint32_t c;
                 for (c = 0; c < image->channels; ++c) {
-                    const double e = fabs(v1[c] - v2[c]);
-                    if (e > st.max_error || isnan(e)) st.max_error = e;
+                    const double diff = fabs(v1[c] - v2[c]);
+                    if (diff > into->max_error || isnan(diff)) into->max_error = diff;
+
                 }
             }
         }
@@ -240,7 +262,7 @@ static oracle_stats exact_seams(const mc_topology* t, const uint32_t* corners, c
                                 const iseam_image* image, iseam_filter filter, uint32_t samples_per_edge,
                                 uint64_t seed, int check_transitions) {
     const seam_sampler sampler = {image, filter, NULL, 0};
-    return exact_seams_with(t, corners, tc, &sampler, samples_per_edge, seed, check_transitions);
+    return exact_seams_with(t, corners, tc, &sampler, samples_per_edge, seed, check_transitions, NULL);
 }
 
 /* ------------------------------------------------------ the written-UV check */
@@ -271,6 +293,17 @@ static oracle_stats float_uv_seams(const mc_topology* t, const double* uvf, cons
         b2[0] = uvf[2 * c2] * W - centre, b2[1] = uvf[2 * c2 + 1] * H - centre;
         d1[0] = b1[0] - a1[0], d1[1] = b1[1] - a1[1];
         d2[0] = b2[0] - a2[0], d2[1] = b2[1] - a2[1];
+        if (d2[0] * d2[0] + d2[1] * d2[1] > 1.5 * (d1[0] * d1[0] + d1[1] * d1[1])) {
+            /* Side 2 is finer (adaptive resolution): sample from it, whose grid
+             * lines include the coarser side's. */
+            int a;
+            for (a = 0; a < 2; ++a) {
+                double x = a1[a];
+                a1[a] = a2[a], a2[a] = x;
+                x = b1[a], b1[a] = b2[a], b2[a] = x;
+                x = d1[a], d1[a] = d2[a], d2[a] = x;
+            }
+        }
         len2 = d1[0] * d1[0] + d1[1] * d1[1];
         if (filter == ISEAM_FILTER_NEAREST && len2 == 0) {
             ++st.skipped_edges;
@@ -1082,13 +1115,13 @@ static void run_mip_config(const oracle_input* in, iseam_filter filter, uint32_t
         seam_sampler blend = {&levels[l].view, filter, &levels[l + 1].view, 0.375};
         oracle_stats st;
         tcl = level_coordinates(filter, tc, 2 * nc, l);
-        st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d + l, 0);
+        st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d + l, 0, NULL);
         ORACLE_CHECK(st.max_error <= 1e-5, "trilinear blend of levels %u and %u: seam error %.3g", l, l + 1,
                      st.max_error);
         worst_blend = fmax(worst_blend, st.max_error);
         if (l == 0) {
             blend.coarser = &stale.view;
-            st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d, 0);
+            st = exact_seams_with(&topo, mesh.corners, tcl, &blend, kExactSamples, 0xb1e0d, 0, NULL);
             if (st.seam_edges > 0 && st.samples > 0)
                 ORACLE_CHECK(st.max_error > 0.01, "trilinear blend with an unstitched level sees no seam (%.3g)",
                              st.max_error);
@@ -1623,6 +1656,393 @@ static void oracle_large_models(void** state) {
     run_shared(1);
 }
 
+/* ------------------------------------------------- adaptive resolution */
+
+enum level_mode { kPlane, kRandom, kDensity };
+static const char* const kLevelModes[] = {"plane", "random 0-3", "density"};
+
+/* Facet centroids' x, for the plane split. */
+static double facet_centroid_x(const iseam_mesh_desc* d, size_t f, size_t first) {
+    const uint32_t n = d->facet_sizes ? d->facet_sizes[f] : 3;
+    double x = 0;
+    uint32_t k;
+    for (k = 0; k < n; ++k) x += d->positions[3 * d->corners[first + k]];
+    return x / n;
+}
+
+static int cmp_double_asc(const void* a, const void* b) {
+    const double x = *(const double*)a, y = *(const double*)b;
+    return (x > y) - (x < y);
+}
+
+/* Levels for a mode: a plane through the median centroid (levels 0 / 1), or
+ * 0..3 per facet from a hash of its index. */
+static uint8_t* mode_levels(const iseam_mesh_desc* d, enum level_mode mode) {
+    uint8_t* lv = (uint8_t*)calloc(d->facet_count ? d->facet_count : 1, 1);
+    double* xs = (double*)malloc((d->facet_count ? d->facet_count : 1) * sizeof(double));
+    size_t f, first = 0;
+    assert_non_null(lv);
+    assert_non_null(xs);
+    for (f = 0; f < d->facet_count; ++f) {
+        xs[f] = facet_centroid_x(d, f, first);
+        first += d->facet_sizes ? d->facet_sizes[f] : 3;
+    }
+    if (mode == kPlane) {
+        double* sorted = (double*)malloc(d->facet_count * sizeof(double));
+        assert_non_null(sorted);
+        memcpy(sorted, xs, d->facet_count * sizeof(double));
+        qsort(sorted, d->facet_count, sizeof(double), cmp_double_asc);
+        for (f = 0; f < d->facet_count; ++f) lv[f] = xs[f] > sorted[d->facet_count / 2];
+        free(sorted);
+    } else {
+        for (f = 0; f < d->facet_count; ++f) {
+            uint64_t h = 0x1e7e15u + f;
+            lv[f] = (uint8_t)(splitmix64(&h) % 4);
+        }
+    }
+    free(xs);
+    return lv;
+}
+
+/* The positions stretched so that a grid cell's size on the surface grows 8x
+ * from one end of the model (along x) to the other; the GPP is unchanged. */
+static double* stretched_positions(const iseam_mesh_desc* d) {
+    double* p = (double*)malloc(d->vertex_count * 3 * sizeof(double));
+    double lo = INFINITY, hi = -INFINITY;
+    size_t v;
+    assert_non_null(p);
+    for (v = 0; v < d->vertex_count; ++v) lo = fmin(lo, d->positions[3 * v]), hi = fmax(hi, d->positions[3 * v]);
+    for (v = 0; v < d->vertex_count; ++v) {
+        const double t = hi > lo ? (d->positions[3 * v] - lo) / (hi - lo) : 0, scale = pow(8.0, t);
+        int a;
+        for (a = 0; a < 3; ++a) p[3 * v + a] = d->positions[3 * v + a] * scale;
+    }
+    return p;
+}
+
+/* One adaptive build (DESIGN §4.5) and the oracle: random texels, stitched,
+ * sampled on both sides of every seam edge. Edges between facets of one level
+ * must be exact (copies, or both sides one refined value); edges where the
+ * level changes within 1e-6 for float32 and, for uint8, half a step (the
+ * rounding of a weighted row) with two levels, n - 1 half steps with n (at a
+ * vertex where several levels meet a finer row reads a coarser row's rounded
+ * result). OpenCL must give the reference's bytes, sRGB too. */
+static void run_levels_config(const oracle_input* in, iseam_filter filter, enum level_mode mode, int coalesce,
+                              iseam_runtime* runtime) {
+    iseam_atlas* atlas = NULL;
+    iseam_build_options o;
+    iseam_report rep;
+    iseam_mesh_desc d, mesh;
+    mc_topology topo;
+    model_mesh loaded;
+    iseam_mesh* file_mesh = NULL;
+    uint8_t* lv = NULL;
+    double* stretched = NULL;
+    const double t0 = now_seconds();
+    uint32_t W, H, l;
+    size_t nc, k, pairs = 0;
+    double worst_copy = 0, worst_level = 0, worst_uv = 0;
+    size_t level_edges = 0, copy_edges = 0, samples = 0;
+    int fmt, cl_same = -1, levels_present = 0;
+    char line[1024];
+    size_t len = 0;
+    iseam_status status;
+
+    if (!model_selected(in->name)) return;
+    snprintf(g_ctx.model, sizeof g_ctx.model, "%.60s %s%s", in->name, kLevelModes[mode], coalesce ? "" : " (no coalescing)");
+    g_ctx.filter = iseam_filter_name(filter);
+    g_ctx.scale = 0;
+    g_ctx.failures = 0;
+    memset(&loaded, 0, sizeof loaded);
+    if (in->has_model) {
+        d = model_desc(&in->model);
+    } else {
+        assert_int_equal(iseam_mesh_read(in->path, &file_mesh), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_mesh_get_desc(file_mesh, &d), ISEAM_STATUS_OK);
+    }
+    iseam_build_options_init(&o);
+    o.filter = filter;
+    o.coalesce = coalesce;
+    if (mode == kDensity) {
+        stretched = stretched_positions(&d);
+        d.positions = stretched;
+        o.texel_density = ISEAM_TEXEL_DENSITY_AUTO;
+    } else {
+        lv = mode_levels(&d, mode);
+        o.facet_levels = lv;
+        o.facet_level_count = d.facet_count;
+    }
+    status = iseam_atlas_build(&d, &o, &atlas);
+    ORACLE_CHECK(status == ISEAM_STATUS_OK, "build failed: %s: %s", iseam_status_name(status), iseam_last_error());
+    if (status != ISEAM_STATUS_OK) goto done;
+    W = iseam_atlas_width(atlas);
+    H = iseam_atlas_height(atlas);
+    g_ctx.scale = iseam_atlas_scale(atlas);
+    rep.struct_size = sizeof rep;
+    assert_int_equal(iseam_atlas_get_report(atlas, &rep), ISEAM_STATUS_OK);
+    assert_int_equal(iseam_atlas_get_mesh(atlas, &mesh), ISEAM_STATUS_OK);
+    {
+        uint64_t sum = 0;
+        for (l = 0; l <= ISEAM_MAX_FACET_LEVEL; ++l) sum += rep.facets_per_level[l];
+        ORACLE_CHECK(sum == mesh.facet_count, "report: %llu facets over the levels, %zu facets",
+                     (unsigned long long)sum, mesh.facet_count);
+        if (lv && mesh.facet_count == d.facet_count)
+            ORACLE_CHECK(memcmp(iseam_atlas_facet_levels(atlas), lv, d.facet_count) == 0, "facet levels differ");
+        if (mode == kDensity)
+            ORACLE_CHECK(rep.facets_per_level[0] > 0 && rep.facets_per_level[0] < mesh.facet_count,
+                         "density on an 8x stretch: levels %llu/%llu/%llu/%llu", (unsigned long long)rep.facets_per_level[0],
+                         (unsigned long long)rep.facets_per_level[1], (unsigned long long)rep.facets_per_level[2],
+                         (unsigned long long)rep.facets_per_level[3]);
+    }
+    for (l = 0; l <= ISEAM_MAX_FACET_LEVEL; ++l) levels_present += rep.facets_per_level[l] > 0;
+    nc = iseam_atlas_corner_count(atlas);
+    assert_int_equal(mc_topology_build(mesh.facet_sizes, mesh.corners, mesh.facet_count, mesh.vertex_count, &topo), 0);
+    check_uv_map(&topo, iseam_atlas_texel_coords(atlas), W, H, filter, &pairs);
+    for (fmt = 0; fmt < 2; ++fmt) {
+        const iseam_format format = fmt == 0 ? ISEAM_FORMAT_UINT8 : ISEAM_FORMAT_FLOAT32;
+        const uint64_t seed = 0x1e5e1000u + (uint64_t)fmt * 7919 + (uint64_t)filter * 104729 + mode * 31;
+        /* uint8: a weighted row rounds once (half a step) from the texels of
+         * the coarser side; where n levels meet at a vertex, a row may read
+         * a coarser row's rounded result, and that one another's: n - 1 half
+         * steps at most. */
+        const double tolerance = fmt == 1 ? 1e-6 : 0.5 * (levels_present > 1 ? levels_present - 1 : 1) / 255 + 1e-9;
+        oracle_image im = random_image(W, H, format, seed);
+        void* painted = malloc(im.bytes);
+        void* once = malloc(im.bytes);
+        oracle_stats before, after, before_level = {0, 0, 0, 0.0}, after_level = {0, 0, 0, 0.0};
+        const double* tc = iseam_atlas_texel_coords(atlas);
+        assert_non_null(painted);
+        assert_non_null(once);
+        memcpy(painted, im.view.data, im.bytes);
+        {
+            const seam_sampler sampler = {&im.view, filter, NULL, 0};
+            before = exact_seams_with(&topo, mesh.corners, tc, &sampler, kExactSamples, seed, 1, &before_level);
+            if (before.samples > 0)
+                ORACLE_CHECK(before.max_error > 0.01, "seams invisible before stitching (max %.3g)", before.max_error);
+            if (before_level.samples > 0)
+                ORACLE_CHECK(before_level.max_error > 0.01, "level changes invisible before stitching (max %.3g)",
+                             before_level.max_error);
+            status = iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &im.view, NULL);
+            ORACLE_CHECK(status == ISEAM_STATUS_OK, "stitch failed: %s", iseam_last_error());
+            after = exact_seams_with(&topo, mesh.corners, tc, &sampler, kExactSamples, seed + 1, 0, &after_level);
+        }
+        ORACLE_CHECK(after.max_error <= 1e-9, "%s: seam error %.3g between facets of one level (%zu edges)",
+                     fmt ? "f32" : "u8", after.max_error, after.seam_edges);
+        ORACLE_CHECK(after_level.max_error <= tolerance, "%s: seam error %.3g (x255 = %.3f) where the level changes (%zu edges)",
+                     fmt ? "f32" : "u8", after_level.max_error, after_level.max_error * 255, after_level.seam_edges);
+        if (mode != kDensity || rep.facets_per_level[0] < mesh.facet_count)
+            ORACLE_CHECK(after_level.seam_edges > 0, "no edge between two levels");
+        worst_copy = fmax(worst_copy, after.max_error);
+        worst_level = fmax(worst_level, after_level.max_error);
+        copy_edges = after.seam_edges;
+        level_edges = after_level.seam_edges;
+        samples += after.samples + after_level.samples;
+        if (fmt == 1 && W <= 4096 && H <= 4096) {
+            double* uvf = (double*)malloc(nc * 2 * sizeof(double));
+            oracle_stats written;
+            assert_non_null(uvf);
+            for (k = 0; k < 2 * nc; ++k) uvf[k] = (double)(float)iseam_atlas_uvs(atlas)[k];
+            written = float_uv_seams(&topo, uvf, &im.view, filter, kUvSamples, seed + 2);
+            ORACLE_CHECK(written.max_error < 0.25 / 255, "float32 UV seam error %.3g", written.max_error);
+            worst_uv = written.max_error;
+            free(uvf);
+        }
+        /* Idempotent. */
+        memcpy(once, im.view.data, im.bytes);
+        assert_int_equal(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &im.view, NULL), ISEAM_STATUS_OK);
+        ORACLE_CHECK(memcmp(once, im.view.data, im.bytes) == 0, "stitching twice differs from stitching once");
+        /* OpenCL: the reference's bytes, and with sRGB for uint8. */
+        if (runtime) {
+            iseam_device_map* dmap = NULL;
+            int srgb;
+            assert_int_equal(iseam_runtime_upload(runtime, iseam_atlas_stitch_map(atlas), &dmap), ISEAM_STATUS_OK);
+            for (srgb = 0; srgb <= (fmt == 0); ++srgb) {
+                iseam_stitch_options so;
+                iseam_stitch_options_init(&so);
+                so.srgb = srgb;
+                memcpy(once, painted, im.bytes);
+                memcpy(im.view.data, painted, im.bytes);
+                assert_int_equal(iseam_stitch_map_apply(iseam_atlas_stitch_map(atlas), 0, &im.view, &so), ISEAM_STATUS_OK);
+                {
+                    iseam_image dev = im.view;
+                    dev.data = once;
+                    assert_int_equal(iseam_runtime_apply(runtime, dmap, 0, &dev, &so), ISEAM_STATUS_OK);
+                }
+                cl_same = memcmp(once, im.view.data, im.bytes) == 0 && cl_same != 0;
+                ORACLE_CHECK(memcmp(once, im.view.data, im.bytes) == 0, "OpenCL differs from the reference (%s%s)",
+                             fmt ? "f32" : "u8", srgb ? ", sRGB" : "");
+            }
+            iseam_device_map_destroy(dmap);
+        }
+        free(once);
+        free(painted);
+        free(im.view.data);
+    }
+    append(line, sizeof line, &len, "oracle levels: %-38s %-11s k=%-3u %5ux%-5u levels", g_ctx.model,
+           iseam_filter_name(filter), g_ctx.scale, W, H);
+    for (l = 0; l < 4; ++l) append(line, sizeof line, &len, "%s%llu", l ? "/" : " ", (unsigned long long)rep.facets_per_level[l]);
+    append(line, sizeof line, &len,
+           " | rows %llu weighted %llu terms %llu waves %u | edges %zu + %zu level | samples %zu one-level %.1e level %.1e "
+           "(x255 %.2f) uv %.1e | CL %s | %.2fs",
+           (unsigned long long)rep.constrained_texels, (unsigned long long)rep.weighted_rows,
+           (unsigned long long)rep.weighted_terms, rep.stitch_waves, copy_edges, level_edges, samples, worst_copy,
+           worst_level, worst_level * 255, worst_uv, cl_same < 0 ? "-" : cl_same ? "same" : "DIFFERS", now_seconds() - t0);
+    printf("%s%s\n", line, g_ctx.failures ? "  FAILED" : "");
+    fflush(stdout);
+    mc_topology_free(&topo);
+    iseam_atlas_destroy(atlas);
+done:
+    free(lv);
+    free(stretched);
+    if (file_mesh) iseam_mesh_destroy(file_mesh);
+}
+
+static iseam_runtime* oracle_runtime(void) {
+    iseam_runtime* rt = NULL;
+    return iseam_runtime_create(NULL, &rt) == ISEAM_STATUS_OK ? rt : NULL;
+}
+
+static void oracle_levels_generated_models(void** state) {
+    oracle_input list[64];
+    const int quick = quick_mode();
+    size_t n, k;
+    int f;
+    const double t0 = now_seconds();
+    iseam_runtime* rt = oracle_runtime();
+    (void)state;
+    g_total_failures = 0;
+    n = generated_inputs(list, quick);
+    for (k = 0; k < n; ++k) {
+        for (f = 0; f < 4; ++f) {
+            run_levels_config(&list[k], kFilters[f], kPlane, 1, rt);
+            run_levels_config(&list[k], kFilters[f], kRandom, 1, rt);
+            if (!quick || k % 3 == 0) run_levels_config(&list[k], kFilters[f], kDensity, 1, rt);
+        }
+        if (strstr(list[k].name, "~r1")) run_levels_config(&list[k], ISEAM_FILTER_BICUBIC, kRandom, 0, rt);
+        model_free(&list[k].model);
+    }
+    if (rt) iseam_runtime_destroy(rt);
+    printf("oracle levels: %zu generated models in %.1fs, %d failures\n", n, now_seconds() - t0, g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+static void oracle_levels_shared_models(void** state) {
+    char names[64][128];
+    size_t n = shared_files(names, 64, 0), k;
+    const double t0 = now_seconds();
+    const int quick = quick_mode();
+    iseam_runtime* rt;
+    (void)state;
+    g_total_failures = 0;
+    if (n == 0) {
+        printf("oracle levels: %s has no meshes: shared models skipped\n", ISEAM_SHARED_GPP_DIR);
+        skip();
+    }
+    rt = oracle_runtime();
+    for (k = 0; k < n; ++k) {
+        oracle_input in;
+        int f;
+        if (quick && k % 3) continue;
+        memset(&in, 0, sizeof in);
+        snprintf(in.name, sizeof in.name, "%.*s", (int)(strlen(names[k]) - 4), names[k]);
+        snprintf(in.path, sizeof in.path, "%s/%s", ISEAM_SHARED_GPP_DIR, names[k]);
+        for (f = 0; f < 4; ++f) {
+            run_levels_config(&in, kFilters[f], kPlane, 1, rt);
+            run_levels_config(&in, kFilters[f], kRandom, 1, rt);
+        }
+        run_levels_config(&in, ISEAM_FILTER_BILINEAR, kDensity, 1, rt);
+        run_levels_config(&in, ISEAM_FILTER_BICUBIC, kDensity, 1, rt);
+    }
+    if (rt) iseam_runtime_destroy(rt);
+    printf("oracle levels: shared models in %.1fs, %d failures\n", now_seconds() - t0, g_total_failures);
+    assert_int_equal(g_total_failures, 0);
+}
+
+/* Levels all 0 are a uniform build: the same bytes. */
+static void zero_levels_are_a_uniform_build(void** state) {
+    model_mesh m;
+    iseam_mesh_desc d;
+    iseam_build_options o;
+    iseam_atlas *a = NULL, *b = NULL;
+    uint8_t* zeros;
+    void *ma = NULL, *mb = NULL;
+    size_t sa = 0, sb = 0;
+    int f;
+    (void)state;
+    assert_int_equal(model_torus(12, 7, &m), 0);
+    d = model_desc(&m);
+    zeros = (uint8_t*)calloc(d.facet_count, 1);
+    for (f = 0; f < 4; ++f) {
+        iseam_build_options_init(&o);
+        o.filter = kFilters[f];
+        assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_OK);
+        o.facet_levels = zeros;
+        o.facet_level_count = d.facet_count;
+        assert_int_equal(iseam_atlas_build(&d, &o, &b), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(a), &ma, &sa), ISEAM_STATUS_OK);
+        assert_int_equal(iseam_stitch_map_save_memory(iseam_atlas_stitch_map(b), &mb, &sb), ISEAM_STATUS_OK);
+        assert_int_equal(sa, sb);
+        assert_memory_equal(ma, mb, sa);
+        assert_memory_equal(iseam_atlas_uvs(a), iseam_atlas_uvs(b), iseam_atlas_corner_count(a) * 2 * sizeof(double));
+        iseam_free(ma);
+        iseam_free(mb);
+        iseam_atlas_destroy(a);
+        iseam_atlas_destroy(b);
+    }
+    free(zeros);
+    model_free(&m);
+}
+
+/* Levels the build cannot take are refused, naming what is wrong. */
+static void levels_bad_input_is_refused(void** state) {
+    model_mesh m;
+    iseam_mesh_desc d;
+    iseam_build_options o;
+    iseam_atlas* a = NULL;
+    uint8_t* lv;
+    (void)state;
+    assert_int_equal(model_cube_sphere(2, &m), 0);
+    d = model_desc(&m);
+    lv = (uint8_t*)calloc(d.facet_count, 1);
+    iseam_build_options_init(&o);
+    o.facet_levels = lv;
+    o.facet_level_count = d.facet_count - 1;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "facet_levels has 23 entries, the mesh has 24 facets"));
+    o.facet_level_count = d.facet_count;
+    lv[5] = 3;
+    o.max_level = 2;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "facet 5 has level 3, above max_level 2"));
+    o.max_level = 9;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    o.max_level = 8;
+    o.texel_density = 4;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "alternatives"));
+    o.facet_levels = NULL;
+    o.facet_level_count = 0;
+    o.texel_density = -2;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    o.texel_density = NAN;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    o.texel_density = 0;
+    o.facet_levels = lv;
+    o.facet_level_count = d.facet_count;
+    o.mip_levels = 2;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_INVALID_ARGUMENT);
+    assert_non_null(strstr(iseam_last_error(), "mip_levels 2"));
+    /* Levels whose texels exceed max_size. */
+    o.mip_levels = 1;
+    memset(lv, 8, d.facet_count);
+    o.scale = 64;
+    o.max_size = 1024;
+    assert_int_equal(iseam_atlas_build(&d, &o, &a), ISEAM_STATUS_LIMIT_EXCEEDED);
+    assert_null(a);
+    free(lv);
+    model_free(&m);
+}
+
 static void oracle_mip_generated_models(void** state) {
     oracle_input list[64];
     const int quick = quick_mode();
@@ -1728,6 +2148,12 @@ int main(int argc, char** argv) {
         cmocka_unit_test(oracle_generated_models),
         cmocka_unit_test(oracle_shared_models),
     };
+    const struct CMUnitTest levels_tests[] = {
+        cmocka_unit_test(zero_levels_are_a_uniform_build),
+        cmocka_unit_test(levels_bad_input_is_refused),
+        cmocka_unit_test(oracle_levels_generated_models),
+        cmocka_unit_test(oracle_levels_shared_models),
+    };
     const struct CMUnitTest mip_tests[] = {
         cmocka_unit_test(mip_build_refuses_bad_options),
         cmocka_unit_test(oracle_mip_generated_models),
@@ -1740,5 +2166,6 @@ int main(int argc, char** argv) {
     if (getenv("ISEAM_ORACLE_TESTS")) cmocka_set_test_filter(getenv("ISEAM_ORACLE_TESTS"));
     if (argc > 1 && strcmp(argv[1], "--large") == 0) return cmocka_run_group_tests(large_tests, NULL, NULL);
     if (argc > 1 && strcmp(argv[1], "--mip") == 0) return cmocka_run_group_tests(mip_tests, NULL, NULL);
+    if (argc > 1 && strcmp(argv[1], "--levels") == 0) return cmocka_run_group_tests(levels_tests, NULL, NULL);
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

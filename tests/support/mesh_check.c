@@ -122,6 +122,34 @@ int mc_transition(const double* a1, const double* b1, const double* a2, const do
     return 0;
 }
 
+int mc_similarity(const double* a1, const double* b1, const double* a2, const double* b2, int* r, int* s,
+                  double* t) {
+    const double d1[2] = {b1[0] - a1[0], b1[1] - a1[1]};
+    const double d2[2] = {b2[0] - a2[0], b2[1] - a2[1]};
+    const double zero[2] = {0, 0};
+    int k, e;
+    for (e = -8; e <= 8; ++e)
+        for (k = 0; k < 4; ++k) {
+            const double f = ldexp(1.0, e);
+            double rd[2], ra[2], x[2], check[2];
+            mc_apply(k, zero, d1, rd);
+            if (rd[0] * f != d2[0] || rd[1] * f != d2[1]) continue;
+            mc_apply(k, zero, a1, ra);
+            x[0] = a2[0] - f * ra[0];
+            x[1] = a2[1] - f * ra[1];
+            mc_apply(k, zero, b1, ra);
+            check[0] = f * ra[0] + x[0];
+            check[1] = f * ra[1] + x[1];
+            if (check[0] != b2[0] || check[1] != b2[1]) continue;
+            *r = k;
+            *s = e;
+            t[0] = x[0];
+            t[1] = x[1];
+            return 1;
+        }
+    return 0;
+}
+
 double mc_uv_area(const mc_topology* t, const double* uvs, size_t f) {
     double s = 0;
     uint32_t c;

@@ -40,6 +40,11 @@ void mc_topology_free(mc_topology* t);
  * with an integer t is accepted (the first, r = 0..3). */
 int mc_transition(const double* a1, const double* b1, const double* a2, const double* b2, int* r, double* t);
 
+/* The same with a scale: x -> 2^s R^r x + t, |s| <= 8, t any double (edges
+ * between facets of different levels, DESIGN §4.5). */
+int mc_similarity(const double* a1, const double* b1, const double* a2, const double* b2, int* r, int* s,
+                  double* t);
+
 /* x -> R^r x + t. */
 void mc_apply(int r, const double* t, const double* x, double* out);
 

@@ -8,6 +8,7 @@ import sys
 import numpy as np
 
 from . import ffi
+from .bake import transfer
 from .errors import CancelledError, InternalError, InvalidArgumentError
 from .ffi import (AtlasRef, ObjectRef, ProgressFn, as_uint, borrowed_array, fsencode, init_struct, last_error_text,
                   lib)
@@ -149,7 +150,7 @@ def build(mesh=None, *, positions=None, facets=None, uvs=None, progress=None, fi
             raise InvalidArgumentError(f"facet_levels: level {int(raw.max() if raw.max() > 255 else raw.min())} "
                                        f"out of range [0, {ffi.MAX_FACET_LEVEL}]")
         levels_array = np.ascontiguousarray(raw, dtype=np.uint8)
-        options.facet_levels = levels_array.ctypes.data
+        options.facet_levels = levels_array.ctypes.data_as(ctypes.POINTER(ctypes.c_uint8))
         options.facet_level_count = levels_array.size
     if texel_density is not None:
         options.texel_density = ffi.TEXEL_DENSITY_AUTO if texel_density == "auto" else float(texel_density)
@@ -281,8 +282,6 @@ class Atlas(ObjectRef):
     def transfer(self, old_atlas, old_image, **options):
         """old_image, painted for old_atlas (another atlas of the same mesh),
         moved into this atlas and stitched: a new image (iseam.transfer())."""
-        from .bake import transfer  # bake imports this module
-
         return transfer(old_atlas, old_image, self, **options)
 
     def write_obj(self, path):

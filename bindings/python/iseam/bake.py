@@ -5,11 +5,16 @@ import ctypes
 
 import numpy as np
 
-from .atlas import Atlas
 from .ffi import as_uint, init_struct, lib
 from .filters import Filter, as_filter
 from .images import image_view
 from .mesh import mesh_desc_of
+
+
+def _is_atlas(x):
+    # An iseam.Atlas, known by what it has: atlas.py imports this module
+    # (Atlas.transfer), so this one does not import atlas.py.
+    return callable(getattr(x, "_iseam_mesh", None)) and hasattr(x, "stitch_map")
 
 
 def _bake_options(frequency, pattern_size, max_distance=None):
@@ -28,7 +33,7 @@ def _target(mesh, out, shape, channels, dtype):
     if out is not None:
         return out
     if shape is None:
-        if not isinstance(mesh, Atlas):
+        if not _is_atlas(mesh):
             raise TypeError("give shape=(height, width) or out= when baking into a mesh that is not an iseam.Atlas")
         shape = (mesh.height, mesh.width)
     return np.zeros((int(shape[0]), int(shape[1]), as_uint(channels, "channels")), dtype=dtype)
@@ -44,7 +49,7 @@ def bake_procedural(mesh, pattern="noise", *, filter=None, out=None, shape=None,
     the filter is filled, the ring just outside each facet included; stitch
     the result to make it seamless."""
     if filter is None:
-        filter = mesh.filter if isinstance(mesh, Atlas) else Filter.BILINEAR
+        filter = mesh.filter if _is_atlas(mesh) else Filter.BILINEAR
     image = _target(mesh, out, shape, channels, dtype)
     desc, keep = mesh_desc_of(mesh)
     view = image_view(image, "out", writable=True)
@@ -63,7 +68,7 @@ def bake_from_source(mesh, source_mesh, *, texture=None, vertex_colors=None, fil
     [0, 1]) give the value. A texel farther than max_distance (default 2% of
     the diagonal) raises InvalidMeshError naming the facet."""
     if filter is None:
-        filter = mesh.filter if isinstance(mesh, Atlas) else Filter.BILINEAR
+        filter = mesh.filter if _is_atlas(mesh) else Filter.BILINEAR
     if (texture is None) == (vertex_colors is None):
         raise TypeError("give exactly one of texture= and vertex_colors=")
     image = _target(mesh, out, shape, channels, dtype)
@@ -101,15 +106,15 @@ def transfer(old, old_image, new, *, filter=None, new_map=None, shape=None, out=
     colour channels in linear light. Another mesh, image sizes or formats, or a
     facet whose UVs do not map that way raise (InvalidArgumentError naming the
     facet, SizeMismatchError) before anything is written."""
-    both_atlases = isinstance(old, Atlas) and isinstance(new, Atlas)
+    both_atlases = _is_atlas(old) and _is_atlas(new)
     if filter is None:
-        if isinstance(new, Atlas) or isinstance(old, Atlas):
-            filter = (new if isinstance(new, Atlas) else old).filter
+        if _is_atlas(new) or _is_atlas(old):
+            filter = (new if _is_atlas(new) else old).filter
         else:
             raise TypeError("give filter= when neither old nor new is an iseam.Atlas")
     if out is None:
         if shape is None:
-            if not isinstance(new, Atlas):
+            if not _is_atlas(new):
                 raise TypeError("give shape=(height, width) or out= when new is not an iseam.Atlas")
             shape = new.shape
         channels = old_image.shape[2:] if isinstance(old_image, np.ndarray) else ()
@@ -122,7 +127,7 @@ def transfer(old, old_image, new, *, filter=None, new_map=None, shape=None, out=
         lib.iseam_atlas_transfer(old._ptr, ctypes.byref(old_view), new._ptr, ctypes.byref(new_view),
                                  ctypes.byref(options))
         return out
-    if new_map is None and stitch and isinstance(new, Atlas):
+    if new_map is None and stitch and _is_atlas(new):
         new_map = new.stitch_map
     old_desc, old_keep = mesh_desc_of(old)
     new_desc, new_keep = mesh_desc_of(new)
@@ -141,7 +146,7 @@ def render(mesh, texture, *, width=640, height=480, filter=None, azimuth=None, e
     |texture - that pattern at the 3D point| x diff_gain instead (no shading).
     Options left as None take the C defaults of iseam_render_options_init()."""
     o = init_struct("iseam_render_options_init")
-    o.filter = as_filter(filter if filter is not None else mesh.filter if isinstance(mesh, Atlas) else "bilinear")
+    o.filter = as_filter(filter if filter is not None else mesh.filter if _is_atlas(mesh) else "bilinear")
     for name, value in (("azimuth", azimuth), ("elevation", elevation), ("fov", fov), ("diff_gain", diff_gain),
                         ("frequency", frequency), ("pattern_size", pattern_size)):
         if value is not None:

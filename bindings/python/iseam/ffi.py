@@ -12,7 +12,7 @@ import ctypes.util
 import os
 import sys
 import threading
-from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_float, c_int, c_size_t, c_uint, c_uint32,
+from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_float, c_int, c_size_t, c_uint, c_uint8, c_uint32,
                     c_uint64, c_void_p)
 from pathlib import Path
 
@@ -78,7 +78,7 @@ class BuildOptions(Structure):
         ("threads", c_uint32),
         ("max_memory", c_uint64),
         ("mip_levels", c_uint32),
-        ("facet_levels", c_void_p),
+        ("facet_levels", POINTER(c_uint8)),
         ("facet_level_count", c_size_t),
         ("max_level", c_uint32),
         ("texel_density", c_double),

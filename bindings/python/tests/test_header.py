@@ -35,7 +35,7 @@ def header_functions():
 def base_ctype(name):
     scalars = {
         "char": ctypes.c_char, "double": ctypes.c_double, "float": ctypes.c_float, "int": ctypes.c_int,
-        "unsigned": ctypes.c_uint, "uint32_t": ctypes.c_uint32, "uint64_t": ctypes.c_uint64, "int32_t": ctypes.c_int32,
+        "unsigned": ctypes.c_uint, "uint8_t": ctypes.c_uint8, "uint32_t": ctypes.c_uint32, "uint64_t": ctypes.c_uint64, "int32_t": ctypes.c_int32,
         "size_t": ctypes.c_size_t, "iseam_status": ctypes.c_int, "iseam_filter": ctypes.c_int,
         "iseam_format": ctypes.c_int, "iseam_device_type": ctypes.c_int, "iseam_progress_fn": ffi.ProgressFn,
         "iseam_allocate_fn": ffi.AllocateFn, "iseam_deallocate_fn": ffi.DeallocateFn,
@@ -120,6 +120,9 @@ def array_length(text):
     """An array's length: a number, or a macro #defined to one in the header."""
     if text.isdigit():
         return int(text)
+    plus = re.fullmatch(r"(\w+)\s*\+\s*(\d+)", text)  # MACRO + n
+    if plus:
+        return array_length(plus.group(1)) + int(plus.group(2))
     m = re.search(rf"#define\s+{text}\s+(\d+)u?\b", header_text())
     assert m, f"array length {text}: no #define of it in iseam.h"
     return int(m.group(1))
@@ -133,7 +136,7 @@ def header_structs():
             decl = " ".join(decl.split())
             if not decl:
                 continue
-            array = re.match(r"^(.*?[\s*])(\w+)\s*\[(\w+)\]$", decl)  # char name[256], x[ISEAM_MAX]
+            array = re.match(r"^(.*?[\s*])(\w+)\s*\[(\w+(?:\s*\+\s*\d+)?)\]$", decl)  # x[256], x[ISEAM_MAX + 1]
             if array:
                 fields.append((array.group(2), (array.group(1).strip(), array_length(array.group(3)))))
                 continue
