@@ -299,7 +299,9 @@ ISEAM_API const double* iseam_atlas_uvs(const iseam_atlas* atlas);
 /* The same corners in atlas texel space, exact: x = u*W - ½ for the bilinear and
  * bicubic filters, x = u*W for nearest and biquadratic, likewise y. These are
  * dyadic numbers held exactly in doubles; the transition between two facets in
- * texel space is exactly a quarter turn plus an integer shift. Owned by the atlas. */
+ * texel space is exactly a quarter turn plus an integer shift, and between facets
+ * of different levels (adaptive resolution) a quarter turn, a scale 2^(r_q - r_p)
+ * and a dyadic shift. Owned by the atlas. */
 ISEAM_API const double* iseam_atlas_texel_coords(const iseam_atlas* atlas);
 /* Chart index of each facet (#F uint32), owned by the atlas. */
 ISEAM_API const uint32_t* iseam_atlas_facet_charts(const iseam_atlas* atlas);
