@@ -27,6 +27,17 @@ add_executable(bench_build ${PROJECT_SOURCE_DIR}/benchmarks/bench_build.c)
 target_link_libraries(bench_build PRIVATE iseam::iseam iseam_models m)
 add_executable(bench_mip ${PROJECT_SOURCE_DIR}/benchmarks/bench_mip.c)
 target_link_libraries(bench_mip PRIVATE iseam::iseam iseam_models m)
+# Adaptive resolution (issue 12): uniform against random levels 0-2, and the
+# stitch on the reference and OpenCL paths (device buffers when the OpenCL
+# headers are found).
+add_executable(bench_levels ${PROJECT_SOURCE_DIR}/benchmarks/bench_levels.c)
+target_link_libraries(bench_levels PRIVATE iseam::iseam iseam_models m)
+target_compile_definitions(bench_levels PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp")
+find_package(OpenCL QUIET)
+if(OpenCL_FOUND)
+  target_link_libraries(bench_levels PRIVATE OpenCL::OpenCL)
+  target_compile_definitions(bench_levels PRIVATE ISEAM_BENCH_OPENCL=1)
+endif()
 add_executable(bench_scale ${PROJECT_SOURCE_DIR}/benchmarks/bench_scale.c)
 target_link_libraries(bench_scale PRIVATE iseam::iseam iseam_models m)
 target_compile_definitions(bench_scale PRIVATE ISEAM_SHARED_GPP_DIR="${PROJECT_SOURCE_DIR}/../shared/gpp")

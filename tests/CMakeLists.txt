@@ -124,14 +124,17 @@ set(ISEAM_CLI_BAD_INPUTS
   missing_file garbage_file truncated_mesh no_uvs malformed_ply nan_position inf_uv
   non_manifold_edge non_manifold_off not_grid_preserving scale_zero atlas_too_large
   option_limits scale_beyond_max_size memory_budget allocation_failure huge_polygon
-  write_failure_rolls_back corrupted_stitch_map truncated_stitch_map stitch_map_limits wrong_image_size)
+  write_failure_rolls_back corrupted_stitch_map truncated_stitch_map stitch_map_limits wrong_image_size
+  levels_missing_file levels_not_integer levels_negative levels_above_max_level levels_too_few levels_too_many
+  levels_split_quads_disagree levels_and_texel_density texel_density_invalid max_level_out_of_range
+  levels_write_failure_rolls_back)
 set(ISEAM_CLI_TESTS)
 foreach(case IN LISTS ISEAM_CLI_BAD_INPUTS)
   add_test(NAME cli_bad_${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:iseam_cli> ${case})
   list(APPEND ISEAM_CLI_TESTS cli_bad_${case})
 endforeach()
-foreach(script usage stitch_roundtrip stitch_mip determinism)
+foreach(script usage stitch_roundtrip stitch_mip determinism levels)
   add_test(NAME cli_${script}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:iseam_cli>)
   list(APPEND ISEAM_CLI_TESTS cli_${script})
@@ -139,6 +142,8 @@ endforeach()
 set_tests_properties(${ISEAM_CLI_TESTS} PROPERTIES LABELS "cli;io" TIMEOUT 60 SKIP_RETURN_CODE 77)
 # About 50 runs of iseam and oiiotool (each ~0.4 s of start-up): more room.
 set_tests_properties(cli_stitch_mip PROPERTIES TIMEOUT 180)
+# Adaptive builds for three filters, stitched and checked on uint8 and float texels, and rebuilds (~15-25 s).
+set_tests_properties(cli_levels PROPERTIES TIMEOUT 180)
 if(ISEAM_SANITIZE)
   # Relaxes the time and memory bounds of expect_quick_failure (common.sh) and
   # skips what the sanitizers' runtime cannot run (address-space limits).

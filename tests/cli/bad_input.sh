@@ -189,6 +189,80 @@ huge_polygon)
     expect_quick_failure "facet 0 has 70000 corners; at most 1024 are accepted" build polygon.obj -o out
     [ ! -e out ] || fail "out was left behind"
     ;;
+levels_missing_file)
+    # Adaptive resolution (--levels FILE, one level per input facet): the file
+    # is read before the mesh; nothing is written when it is refused.
+    write_grid_obj grid.obj
+    expect_build_failure "nope.txt: cannot open the levels file" grid.obj --levels nope.txt
+    ;;
+levels_not_integer)
+    write_grid_obj grid.obj
+    printf '0 1 0\n1 1.5 0\n0 0 0\n' >levels.txt
+    expect_build_failure "levels.txt:2: entry 5 (facet 4): '1.5' is not an integer" grid.obj --levels levels.txt
+    printf '0 1 0\n1 0 0\n0 0 two\n' >levels.txt
+    expect_build_failure "levels.txt:3: entry 9 (facet 8): 'two' is not an integer" grid.obj --levels levels.txt
+    ;;
+levels_negative)
+    write_grid_obj grid.obj
+    printf '0 0 0 0\n0 0 -1 0 0\n' >levels.txt
+    expect_build_failure "levels.txt:2: entry 7 (facet 6): level -1 is negative" grid.obj --levels levels.txt
+    ;;
+levels_above_max_level)
+    # Above --max-level (default 8, the header's ISEAM_MAX_FACET_LEVEL) and
+    # above a lower --max-level; a huge number is above too, not wrapped.
+    write_grid_obj grid.obj
+    printf '0 0 0 0 9 0 0 0 0\n' >levels.txt
+    expect_build_failure "levels.txt:1: entry 5 (facet 4): level 9 is above --max-level 8" grid.obj --levels levels.txt
+    printf '0 0 0 0 2 0 0 0 0\n' >levels.txt
+    expect_build_failure "levels.txt:1: entry 5 (facet 4): level 2 is above --max-level 1" grid.obj --levels levels.txt \
+        --max-level 1
+    printf '0 0 0\n\n\n0 0 0 0 0 18446744073709551617\n' >levels.txt
+    expect_build_failure "levels.txt:4: entry 9 (facet 8): level 18446744073709551617 is above --max-level 8" grid.obj \
+        --levels levels.txt
+    ;;
+levels_too_few)
+    write_grid_obj grid.obj
+    printf '0 1 2\n0 1 2\n0 1\n' >levels.txt
+    expect_build_failure "levels.txt: too few entries: 8 (the last on line 3), the mesh has 9 facets" grid.obj \
+        --levels levels.txt
+    : >empty.txt
+    expect_build_failure "empty.txt: too few entries: 0" grid.obj --levels empty.txt
+    ;;
+levels_too_many)
+    write_grid_obj grid.obj
+    printf '0 1 2\n0 1 2\n0 1 2\n1\n' >levels.txt
+    expect_build_failure "levels.txt:4: 10 entries, one too many from entry 10 on: the mesh has 9 facets" grid.obj \
+        --levels levels.txt
+    ;;
+levels_split_quads_disagree)
+    # A UV-less mesh with triangles is split into a quad per corner; a file of
+    # one level per quad (facet_levels.txt of such a build) must give the
+    # quads of one input facet the same level.
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n' >tri.obj
+    printf '1 1 1\n0 2 0\n' >levels.txt
+    expect_build_failure "levels.txt: entries 4 to 6 (the quads of facet 1" tri.obj --levels levels.txt
+    ;;
+levels_and_texel_density)
+    write_grid_obj grid.obj
+    printf '0 0 0 0 0 0 0 0 0\n' >levels.txt
+    expect_build_failure "--levels and --texel-density are alternatives" grid.obj --levels levels.txt \
+        --texel-density auto
+    [ "$RC" -eq 2 ] || fail "--levels with --texel-density is a usage error (exit 2), got $RC"
+    ;;
+texel_density_invalid)
+    write_grid_obj grid.obj
+    for d in 0 -1 -0.5 nan inf -inf 1e999 abc 2x ''; do
+        expect_build_failure "--texel-density expects a number > 0 (texels per world unit) or 'auto', got '$d'" \
+            grid.obj --texel-density "$d"
+        [ "$RC" -eq 2 ] || fail "--texel-density '$d' is a usage error (exit 2), got $RC"
+    done
+    ;;
+max_level_out_of_range)
+    write_grid_obj grid.obj
+    expect_build_failure "--max-level must be in [0, 8]" grid.obj --max-level 9
+    [ "$RC" -eq 2 ] || fail "--max-level 9 is a usage error (exit 2), got $RC"
+    expect_build_failure "--max-level expects a non-negative integer, got '-1'" grid.obj --max-level -1
+    ;;
 write_failure_rolls_back)
     # atlas.obj is written, then atlas.ism cannot replace a directory of that
     # name: atlas.obj must be removed again, the directory left as it was.
@@ -197,6 +271,16 @@ write_failure_rolls_back)
     expect_failure "atlas.ism" build grid.obj -o out --quiet
     [ "$(ls -A out)" = "atlas.ism" ] || fail "out holds $(ls -A out | tr '\n' ' ') after a failed write"
     [ -d out/atlas.ism ] && [ -z "$(ls -A out/atlas.ism)" ] || fail "out/atlas.ism was changed"
+    ;;
+levels_write_failure_rolls_back)
+    # facet_levels.txt is written last: when it cannot replace a directory of
+    # that name, atlas.obj, atlas.ism and report.json are removed again.
+    write_grid_obj grid.obj
+    printf '0 1 0 1 2 1 0 1 0\n' >levels.txt
+    mkdir -p out/facet_levels.txt
+    expect_failure "facet_levels.txt" build grid.obj -o out --levels levels.txt --scale 2 --quiet
+    [ "$(ls -A out)" = "facet_levels.txt" ] || fail "out holds $(ls -A out | tr '\n' ' ') after a failed write"
+    [ -z "$(ls -A out/facet_levels.txt)" ] || fail "out/facet_levels.txt was changed"
     ;;
 corrupted_stitch_map)
     build_valid_atlas

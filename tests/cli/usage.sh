@@ -12,7 +12,8 @@ expect_flags() {
     [ "$RC" -eq 0 ] || fail "iseam $cmd --help exits $RC"
     for flag in "$@"; do grep -qF -- "$flag" out.txt || fail "iseam $cmd --help does not explain $flag"; done
 }
-expect_flags build -o --filter --scale --max-size --no-coalesce --mip-levels --quiet
+expect_flags build -o --filter --scale --max-size --no-coalesce --mip-levels --levels --texel-density --max-level \
+    facet_levels.txt --quiet
 expect_flags stitch -o --srgb --device --region --level --mip --mip-dir --mip-count
 expect_flags check --filter --samples --seed --max-error
 expect_flags export -o --output
