@@ -22,6 +22,7 @@
 
 #include "error.hpp"
 #include "half.hpp"
+#include "run/pixel_codec.hpp"
 #include "run/tables.hpp"
 
 #include <cmath>
@@ -59,73 +60,6 @@ const float* conversion_table() {
 }
 
 namespace {
-
-uint32_t bits_of(float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, 4);
-    return b;
-}
-
-struct Converter {
-    iseam_format format;
-    uint32_t channels;
-    bool srgb;  // effective: uint8 only
-    const float* lut;
-
-    bool is_srgb_channel(uint32_t c) const { return srgb && !(channels == 4 && c == 3); }
-
-    float decode(const uint8_t* pixel, uint32_t c) const {
-        switch (format) {
-            case ISEAM_FORMAT_UINT8: return lut[(is_srgb_channel(c) ? kLutSrgbDecode : kLutUnorm8) + pixel[c]];
-            case ISEAM_FORMAT_UINT16: {
-                uint16_t v;
-                std::memcpy(&v, pixel + 2 * c, 2);
-                return lut[kLutUnorm16 + v];
-            }
-            case ISEAM_FORMAT_HALF: {
-                uint16_t v;
-                std::memcpy(&v, pixel + 2 * c, 2);
-                return half_to_float(v);
-            }
-            default: {
-                float v;
-                std::memcpy(&v, pixel + 4 * c, 4);
-                return v;
-            }
-        }
-    }
-
-    static float clamp_scaled(float acc, float max) {
-        float s = acc * max;
-        if (!(s > 0.0f)) s = 0.0f;  // also NaN
-        if (s > max) s = max;
-        return std::nearbyint(s);
-    }
-
-    void encode(float acc, uint8_t* pixel, uint32_t c) const {
-        switch (format) {
-            case ISEAM_FORMAT_UINT8:
-                pixel[c] = is_srgb_channel(c) ? srgb_encode(lut + kLutSrgbEncode, acc)
-                                              : uint8_t(clamp_scaled(acc, 255.0f));
-                break;
-            case ISEAM_FORMAT_UINT16: {
-                const uint16_t v = uint16_t(clamp_scaled(acc, 65535.0f));
-                std::memcpy(pixel + 2 * c, &v, 2);
-                break;
-            }
-            case ISEAM_FORMAT_HALF: {
-                const uint16_t v = acc != acc ? uint16_t(0x7e00) : float_to_half(acc);
-                std::memcpy(pixel + 2 * c, &v, 2);
-                break;
-            }
-            default: {
-                const uint32_t v = acc != acc ? 0x7fc00000u : bits_of(acc);
-                std::memcpy(pixel + 4 * c, &v, 4);
-                break;
-            }
-        }
-    }
-};
 
 // A cache hint where the compiler has one (GCC, Clang), nothing elsewhere:
 // lib/ stays ISO C++.
@@ -174,7 +108,7 @@ void copy_rows(const StitchWave& wave, const Rows& rows, size_t pixel, At at) {
 // Rows of any kind: weighted ones through float, single terms of weight 1 as
 // bit copies.
 template <class Rows, class At>
-void weighted_rows(const StitchWave& wave, const Rows& rows, size_t pixel, const Converter& conv, uint32_t channels,
+void weighted_rows(const StitchWave& wave, const Rows& rows, size_t pixel, const PixelCodec& conv, uint32_t channels,
                    At at) {
     // A weighted row is long, so few rows' loads are in flight at once and
     // each waits for its scattered sources: ask for those of a row kAhead
@@ -224,7 +158,7 @@ void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool 
     const size_t pixel = image.pixel_size();
     const size_t pitch = image.row_pitch;
 
-    const Converter conv{image.format, image.channels, srgb && image.format == ISEAM_FORMAT_UINT8,
+    const PixelCodec conv{image.format, image.channels, srgb && image.format == ISEAM_FORMAT_UINT8,
                          conversion_table()};
     const uint32_t w = image.width;
     const bool tight = pitch == pixel * w;  // no division per texel

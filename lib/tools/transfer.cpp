@@ -16,6 +16,7 @@
 #include "error.hpp"
 #include "filters.hpp"
 #include "half.hpp"
+#include "run/pixel_codec.hpp"
 #include "run/tables.hpp"
 #include "tools/bake.hpp"
 
@@ -275,68 +276,6 @@ private:
     vector<Taps> coarse_;
 };
 
-struct Codec {
-    iseam_format format;
-    uint32_t channels;
-    bool srgb;
-    const float* lut;
-
-    bool srgb_channel(uint32_t c) const {
-        return srgb && format == ISEAM_FORMAT_UINT8 && !(channels == 4 && c == 3);
-    }
-    float decode(const uint8_t* pixel, uint32_t c) const {
-        switch (format) {
-            case ISEAM_FORMAT_UINT8: return lut[(srgb_channel(c) ? kLutSrgbDecode : kLutUnorm8) + pixel[c]];
-            case ISEAM_FORMAT_UINT16: {
-                uint16_t v;
-                std::memcpy(&v, pixel + 2 * c, 2);
-                return lut[kLutUnorm16 + v];
-            }
-            case ISEAM_FORMAT_HALF: {
-                uint16_t v;
-                std::memcpy(&v, pixel + 2 * c, 2);
-                return half_to_float(v);
-            }
-            default: {
-                float v;
-                std::memcpy(&v, pixel + 4 * c, 4);
-                return v;
-            }
-        }
-    }
-    // As run/reference.cpp rounds a weighted row's sum.
-    static float clamp_scaled(float acc, float max) {
-        float s = acc * max;
-        if (!(s > 0.0f)) s = 0.0f;
-        if (s > max) s = max;
-        return std::nearbyint(s);
-    }
-    void encode(float acc, uint8_t* pixel, uint32_t c) const {
-        switch (format) {
-            case ISEAM_FORMAT_UINT8:
-                pixel[c] = srgb_channel(c) ? srgb_encode(lut + kLutSrgbEncode, acc) : uint8_t(clamp_scaled(acc, 255.0f));
-                break;
-            case ISEAM_FORMAT_UINT16: {
-                const uint16_t v = uint16_t(clamp_scaled(acc, 65535.0f));
-                std::memcpy(pixel + 2 * c, &v, 2);
-                break;
-            }
-            case ISEAM_FORMAT_HALF: {
-                const uint16_t v = acc != acc ? uint16_t(0x7e00) : float_to_half(acc);
-                std::memcpy(pixel + 2 * c, &v, 2);
-                break;
-            }
-            default: {
-                uint32_t v;  // a NaN as the canonical quiet NaN, as the stitch writes it
-                std::memcpy(&v, &acc, 4);
-                if (acc != acc) v = 0x7fc00000u;
-                std::memcpy(pixel + 4 * c, &v, 4);
-                break;
-            }
-        }
-    }
-};
-
 void check_same_facets(const Mesh& old_mesh, const Mesh& new_mesh) {
     ISEAM_CHECK(old_mesh.has_uvs() && new_mesh.has_uvs(), ISEAM_STATUS_INVALID_MESH, "transfer: the %s mesh has no UVs",
                 old_mesh.has_uvs() ? "new" : "old");
@@ -407,7 +346,8 @@ void transfer(const Mesh& old_mesh, const ImageView& old_image, const Mesh& new_
     const vector<uint32_t> old_owner = required_texel_owners(old_mesh, filter, old_image.width, old_image.height, skip);
     const vector<uint32_t> new_owner = required_texel_owners(new_mesh, filter, new_image.width, new_image.height, skip);
 
-    const Codec codec{old_image.format, old_image.channels, srgb, conversion_table()};
+    const PixelCodec codec{old_image.format, old_image.channels, srgb && old_image.format == ISEAM_FORMAT_UINT8,
+                           conversion_table()};
     const size_t pixel = old_image.pixel_size();
     const int64_t ow = old_image.width, oh = old_image.height;
     auto old_pixel = [&](int64_t i, int64_t j) {
