@@ -239,13 +239,18 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
     // without is expanded (its own terms, weights multiplied); any other class
     // is read at its value texel. Terms of a class of level l lie below l, so
     // classes in id order (level by level) find their terms' waves known.
-    vector<vector<std::pair<uint32_t, float>>> terms(at.formula_start.size() - 1);
+    // As CSR over determined classes (their index order is class order).
+    vector<uint32_t> term_start{0};
+    vector<std::pair<uint32_t, float>> term_list;
+    term_start.reserve(at.formula_start.size());
+    term_list.reserve(at.formula.size());
     vector<uint32_t> wave(classes, 0);
-    vector<std::pair<uint32_t, float>> stack;
+    vector<std::pair<uint32_t, float>> stack, out;
     for (uint32_t c = 0; c < classes; ++c) {
         if (!at.determined[c]) continue;
-        const uint32_t d = at.determined_index[c];
-        vector<std::pair<uint32_t, float>>& out = terms[d];
+        ISEAM_CHECK(at.determined_index[c] == term_start.size() - 1, ISEAM_STATUS_INTERNAL_ERROR,
+                    "determined classes out of order");
+        out.clear();
         // Depth-first over formulas without real texels.
         stack.assign(1, {c, 1.0f});
         uint32_t w = 0;
@@ -277,6 +282,8 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
         ISEAM_CHECK(n <= ISEAM_MAX_ROW_TERMS, ISEAM_STATUS_LIMIT_EXCEEDED,
                     "a refined texel reads %zu texels, more than %u; use fewer level differences between neighbours",
                     n, ISEAM_MAX_ROW_TERMS);
+        term_list.insert(term_list.end(), out.begin(), out.end());
+        term_start.push_back(uint32_t(term_list.size()));
         wave[c] = w;
     }
 
@@ -312,9 +319,9 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
                 sw.src.push_back(r.src);
                 sw.weights.push_back(1.0f);
             } else {
-                const auto& t = terms[at.determined_index[r.cls]];
-                for (const auto& [src, weight] : t) sw.src.push_back(src), sw.weights.push_back(weight);
-                if (t.size() > 1 || t[0].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += t.size();
+                const uint32_t d = at.determined_index[r.cls], b = term_start[d], e = term_start[d + 1];
+                for (uint32_t q = b; q < e; ++q) sw.src.push_back(term_list[q].first), sw.weights.push_back(term_list[q].second);
+                if (e - b > 1 || term_list[b].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += e - b;
             }
             sw.offsets.push_back(uint32_t(sw.src.size()));
         }

@@ -71,13 +71,26 @@ void validate_stitch_map(const StitchMap& map) {
             ISEAM_CHECK(written[i].first != written[i - 1].first, bad,
                         "stitch map: level %zu writes texel %u twice (waves %u and %u)", l, written[i].first,
                         written[i - 1].second, written[i].second);
-        for (size_t k = 0; k < level.waves.size(); ++k)
-            for (uint32_t s : level.waves[k].src) {
-                auto it = std::lower_bound(written.begin(), written.end(), std::make_pair(s, 0u));
-                ISEAM_CHECK(it == written.end() || it->first != s || it->second < k, bad,
-                            "stitch map: level %zu wave %zu reads texel %u, which wave %u writes", l, k, s,
-                            it == written.end() ? 0u : it->second);
-            }
+        // The wave writing each texel, for the sources' check: a dense table
+        // where it costs less than 8 bytes per written texel over the level,
+        // else a binary search in `written` (levels up to 65536^2 texels).
+        if (n <= 8 * uint64_t(written.size()) + 4096) {
+            vector<uint32_t> writer(n, UINT32_MAX);
+            for (const auto& [dst, wave] : written) writer[dst] = wave;
+            for (size_t k = 0; k < level.waves.size(); ++k)
+                for (uint32_t s : level.waves[k].src)
+                    ISEAM_CHECK(writer[s] == UINT32_MAX || writer[s] < k, bad,
+                                "stitch map: level %zu wave %zu reads texel %u, which wave %u writes", l, k, s,
+                                writer[s]);
+        } else {
+            for (size_t k = 0; k < level.waves.size(); ++k)
+                for (uint32_t s : level.waves[k].src) {
+                    auto it = std::lower_bound(written.begin(), written.end(), std::make_pair(s, 0u));
+                    ISEAM_CHECK(it == written.end() || it->first != s || it->second < k, bad,
+                                "stitch map: level %zu wave %zu reads texel %u, which wave %u writes", l, k, s,
+                                it == written.end() ? 0u : it->second);
+                }
+        }
     }
 }
 
