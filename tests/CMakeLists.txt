@@ -115,6 +115,13 @@ if(ISEAM_WITH_IO)
   target_link_libraries(test_mip_io PRIVATE iseam::iseam PkgConfig::OIIO PkgConfig::CMOCKA)
   add_test(NAME mip_io COMMAND test_mip_io)
   set_tests_properties(mip_io PROPERTIES LABELS "io" TIMEOUT 60)
+  if(ISEAM_SANITIZE)
+    # OpenImageIO 2.4's TextureSystem::destroy() frees its implementation with
+    # the base class's sized delete (ASan: new-delete-type-mismatch inside
+    # libOpenImageIO, not in iseam); that one check is off for this test.
+    set_tests_properties(mip_io PROPERTIES ENVIRONMENT_MODIFICATION
+      "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+  endif()
 endif()
 
 # Shell tests of the command-line tool (tests/cli/*.sh, fixtures written
