@@ -28,13 +28,6 @@ StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t
         for (uint32_t k = seams.start[s] + 1; k < seams.start[s + 1]; ++k) rows.emplace_back(memory_of(seams.texel[k]), src);
     }
     std::sort(rows.begin(), rows.end());
-    StitchMap map;
-    map.filter = filter;
-    map.width = width;
-    map.height = height;
-    StitchLevel level;
-    level.width = width;
-    level.height = height;
     StitchWave wave;
     wave.dst.reserve(rows.size());
     wave.src.reserve(rows.size());
@@ -46,7 +39,20 @@ StitchMap build_uniform_stitch_map(iseam_filter filter, uint32_t width, uint32_t
         wave.weights.push_back(1.0f);
         wave.offsets.push_back(uint32_t(wave.src.size()));
     }
-    if (!wave.dst.empty()) level.waves.push_back(std::move(wave));
+    vector<StitchWave> waves;
+    if (!wave.dst.empty()) waves.push_back(std::move(wave));
+    return checked_stitch_map(filter, width, height, std::move(waves));
+}
+
+StitchMap checked_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, vector<StitchWave> waves) {
+    StitchMap map;
+    map.filter = filter;
+    map.width = width;
+    map.height = height;
+    StitchLevel level;
+    level.width = width;
+    level.height = height;
+    level.waves = std::move(waves);
     map.levels.push_back(std::move(level));
     // A texel written twice would mean two classes share an atlas texel: a
     // coalescing or packing bug, never acceptable output.

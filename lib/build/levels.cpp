@@ -3,7 +3,7 @@
 
 #include "build/parallel.hpp"
 #include "error.hpp"
-#include "map/stitch_map.hpp"
+#include "build/build_stitch_map.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -301,13 +301,7 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
     for (const auto& [dst, c] : writes) rows.push_back({wave[c], dst, c, 0});
     std::sort(rows.begin(), rows.end(),
               [](const Row& a, const Row& b) { return a.wave != b.wave ? a.wave < b.wave : a.dst < b.dst; });
-    StitchMap map;
-    map.filter = filter;
-    map.width = W;
-    map.height = H;
-    StitchLevel level;
-    level.width = W;
-    level.height = H;
+    vector<StitchWave> waves;
     for (size_t i = 0; i < rows.size();) {
         StitchWave sw;
         sw.offsets.push_back(0);
@@ -325,20 +319,10 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
             }
             sw.offsets.push_back(uint32_t(sw.src.size()));
         }
-        level.waves.push_back(std::move(sw));
+        waves.push_back(std::move(sw));
     }
-    map.levels.push_back(std::move(level));
-    try {
-        validate_stitch_map(map);
-    } catch (const Error& e) {
-        fail(ISEAM_STATUS_INTERNAL_ERROR, string("built an invalid stitch map: ") + e.what());
-    }
-    return map;
+    return checked_stitch_map(filter, W, H, std::move(waves));
 }
-
-}  // namespace iseam
-
-namespace iseam {
 
 namespace {
 
