@@ -515,7 +515,7 @@ static iseam_status stitch_map_apply(const iseam_stitch_map* map, uint32_t level
                                      const char* region) {
     return guarded([&] {
         ISEAM_REQUIRE_ARG(map != nullptr);
-        const bool srgb = options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
+        const bool srgb = srgb_of(options);
         const ImageView v = view_of(image);
         const StitchLevel& l = checked_level(map->map, level, v);
         if (!region) return stitch_level_reference(l, v, srgb);

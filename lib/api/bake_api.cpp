@@ -42,7 +42,7 @@ void bake_procedural_into(const Mesh& mesh, iseam_filter filter, const char* pat
 // fails before the new image is written).
 void transfer_into(const Mesh& old_mesh, const iseam_image* old_image, const Mesh& new_mesh, iseam_filter filter,
                    const StitchMap* new_map, const iseam_image* new_image, const iseam_stitch_options* options) {
-    const bool srgb = options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
+    const bool srgb = srgb_of(options);
     check_filter(filter);
     const ImageView from = view_of(old_image, "old image");
     const ImageView to = view_of(new_image, "new image");

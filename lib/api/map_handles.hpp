@@ -24,6 +24,11 @@ void check_image_layout(uint32_t width, uint32_t height, uint32_t channels, isea
 // An iseam_image as a checked ImageView (row_pitch 0: tightly packed).
 iseam::ImageView view_of(const iseam_image* image, const char* what = "image");
 
+// The effective srgb of a stitch's options (NULL: the defaults).
+inline bool srgb_of(const iseam_stitch_options* options) {
+    return iseam::options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
+}
+
 // Level `level` of a map (a StitchMap, or a device map: anything with levels
 // of a width and a height) for an image of width x height: INVALID_ARGUMENT
 // for a level the map lacks, SIZE_MISMATCH for an image of another size.

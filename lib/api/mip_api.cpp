@@ -36,6 +36,8 @@ bool rows_overlap(const ChainLevel& a, const ChainLevel& b) {
     return false;
 }
 
+}  // namespace
+
 ChainLevel chain_level_of(const ImageView& v) {
     ChainLevel c;
     c.width = v.width;
@@ -47,12 +49,6 @@ ChainLevel chain_level_of(const ImageView& v) {
     c.start = uint64_t(reinterpret_cast<uintptr_t>(v.data));
     return c;
 }
-
-bool srgb_option(const iseam_stitch_options* options) {
-    return options_or_defaults(options, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
-}
-
-}  // namespace
 
 void check_chain(const ChainLevel* levels, uint32_t count, const char* function) {
     const ChainLevel& l0 = levels[0];
@@ -75,6 +71,23 @@ void check_chain(const ChainLevel* levels, uint32_t count, const char* function)
                         "%s: levels[%u] and levels[%u] share memory", function, a, b);
 }
 
+void host_chain(const iseam_image* levels, uint32_t count, const char* function, vector<ImageView>& views,
+                vector<ChainLevel>& chain) {
+    ISEAM_CHECK(count >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count is 0 (at least level 0)", function);
+    // count is bounded by the chain of level 0 before anything else is read.
+    const ImageView v0 = view_of(&levels[0], "levels[0]");
+    const uint32_t full = mip_level_count(v0.width, v0.height);
+    ISEAM_CHECK(count <= full, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count %u: a %ux%u image has a chain of %u levels",
+                function, count, v0.width, v0.height, full);
+    views.assign(count, ImageView());
+    chain.assign(count, ChainLevel());
+    for (uint32_t l = 0; l < count; ++l) {
+        views[l] = l == 0 ? v0 : view_of(&levels[l], format("levels[%u]", l).c_str());
+        chain[l] = chain_level_of(views[l]);
+    }
+    check_chain(chain.data(), count, function);
+}
+
 void check_downsample_pair(const ChainLevel& src, const ChainLevel& dst, const char* function) {
     const uint32_t w = mip_side(src.width, 1), h = mip_side(src.height, 1);
     ISEAM_CHECK(dst.width == w && dst.height == h, ISEAM_STATUS_SIZE_MISMATCH,
@@ -93,7 +106,7 @@ uint32_t iseam_mip_level_count(uint32_t width, uint32_t height) { return mip_lev
 iseam_status iseam_image_downsample(const iseam_image* src, const iseam_image* dst,
                                     const iseam_stitch_options* options) {
     return guarded([&] {
-        const bool srgb = srgb_option(options);
+        const bool srgb = srgb_of(options);
         const ImageView s = view_of(src, "src"), d = view_of(dst, "dst");
         check_downsample_pair(chain_level_of(s), chain_level_of(d), "iseam_image_downsample");
         downsample_reference(s, d, srgb);
@@ -105,20 +118,10 @@ iseam_status iseam_stitch_map_apply_mip_chain(const iseam_stitch_map* map, const
     return guarded([&] {
         static const char* const kFunction = "iseam_stitch_map_apply_mip_chain";
         ISEAM_REQUIRE_ARG(map != nullptr && levels != nullptr);
-        const bool srgb = srgb_option(options);
-        ISEAM_CHECK(count >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count is 0 (at least level 0)", kFunction);
-        // count is bounded by the chain of level 0 before anything else is read.
-        const ImageView v0 = view_of(&levels[0], "levels[0]");
-        const uint32_t full = mip_level_count(v0.width, v0.height);
-        ISEAM_CHECK(count <= full, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count %u: a %ux%u image has a chain of %u levels",
-                    kFunction, count, v0.width, v0.height, full);
-        vector<ImageView> views(count);
-        vector<ChainLevel> chain(count);
-        for (uint32_t l = 0; l < count; ++l) {
-            views[l] = l == 0 ? v0 : view_of(&levels[l], format("levels[%u]", l).c_str());
-            chain[l] = chain_level_of(views[l]);
-        }
-        check_chain(chain.data(), count, kFunction);
+        const bool srgb = srgb_of(options);
+        vector<ImageView> views;
+        vector<ChainLevel> chain;
+        host_chain(levels, count, kFunction, views, chain);
         const uint32_t stitched = checked_stitched_levels(map->map, chain.data(), count);
         for (uint32_t l = 0; l < count; ++l) {
             if (l > 0) downsample_reference(views[l - 1], views[l], srgb);

@@ -30,6 +30,15 @@ struct ChainLevel {
 // (INVALID_ARGUMENT). `function` names the call in messages.
 void check_chain(const ChainLevel* levels, uint32_t count, const char* function);
 
+// A host image as a chain level (space NULL, start its address).
+ChainLevel chain_level_of(const iseam::ImageView& v);
+
+// The levels of a chain in host memory, checked: count against level 0's
+// chain before any other level is read, then each level's layout and
+// check_chain. views and chain get one entry per level.
+void host_chain(const iseam_image* levels, uint32_t count, const char* function,
+                iseam::vector<iseam::ImageView>& views, iseam::vector<ChainLevel>& chain);
+
 // src -> dst of one downsample: dst is the next level of src with its
 // channels and format (SIZE_MISMATCH), and the two do not overlap.
 void check_downsample_pair(const ChainLevel& src, const ChainLevel& dst, const char* function);

@@ -39,10 +39,6 @@ void fill_device_info(const opencl::Device& d, iseam_device_info* out) {
     *out = info;
 }
 
-bool srgb_of(const iseam_stitch_options* o) {
-    return options_or_defaults(o, iseam_stitch_options_init, "iseam_stitch_options").srgb != 0;
-}
-
 
 // An iseam_cl_image's geometry, row_pitch resolved, checked like an iseam_image.
 opencl::ImageGeometry geometry_of(const iseam_cl_image& image, const char* what = "iseam_cl_image") {
@@ -216,20 +212,9 @@ iseam_status iseam_runtime_apply_mip_chain(iseam_runtime* runtime, const iseam_d
         static const char* const kFunction = "iseam_runtime_apply_mip_chain";
         ISEAM_REQUIRE_ARG(runtime != nullptr && map != nullptr && levels != nullptr);
         const bool srgb = srgb_of(options);
-        ISEAM_CHECK(count >= 1, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count is 0 (at least level 0)", kFunction);
-        const ImageView v0 = view_of(&levels[0], "levels[0]");
-        const uint32_t full = mip_level_count(v0.width, v0.height);
-        ISEAM_CHECK(count <= full, ISEAM_STATUS_INVALID_ARGUMENT, "%s: count %u: a %ux%u image has a chain of %u levels",
-                    kFunction, count, v0.width, v0.height, full);
-        vector<ImageView> views(count);
-        vector<ChainLevel> chain(count);
-        for (uint32_t l = 0; l < count; ++l) {
-            const ImageView v = l == 0 ? v0 : view_of(&levels[l], format("levels[%u]", l).c_str());
-            views[l] = v;
-            chain[l] = ChainLevel{v.width, v.height, v.channels, v.format, v.row_pitch, nullptr,
-                                  uint64_t(reinterpret_cast<uintptr_t>(v.data))};
-        }
-        check_chain(chain.data(), count, kFunction);
+        vector<ImageView> views;
+        vector<ChainLevel> chain;
+        host_chain(levels, count, kFunction, views, chain);
         const uint32_t stitched = checked_stitched_levels(*map->map, chain.data(), count);
         runtime->rt->apply_mip_chain_host(*map->map, views.data(), count, stitched, srgb);
     });

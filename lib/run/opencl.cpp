@@ -73,6 +73,17 @@ const char* error_name(cl_int e) {
 
 namespace {
 
+// A buffer of one call, released when the call returns, whatever happens,
+// after the queue has finished with it (so host memory it wraps is ours again).
+struct FinishThenRelease {
+    cl_command_queue queue;
+    cl_mem buffer;
+    ~FinishThenRelease() {
+        cl().clFinish(queue);
+        cl().clReleaseMemObject(buffer);
+    }
+};
+
 // Throws ISEAM_STATUS_DEVICE_ERROR naming the call and the OpenCL error, or
 // ISEAM_STATUS_OUT_OF_MEMORY where host or device memory ran out.
 void check(cl_int e, const char* what) {
@@ -655,14 +666,7 @@ void Runtime::apply_host(const DeviceMap& map, uint32_t level, const ImageView& 
     cl_mem buffer = cl().clCreateBuffer(context_, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, g.span(), image.data, &e);
     check(e, "clCreateBuffer(CL_MEM_USE_HOST_PTR image)");
     // Whatever happens, the host memory is ours again before we return.
-    struct Guard {
-        cl_command_queue q;
-        cl_mem b;
-        ~Guard() {
-            cl().clFinish(q);
-            cl().clReleaseMemObject(b);
-        }
-    } guard{queue_, buffer};
+    const FinishThenRelease guard{queue_, buffer};
     launch(map, level, buffer, 0, g, reinterpret_cast<uintptr_t>(image.data), srgb);
     void* p = cl().clEnqueueMapBuffer(queue_, buffer, CL_TRUE, CL_MAP_READ, 0, g.span(), 0, nullptr, nullptr, &e);
     check(e, "clEnqueueMapBuffer(image)");
@@ -763,14 +767,7 @@ void Runtime::apply_mip_chain_host(const DeviceMap& map, const ImageView* levels
     cl_mem buffer = cl().clCreateBuffer(context_, CL_MEM_READ_WRITE, total, nullptr, &e);
     check(e, "clCreateBuffer(MIP chain)");
     // Whatever happens, nothing of ours is in flight when we return.
-    struct Guard {
-        cl_command_queue q;
-        cl_mem b;
-        ~Guard() {
-            cl().clFinish(q);
-            cl().clReleaseMemObject(b);
-        }
-    } guard{queue_, buffer};
+    const FinishThenRelease guard{queue_, buffer};
     for (ChainImage& c : chain) c.buffer = buffer;
     // Host rows have the image's pitch, device rows none: rectangle copies
     // where they differ (the padding of host rows is never written).
