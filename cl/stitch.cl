@@ -10,7 +10,59 @@
  *
  * Each work-item does `per_item` consecutive rows: 1 on GPUs (coalesced), more
  * on CPUs, where a work-item is a loop iteration and a tight loop over rows is
- * what runs fast. */
+ * what runs fast.
+ *
+ * Partial re-stitch (lib/run/regions.hpp): every kernel ends with `pick`,
+ * `pick_base` and `picked`. With pick NULL a launch applies the wave's rows
+ * 0 .. rows-1; otherwise the rows pick[pick_base .. pick_base + picked)
+ * (indices into the wave, from the host), so that a few rows of a map that
+ * stays on the device run without copying them out. A listed index outside
+ * the wave is skipped. */
+/* OpenCL's prefetch() is a no-op in PoCL; on CPU targets its clang front end
+ * has the compiler builtin, which becomes a prefetch instruction. (GPUs launch
+ * one row per work-item and never get here; other targets keep prefetch().) */
+#if defined(__has_builtin) && (defined(__x86_64__) || defined(__aarch64__))
+#if __has_builtin(__builtin_prefetch)
+#define ISEAM_PREFETCH(p, bytes) __builtin_prefetch(p)
+#endif
+#endif
+#ifndef ISEAM_PREFETCH
+#define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
+#endif
+
+/* Listed rows are scattered through the wave and their texels through the
+ * image: a work-item asks for the map entries of the row 2 * ISEAM_AHEAD
+ * places on and for the texels of the row ISEAM_AHEAD places on, so that
+ * several rows' cache misses overlap (hints: they read nothing). */
+#define ISEAM_AHEAD 8u
+ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel, ulong texels, ulong pitch, uint width,
+                                        int tight, __global const uint* map, uint dst_base, uint src_base,
+                                        __global const uint* pick, uint pick_base, uint i, uint end, uint rows) {
+    if (i + 2u * ISEAM_AHEAD < end) {
+        uint far = pick[pick_base + i + 2u * ISEAM_AHEAD];
+        if (far < rows) {
+            ISEAM_PREFETCH(map + dst_base + far, (size_t)4);
+            ISEAM_PREFETCH(map + src_base + far, (size_t)4);
+        }
+    }
+    if (i + ISEAM_AHEAD < end) {
+        uint near = pick[pick_base + i + ISEAM_AHEAD];
+        if (near < rows) {
+            uint d = map[dst_base + near], s = map[src_base + near];
+            if ((ulong)d < texels)
+                ISEAM_PREFETCH(image + (tight ? (ulong)d * pixel : (ulong)(d / width) * pitch + (ulong)(d % width) * pixel),
+                               (size_t)pixel);
+            if ((ulong)s < texels)
+                ISEAM_PREFETCH(image + (tight ? (ulong)s * pixel : (ulong)(s / width) * pitch + (ulong)(s % width) * pixel),
+                               (size_t)pixel);
+        }
+    }
+}
+#define ISEAM_PICK_PARAMS __global const uint *pick, uint pick_base, uint picked
+ISEAM_INLINE uint iseam_items(__global const uint* pick, uint picked, uint rows) { return pick ? picked : rows; }
+ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
+    return pick ? pick[pick_base + i] : i;
+}
 
 /* Copy waves on tightly packed rows (pitch = width * pixel, the common case):
  * the image is an array of UNIT_T (the largest of 4, 2, 1 bytes dividing the
@@ -20,11 +72,16 @@
  * arithmetic and no division: this loop is a bare gather, as fast as one. */
 #define ISEAM_COPY_TIGHT_KERNEL(NAME, UNIT_T)                                                                      \
     __kernel void NAME(__global UNIT_T* image, ulong base_units, ulong texels, uint units, __global const uint* map, \
-                       uint dst_base, uint src_base, uint rows, uint per_item) {                                  \
+                       uint dst_base, uint src_base, uint rows, uint per_item, ISEAM_PICK_PARAMS) {               \
         image += base_units;                                                                                       \
         uint first = (uint)get_global_id(0) * per_item;                                                            \
-        uint end = min(first + per_item, rows);                                                                    \
-        for (uint r = first; r < end; ++r) {                                                                       \
+        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                         \
+        for (uint i = first; i < end; ++i) {                                                                       \
+            uint r = iseam_row(pick, pick_base, i);                                                                \
+            if (r >= rows) continue;                                                                               \
+            if (pick)                                                                                              \
+                iseam_prefetch_picked((__global const uchar*)image, units * (uint)sizeof(UNIT_T), texels, 0, 0, 1,  \
+                                      map, dst_base, src_base, pick, pick_base, i, end, rows);                     \
             uint d = map[dst_base + r], s = map[src_base + r];                                                     \
             if ((ulong)d >= texels || (ulong)s >= texels) continue;                                                \
             __global UNIT_T* out = image + (ulong)d * units;                                                       \
@@ -48,11 +105,16 @@ ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_4, uint)
 #define ISEAM_COPY_KERNEL(NAME, UNIT_T)                                                                          \
     __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
                        uint pixel, uint units, __global const uint* map, uint dst_base,                          \
-                       uint src_base, uint rows, uint per_item) {                                                \
+                       uint src_base, uint rows, uint per_item, ISEAM_PICK_PARAMS) {                             \
         image += base;                                                                                            \
         uint first = (uint)get_global_id(0) * per_item;                                                           \
-        uint end = min(first + per_item, rows);                                                                   \
-        for (uint r = first; r < end; ++r) {                                                                      \
+        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                        \
+        for (uint i = first; i < end; ++i) {                                                                      \
+            uint r = iseam_row(pick, pick_base, i);                                                               \
+            if (r >= rows) continue;                                                                              \
+            if (pick)                                                                                             \
+                iseam_prefetch_picked(image, pixel, texels, pitch, width, 0, map, dst_base, src_base, pick,       \
+                                      pick_base, i, end, rows);                                                   \
             long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \
             long s = iseam_texel_offset(map[src_base + r], width, texels, pitch, pixel, limit);                   \
             if (d < 0 || s < 0) continue;                                                                          \
@@ -118,18 +180,6 @@ ISEAM_INLINE void iseam_weighted_row(__global uchar* image, ulong limit, uint wi
  * for its cache misses. So a work-item doing many rows asks for the sources
  * of the row ISEAM_AHEAD places ahead (its first 8 terms; a hint: it reads
  * nothing). */
-#define ISEAM_AHEAD 8u
-/* OpenCL's prefetch() is a no-op in PoCL; on CPU targets its clang front end
- * has the compiler builtin, which becomes a prefetch instruction. (GPUs launch
- * one row per work-item and never get here; other targets keep prefetch().) */
-#if defined(__has_builtin) && (defined(__x86_64__) || defined(__aarch64__))
-#if __has_builtin(__builtin_prefetch)
-#define ISEAM_PREFETCH(p, bytes) __builtin_prefetch(p)
-#endif
-#endif
-#ifndef ISEAM_PREFETCH
-#define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
-#endif
 ISEAM_INLINE void iseam_prefetch_row(__global const uchar* image, ulong limit, uint width, ulong texels, ulong pitch,
                                      uint pixel, __global const uint* map, uint off_base, uint src_base, uint r,
                                      uint terms) {
@@ -144,14 +194,19 @@ ISEAM_INLINE void iseam_prefetch_row(__global const uchar* image, ulong limit, u
     __kernel void NAME(__global uchar* image, ulong base, ulong limit, uint width, ulong texels, ulong pitch,     \
                        uint pixel, uint channels, int srgb, __global const uint* map,                            \
                        uint dst_base, uint off_base, uint src_base, uint weight_base, uint rows, uint terms,     \
-                       __global const float* lut, uint per_item) {                                               \
+                       __global const float* lut, uint per_item, ISEAM_PICK_PARAMS) {                            \
         image += base;                                                                                            \
         uint first = (uint)get_global_id(0) * per_item;                                                           \
-        uint end = min(first + per_item, rows);                                                                   \
-        for (uint r = first; r < end; ++r) {                                                                      \
-            if (r + ISEAM_AHEAD < end)                                                                            \
-                iseam_prefetch_row(image, limit, width, texels, pitch, pixel, map, off_base, src_base,           \
-                                   r + ISEAM_AHEAD, terms);                                                       \
+        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                        \
+        for (uint i = first; i < end; ++i) {                                                                      \
+            uint r = iseam_row(pick, pick_base, i);                                                               \
+            if (r >= rows) continue;                                                                              \
+            if (i + ISEAM_AHEAD < end) {                                                                          \
+                uint ahead = iseam_row(pick, pick_base, i + ISEAM_AHEAD);                                         \
+                if (ahead < rows)                                                                                 \
+                    iseam_prefetch_row(image, limit, width, texels, pitch, pixel, map, off_base, src_base,       \
+                                       ahead, terms);                                                             \
+            }                                                                                                     \
             iseam_weighted_row(image, limit, width, texels, pitch, pixel, channels, srgb, map, dst_base,         \
                                off_base, src_base, weight_base, r, terms, lut, FORMAT);                           \
         }                                                                                                         \
@@ -176,14 +231,17 @@ ISEAM_INLINE uchar iseam_encode_u8(float acc, int srgb_c, __global const float* 
 __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_units, ulong texels, int srgb,
                                           __global const uint* map, uint dst_base, uint off_base, uint src_base,
                                           uint weight_base, uint rows, uint terms, __global const float* lut,
-                                          uint per_item) {
+                                          uint per_item, ISEAM_PICK_PARAMS) {
     image += base_units;
     const uint colour = srgb ? LUT_SRGB_DECODE : LUT_UNORM8;
     uint first = (uint)get_global_id(0) * per_item;
-    uint end = min(first + per_item, rows);
-    for (uint r = first; r < end; ++r) {
-        if (r + ISEAM_AHEAD < end) {
-            uint a0 = map[off_base + r + ISEAM_AHEAD], a1 = min(min(map[off_base + r + ISEAM_AHEAD + 1u], terms), a0 + 8u);
+    uint end = min(first + per_item, iseam_items(pick, picked, rows));
+    for (uint i = first; i < end; ++i) {
+        uint r = iseam_row(pick, pick_base, i);
+        if (r >= rows) continue;
+        uint ahead = i + ISEAM_AHEAD < end ? iseam_row(pick, pick_base, i + ISEAM_AHEAD) : rows;
+        if (ahead < rows) {
+            uint a0 = map[off_base + ahead], a1 = min(min(map[off_base + ahead + 1u], terms), a0 + 8u);
             for (uint k = a0; k < a1; ++k) {
                 uint s = map[src_base + k];
                 if ((ulong)s < texels) ISEAM_PREFETCH(image + s, (size_t)4);

@@ -520,7 +520,7 @@ static iseam_status stitch_map_apply(const iseam_stitch_map* map, uint32_t level
         const StitchLevel& l = checked_level(map->map, level, v);
         if (!region) return stitch_level_reference(l, v, srgb);
         const vector<TexelRect> r = checked_rects(rects, rect_count, l.width, l.height, region);
-        const vector<WaveRows> rows = map->regions.get(map->map, level).select(l, r);
+        const RowSelection rows = map->regions.get(map->map, level).select(r);
         stitch_level_reference(l, v, srgb, &rows);
     });
 }

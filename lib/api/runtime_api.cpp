@@ -165,7 +165,7 @@ iseam_status iseam_runtime_apply_region(iseam_runtime* runtime, const iseam_devi
         // kernels reproduce bit for bit. Through the device, a few thousand
         // rows would cost a transfer of the whole image each way (GPUs) or
         // the fixed cost of a launch (CPU devices), more than the rows.
-        const vector<WaveRows> rows = host.index->select(l, r);
+        const RowSelection rows = host.index->select(r);
         stitch_level_reference(l, v, srgb, &rows);
     });
 }
@@ -192,16 +192,10 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
         const StitchLevel& l = host.level;
         const vector<TexelRect> r =
             checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
-        // The selected rows as a map of their own, uploaded and run with the
-        // usual kernels; released at once (OpenCL keeps it until the kernels
-        // that use it have run).
-        StitchMap selection;
-        selection.filter = ISEAM_FILTER_BILINEAR;  // the kernels do not read it
-        selection.width = l.width;
-        selection.height = l.height;
-        selection.levels.push_back(select_rows(l, host.index->select(l, r)));
-        const std::unique_ptr<opencl::DeviceMap> device(runtime->rt->upload(selection));
-        runtime->rt->apply_buffer(*device, 0, static_cast<cl_mem>(image->buffer), image->offset, g, srgb);
+        // The map stays on the device: only the selected rows' indices go there.
+        const RowSelection rows = host.index->select(r);
+        runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset, g, srgb,
+                                  &rows);
     });
 }
 

@@ -21,7 +21,7 @@ namespace opencl {
     X(clGetDeviceInfo) X(clGetKernelWorkGroupInfo) X(clGetMemObjectInfo) X(clGetPlatformIDs)              \
     X(clGetPlatformInfo) X(clGetProgramBuildInfo) X(clReleaseCommandQueue) X(clReleaseContext)           \
     X(clReleaseKernel) X(clReleaseMemObject) X(clReleaseProgram) X(clRetainCommandQueue)                 \
-    X(clRetainContext) X(clSetKernelArg)
+    X(clRetainContext) X(clSetKernelArg) X(clWaitForEvents) X(clReleaseEvent)
 
 // The entry points, named as the functions they point to.
 struct Api {

@@ -452,6 +452,8 @@ void Runtime::init_program() {
 
 Runtime::~Runtime() {
     if (queue_) cl().clFinish(queue_);
+    if (pick_written_) cl().clReleaseEvent(pick_written_);
+    if (pick_) cl().clReleaseMemObject(pick_);
     for (cl_kernel k : copy_)
         if (k) cl().clReleaseKernel(k);
     for (cl_kernel k : copy_tight_)
@@ -570,8 +572,32 @@ void Runtime::check_level(const DeviceMap& map, uint32_t level, const ImageGeome
     // The image's layout was checked at the barrier (api/map_handles.hpp check_image_layout).
 }
 
+void Runtime::write_pick(const RowSelection& rows) {
+    if (pick_written_) {  // the previous write has long run; its host copy is free again
+        const cl_int e = cl().clWaitForEvents(1, &pick_written_);
+        cl().clReleaseEvent(pick_written_);
+        pick_written_ = nullptr;
+        check(e, "clWaitForEvents(partial re-stitch rows)");
+    }
+    if (rows.rows.empty()) return;
+    if (rows.rows.size() > pick_capacity_) {
+        if (pick_) cl().clReleaseMemObject(pick_);  // kept by OpenCL until the launches using it have run
+        pick_ = nullptr;
+        pick_capacity_ = 0;
+        const size_t capacity = std::max<size_t>(4096, rows.rows.size() + rows.rows.size() / 2);
+        cl_int e = CL_SUCCESS;
+        pick_ = cl().clCreateBuffer(context_, CL_MEM_READ_ONLY, capacity * 4, nullptr, &e);
+        check(e, "clCreateBuffer(partial re-stitch rows)");
+        pick_capacity_ = capacity;
+    }
+    pick_host_.assign(rows.rows.begin(), rows.rows.end());
+    check(cl().clEnqueueWriteBuffer(queue_, pick_, CL_FALSE, 0, pick_host_.size() * 4, pick_host_.data(), 0,
+                                    nullptr, &pick_written_),
+          "clEnqueueWriteBuffer(partial re-stitch rows)");
+}
+
 void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
-                     size_t alignment_hint, bool srgb) {
+                     size_t alignment_hint, bool srgb, const RowSelection* rows) {
     const DeviceLevel& l = map.levels[level];
     const cl_ulong base = offset, limit = g.span(), pitch = g.row_pitch;
     const cl_ulong texels = cl_ulong(g.width) * g.height;
@@ -587,8 +613,11 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
     // words directly (limit then covers exactly texels * pixel bytes).
     const bool tight = pitch == cl_ulong(width) * pixel && limit == texels * pixel;
     const cl_uint per_item = rows_per_item_;
-    for (const DeviceWave& w : l.waves) {
-        if (w.rows == 0) continue;
+    if (rows) write_pick(*rows);
+    for (size_t wave = 0; wave < l.waves.size(); ++wave) {
+        const DeviceWave& w = l.waves[wave];
+        const size_t launched = rows ? rows->wave_size(wave) : w.rows;
+        if (launched == 0) continue;
         // The kernels trust the bases and counts (they check the map's values):
         // upload() laid the buffer out, so this holds by construction.
         const uint64_t end = w.copies ? uint64_t(w.src_base) + w.rows : uint64_t(w.weight_base) + w.terms;
@@ -610,6 +639,12 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, pitch);
             set_arg(k, i++, pixel);
         };
+        // cl/stitch.cl ISEAM_PICK_PARAMS: NULL, or this wave's part of pick_
+        auto set_pick = [&] {
+            check(cl().clSetKernelArg(k, i++, sizeof(cl_mem), rows ? &pick_ : nullptr), "clSetKernelArg(pick)");
+            set_arg(k, i++, cl_uint(rows ? rows->wave_begin[wave] : 0));
+            set_arg(k, i++, cl_uint(launched));
+        };
         set_arg(k, i++, image);
         if (w.copies) {
             if (tight) {
@@ -624,6 +659,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
             set_arg(k, i++, per_item);
+            set_pick();
         } else {
             if (rgba8_words) {  // the image as 4-byte words: no geometry beyond the texel count
                 set_arg(k, i++, cl_ulong(base >> 2));
@@ -642,9 +678,10 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             set_arg(k, i++, cl_uint(w.terms));
             set_arg(k, i++, lut_);
             set_arg(k, i++, per_item);
+            set_pick();
         }
         const size_t local = local_size_;
-        const size_t items = (size_t(w.rows) + per_item - 1) / per_item;
+        const size_t items = (launched + per_item - 1) / per_item;
         const size_t global = (items + local - 1) / local * local;
         check(cl().clEnqueueNDRangeKernel(queue_, k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
               w.copies ? "clEnqueueNDRangeKernel(stitch copy)" : "clEnqueueNDRangeKernel(stitch weighted)");
@@ -692,11 +729,11 @@ void Runtime::check_buffer(cl_mem buffer, size_t offset, const ImageGeometry& g)
 }
 
 void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
-                           const ImageGeometry& g, bool srgb) {
+                           const ImageGeometry& g, bool srgb, const RowSelection* rows) {
     ISEAM_CHECK(buffer != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_cl_image.buffer is NULL");
     check_level(map, level, g);
     check_buffer(buffer, offset, g);
-    launch(map, level, buffer, offset, g, 0, srgb);
+    launch(map, level, buffer, offset, g, 0, srgb, rows);
     check(cl().clFlush(queue_), "clFlush");
 }
 

@@ -118,9 +118,11 @@ public:
     // Host memory: wraps it in a CL_MEM_USE_HOST_PTR buffer (no copy on CPU
     // devices), runs the waves and waits until the image holds the result.
     void apply_host(const DeviceMap& map, uint32_t level, const ImageView& image, bool srgb);
-    // Application buffer: enqueues and returns.
+    // Application buffer: enqueues and returns. rows: only these rows of each
+    // wave (partial re-stitch; the map stays on the device, the indices are
+    // written to a buffer the runtime keeps), NULL for all.
     void apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
-                      const ImageGeometry& image, bool srgb);
+                      const ImageGeometry& image, bool srgb, const RowSelection* rows = nullptr);
     // MIP chains (iseam.h "MIP chains"): level 0 stitched, then level l
     // (0 < l < count) downsampled from level l - 1 (cl/mip.cl) and, while
     // l < stitched, stitched with level l of map. The levels' sizes, formats
@@ -156,7 +158,11 @@ private:
     void enqueue_chain(const DeviceMap& map, const ChainImage* levels, uint32_t count, uint32_t stitched, bool srgb);
     void downsample(const ChainImage& src, const ChainImage& dst, bool srgb);
     void launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
-                size_t alignment_hint, bool srgb);
+                size_t alignment_hint, bool srgb, const RowSelection* rows = nullptr);
+    // rows->rows into pick_ (grown as needed), without waiting: the write
+    // reads pick_host_ until pick_written_ completes; the queue is in-order,
+    // so it runs after the launches that read the previous selection.
+    void write_pick(const RowSelection& rows);
 
     Device device_;
     cl_context context_ = nullptr;
@@ -170,6 +176,10 @@ private:
     cl_kernel weighted_[4] = {nullptr, nullptr, nullptr, nullptr};  // by iseam_format
     cl_kernel weighted_rgba8_tight_ = nullptr;  // RGBA8, pitch = width * 4, 4-byte aligned
     cl_kernel downsample_[4] = {nullptr, nullptr, nullptr, nullptr};  // cl/mip.cl, by iseam_format
+    cl_mem pick_ = nullptr;  // the last partial re-stitch's row indices (cl/stitch.cl "pick")
+    size_t pick_capacity_ = 0;  // in uints
+    vector<uint32_t> pick_host_;
+    cl_event pick_written_ = nullptr;
     size_t local_size_ = 64;
     cl_uint rows_per_item_ = 1;  // consecutive rows per work-item (cl/stitch.cl)
     size_t local_size_max_ = 1;  // CL_KERNEL_WORK_GROUP_SIZE over the kernels

@@ -80,16 +80,30 @@ struct AllRows {
 };
 struct ListedRows {
     static constexpr bool kScattered = true;
-    const WaveRows& rows;
-    size_t size() const { return rows.size(); }
+    const uint32_t* rows;
+    size_t n;
+    size_t size() const { return n; }
     uint32_t operator[](size_t i) const { return rows[i]; }
 };
 
 // Copy rows with the pixel size known at compile time for the common sizes,
 // so each copy is a load and a store rather than a call to memmove.
+// Listed rows (partial re-stitch) are scattered through the wave and the
+// image: ask for their map entries and, nearer, their texels ahead (hints).
 template <size_t N, class Rows, class At>
 void copy_rows_n(const StitchWave& wave, const Rows& rows, At at) {
-    for (size_t i = 0; i < rows.size(); ++i) std::memcpy(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), N);
+    constexpr size_t kAhead = 8;
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (Rows::kScattered && i + 2 * kAhead < rows.size()) {
+            prefetch(&wave.dst[rows[i + 2 * kAhead]]);
+            prefetch(&wave.src[rows[i + 2 * kAhead]]);
+        }
+        if (Rows::kScattered && i + kAhead < rows.size()) {
+            prefetch(at(wave.dst[rows[i + kAhead]]));
+            prefetch(at(wave.src[rows[i + kAhead]]));
+        }
+        std::memcpy(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), N);
+    }
 }
 
 template <class Rows, class At>
@@ -153,7 +167,7 @@ void weighted_rows(const StitchWave& wave, const Rows& rows, size_t pixel, const
 
 }  // namespace
 
-void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb, const vector<WaveRows>* rows) {
+void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool srgb, const RowSelection* rows) {
     // The image was checked at the barrier (api/map_handles.hpp view_of).
     const size_t pixel = image.pixel_size();
     const size_t pitch = image.row_pitch;
@@ -169,8 +183,10 @@ void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool 
 
     for (size_t wv = 0; wv < lv.waves.size(); ++wv) {
         const StitchWave& wave = lv.waves[wv];
-        if (rows) {
-            weighted_rows(wave, ListedRows{(*rows)[wv]}, pixel, conv, image.channels, at);
+        if (rows && rows->copies[wv]) {
+            copy_rows(wave, ListedRows{rows->wave_rows(wv), rows->wave_size(wv)}, pixel, at);
+        } else if (rows) {
+            weighted_rows(wave, ListedRows{rows->wave_rows(wv), rows->wave_size(wv)}, pixel, conv, image.channels, at);
         } else if (wave.copies_only() && wave.src.size() == wave.dst.size()) {
             copy_rows(wave, AllRows{wave.dst.size()}, pixel, at);
         } else {

@@ -15,6 +15,6 @@ namespace iseam {
 // layout (view_of, checked_level at the ABI barrier).
 // rows: only these rows of each wave (partial re-stitch), NULL for all.
 void stitch_level_reference(const StitchLevel& level, const ImageView& image, bool srgb,
-                            const vector<WaveRows>* rows = nullptr);
+                            const RowSelection* rows = nullptr);
 
 }  // namespace iseam

@@ -13,7 +13,10 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     const uint32_t tiles_y = (level.height + (1u << kTileShift) - 1) >> kTileShift;
     const size_t tiles = size_t(tiles_x_) * tiles_y;
     wave_begin_.push_back(0);
-    for (const StitchWave& w : level.waves) wave_begin_.push_back(wave_begin_.back() + uint32_t(w.dst.size()));
+    for (const StitchWave& w : level.waves) {
+        wave_begin_.push_back(wave_begin_.back() + uint32_t(w.dst.size()));
+        wave_copies_.push_back(w.copies_only() && w.src.size() == w.dst.size());
+    }
     // Every texel a row touches (its destination and sources) as an entry of
     // that texel's tile: the row and the texel's place in the tile, so that a
     // selection tests texels without reading the rows. Two passes (count,
@@ -76,12 +79,29 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     for (const auto& e : edges) dep_rows_[next[e.first]++] = e.second;
 }
 
-vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<TexelRect>& rects) const {
-    // Selected rows as a bit set over the level's rows (no sorting; rows come
-    // out in wave order, ascending within a wave).
+RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
+    // A clear mark set from the pool (or a new one).
+    std::unique_ptr<Marks> marks;
+    {
+        std::lock_guard<std::mutex> lock(marks_mutex_);
+        if (!free_marks_.empty()) {
+            marks = std::move(free_marks_.back());
+            free_marks_.pop_back();
+        }
+    }
     const uint32_t rows = wave_begin_.back();
-    vector<uint64_t> selected((size_t(rows) + 63) / 64, 0);
-    auto mark = [&](uint32_t g) { selected[g >> 6] |= uint64_t(1) << (g & 63); };
+    if (!marks) {
+        marks.reset(new Marks);
+        marks->words.assign((size_t(rows) + 63) / 64, 0);
+        marks->summary.assign((marks->words.size() + 63) / 64, 0);
+    }
+    uint64_t* words = marks->words.data();
+    uint64_t* summary = marks->summary.data();
+    auto mark = [&](uint32_t g) {
+        const uint32_t word = g >> 6;
+        if (!words[word]) summary[word >> 6] |= uint64_t(1) << (word & 63);
+        words[word] |= uint64_t(1) << (g & 63);
+    };
 
     // Seeds: the rows with a texel in a rect, from the entries of the tiles it
     // overlaps (all of a tile inside the rect, else each entry's texel tested
@@ -105,24 +125,34 @@ vector<WaveRows> RegionIndex::select(const StitchLevel& level, const vector<Texe
             }
     }
 
-    // Closure, wave by wave: a selected row's readers (all in later waves,
-    // so at bits not yet visited) are selected too.
-    vector<WaveRows> out(level.waves.size());
-    for (size_t w = 0; w < level.waves.size(); ++w) {
-        const uint32_t begin = wave_begin_[w], end = wave_begin_[w + 1];
-        for (uint32_t word = begin >> 6; begin < end && word <= (end - 1) >> 6; ++word) {
-            uint64_t in_wave = ~uint64_t(0);  // this word's bits of rows [begin, end)
-            if (word == begin >> 6) in_wave &= ~uint64_t(0) << (begin & 63);
-            if (word == (end - 1) >> 6 && (end & 63)) in_wave &= (uint64_t(1) << (end & 63)) - 1;
-            uint64_t bits = selected[word] & in_wave;
-            while (bits) {
-                const uint32_t g = word * 64 + uint32_t(count_trailing_zeros(bits));
-                bits &= bits - 1;
-                out[w].push_back(g - begin);
+    // The marked rows in ascending order, taking each lowest bit first and
+    // clearing it: a row's readers, marked on the way, lie in later waves,
+    // so at higher bits the walk has not passed yet (the closure). The walk
+    // leaves every word clear for the next call.
+    RowSelection out;
+    out.copies = wave_copies_;
+    out.wave_begin.assign(1, 0);
+    uint32_t wave = 0;
+    for (size_t s = 0; s < marks->summary.size(); ++s)
+        while (summary[s]) {
+            const uint32_t word = uint32_t(s * 64 + size_t(count_trailing_zeros(summary[s])));
+            summary[s] &= summary[s] - 1;
+            while (words[word]) {
+                const uint32_t g = word * 64 + uint32_t(count_trailing_zeros(words[word]));
+                words[word] &= words[word] - 1;
+                while (g >= wave_begin_[wave + 1]) {
+                    out.wave_begin.push_back(uint32_t(out.rows.size()));
+                    ++wave;
+                }
+                out.rows.push_back(g - wave_begin_[wave]);
+                if (wave + 2 == wave_begin_.size()) continue;  // the last wave's rows have no readers
                 for (uint32_t i = dep_offsets_[g]; i < dep_offsets_[g + 1]; ++i) mark(dep_rows_[i]);
             }
         }
-    }
+    while (out.wave_begin.size() < wave_begin_.size()) out.wave_begin.push_back(uint32_t(out.rows.size()));
+
+    std::lock_guard<std::mutex> lock(marks_mutex_);
+    free_marks_.push_back(std::move(marks));
     return out;
 }
 
@@ -138,27 +168,6 @@ vector<TexelRect> checked_rects(const iseam_rect* rects, size_t count, uint32_t 
                     "%s: rectangle %zu (x %u, y %u, %u x %u) is not inside the %ux%u image", what, i, r.x, r.y,
                     r.width, r.height, width, height);
         out[i] = {r.x, r.y, r.width, r.height};
-    }
-    return out;
-}
-
-StitchLevel select_rows(const StitchLevel& level, const vector<WaveRows>& rows) {
-    StitchLevel out;
-    out.width = level.width;
-    out.height = level.height;
-    for (size_t w = 0; w < level.waves.size(); ++w) {
-        if (rows[w].empty()) continue;  // an empty wave orders nothing
-        const StitchWave& in = level.waves[w];
-        StitchWave s;
-        s.offsets.push_back(0);
-        for (uint32_t r : rows[w]) {
-            s.dst.push_back(in.dst[r]);
-            s.src.insert(s.src.end(), in.src.begin() + in.offsets[r], in.src.begin() + in.offsets[r + 1]);
-            s.weights.insert(s.weights.end(), in.weights.begin() + in.offsets[r],
-                             in.weights.begin() + in.offsets[r + 1]);
-            s.offsets.push_back(uint32_t(s.src.size()));
-        }
-        out.waves.push_back(std::move(s));
     }
     return out;
 }

@@ -20,26 +20,44 @@ struct TexelRect {
     uint32_t x = 0, y = 0, width = 0, height = 0;
 };
 
-// Rows of one wave, as indices into the wave, ascending.
-using WaveRows = vector<uint32_t>;
+// The rows a partial re-stitch applies: for wave w, the indices into that
+// wave rows[wave_begin[w] .. wave_begin[w + 1]), ascending.
+struct RowSelection {
+    vector<uint32_t> rows;
+    vector<uint32_t> wave_begin;  // waves + 1 entries
+    vector<uint8_t> copies;       // per wave: copy rows only, src[r] the row's source
+    size_t wave_size(size_t w) const { return wave_begin[w + 1] - wave_begin[w]; }
+    const uint32_t* wave_rows(size_t w) const { return rows.data() + wave_begin[w]; }
+};
 
 // Built once per level (O(terms)): for each 32 x 32 tile the rows with a
 // texel in it and, per row, the rows of later waves that read its destination.
 class RegionIndex : public Allocated {
 public:
     explicit RegionIndex(const StitchLevel& level);
-    // The selection for rects (each inside the level, checked by the caller),
-    // one WaveRows per wave. Costs O(rows touching the rects' tiles + the
-    // closure), not O(map).
-    vector<WaveRows> select(const StitchLevel& level, const vector<TexelRect>& rects) const;
+    // The selection for rects (each inside the level, checked by the caller).
+    // Costs O(rows touching the rects' tiles + the closure), not O(map):
+    // the bit sets it marks rows in are kept between calls and left clear.
+    RowSelection select(const vector<TexelRect>& rects) const;
 
 private:
+    // Selected rows as bits over the level's global rows, and one summary bit
+    // per word of them that may be non-zero; all zero between calls.
+    struct Marks {
+        vector<uint64_t> words, summary;
+    };
     static constexpr uint32_t kTileShift = 5;  // 32 x 32 texels
     uint32_t width_ = 0, tiles_x_ = 0;
     vector<uint32_t> wave_begin_;                 // wave w's rows are the global rows [begin[w], begin[w+1])
+    vector<uint8_t> wave_copies_;                 // RowSelection::copies
     vector<uint32_t> tile_offsets_, tile_rows_;   // tile -> entries: the global row of each texel in it
     vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x
     vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
+    // Clear mark sets for select(), one per call running at once (a handle
+    // may be read from several threads); a set an exception interrupted is
+    // dropped, not returned.
+    mutable std::mutex marks_mutex_;
+    mutable vector<std::unique_ptr<Marks>> free_marks_;
 };
 
 // Each level's RegionIndex, built on first use; thread-safe (a handle may be
@@ -57,9 +75,5 @@ private:
 // message: the function), as TexelRects.
 vector<TexelRect> checked_rects(const iseam_rect* rects, size_t count, uint32_t width, uint32_t height,
                                 const char* what);
-
-// A level with only the selected rows of each wave (the OpenCL path uploads
-// it and runs the usual kernels on it).
-StitchLevel select_rows(const StitchLevel& level, const vector<WaveRows>& rows);
 
 }  // namespace iseam
