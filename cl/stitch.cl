@@ -30,6 +30,12 @@
 #define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
 #endif
 
+#define ISEAM_PICK_PARAMS __global const uint *pick, uint pick_base, uint picked
+ISEAM_INLINE uint iseam_items(__global const uint* pick, uint picked, uint rows) { return pick ? picked : rows; }
+ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
+    return pick ? pick[pick_base + i] : i;
+}
+
 /* Listed rows are scattered through the wave and their texels through the
  * image: a work-item asks for the map entries of the row 2 * ISEAM_AHEAD
  * places on and for the texels of the row ISEAM_AHEAD places on, so that
@@ -38,7 +44,7 @@
 ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel, ulong texels, ulong pitch, uint width,
                                         int tight, __global const uint* map, uint dst_base, uint src_base,
                                         __global const uint* pick, uint pick_base, uint i, uint end, uint rows) {
-    if (i + 2u * ISEAM_AHEAD < end) {
+    if (pick && i + 2u * ISEAM_AHEAD < end) {
         uint far = pick[pick_base + i + 2u * ISEAM_AHEAD];
         if (far < rows) {
             ISEAM_PREFETCH(map + dst_base + far, (size_t)4);
@@ -46,7 +52,7 @@ ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel,
         }
     }
     if (i + ISEAM_AHEAD < end) {
-        uint near = pick[pick_base + i + ISEAM_AHEAD];
+        uint near = iseam_row(pick, pick_base, i + ISEAM_AHEAD);
         if (near < rows) {
             uint d = map[dst_base + near], s = map[src_base + near];
             if ((ulong)d < texels)
@@ -57,11 +63,6 @@ ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel,
                                (size_t)pixel);
         }
     }
-}
-#define ISEAM_PICK_PARAMS __global const uint *pick, uint pick_base, uint picked
-ISEAM_INLINE uint iseam_items(__global const uint* pick, uint picked, uint rows) { return pick ? picked : rows; }
-ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
-    return pick ? pick[pick_base + i] : i;
 }
 
 /* Copy waves on tightly packed rows (pitch = width * pixel, the common case):
@@ -79,7 +80,7 @@ ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
         for (uint i = first; i < end; ++i) {                                                                       \
             uint r = iseam_row(pick, pick_base, i);                                                                \
             if (r >= rows) continue;                                                                               \
-            if (pick)                                                                                              \
+            if (1)                                                                                                 \
                 iseam_prefetch_picked((__global const uchar*)image, units * (uint)sizeof(UNIT_T), texels, 0, 0, 1,  \
                                       map, dst_base, src_base, pick, pick_base, i, end, rows);                     \
             uint d = map[dst_base + r], s = map[src_base + r];                                                     \
@@ -112,7 +113,7 @@ ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_4, uint)
         for (uint i = first; i < end; ++i) {                                                                      \
             uint r = iseam_row(pick, pick_base, i);                                                               \
             if (r >= rows) continue;                                                                              \
-            if (pick)                                                                                             \
+            if (1)                                                                                                \
                 iseam_prefetch_picked(image, pixel, texels, pitch, width, 0, map, dst_base, src_base, pick,       \
                                       pick_base, i, end, rows);                                                   \
             long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \

@@ -288,6 +288,36 @@ static void pipeline_map_random_rectangles(void** state) {
     model_free(&model);
 }
 
+/* An adaptive build (per-facet levels 0-2): weighted rows in several waves
+ * from the pipeline, so the closure over later waves on real maps. */
+static void adaptive_map_random_rectangles(void** state) {
+    (void)state;
+    g_cases_with_work = 0;
+    model_mesh model;
+    assert_int_equal(model_cube_sphere(4, &model), 0);
+    iseam_mesh_desc d = model_desc(&model);
+    uint8_t* levels = malloc(d.facet_count);
+    assert_non_null(levels);
+    for (size_t f = 0; f < d.facet_count; ++f) levels[f] = (uint8_t)((f * 7 + f / 5) % 3);
+    iseam_build_options o;
+    iseam_build_options_init(&o);
+    o.filter = ISEAM_FILTER_BILINEAR;
+    o.facet_levels = levels;
+    o.facet_level_count = d.facet_count;
+    o.max_level = 2;
+    iseam_atlas* atlas = NULL;
+    expect_ok(iseam_atlas_build(&d, &o, &atlas), "iseam_atlas_build");
+    assert_true(iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), 0) > 1);
+    random_regions_every_format(iseam_atlas_stitch_map(atlas), 1, iseam_atlas_width(atlas), iseam_atlas_height(atlas),
+                                2);
+    printf("adaptive map %ux%u: %d cases rewrote texels\n", iseam_atlas_width(atlas), iseam_atlas_height(atlas),
+           g_cases_with_work);
+    assert_true(g_cases_with_work > 5);
+    iseam_atlas_destroy(atlas);
+    free(levels);
+    model_free(&model);
+}
+
 static void bad_rectangles_are_refused_and_the_image_untouched(void** state) {
     (void)state;
     crafted_map cm = craft_map(20, 10, 1, 2, 2, 0.3);
@@ -358,6 +388,7 @@ int main(void) {
         cmocka_unit_test(crafted_maps_random_rectangles),
         cmocka_unit_test(rectangles_on_texels_later_waves_read),
         cmocka_unit_test(pipeline_map_random_rectangles),
+        cmocka_unit_test(adaptive_map_random_rectangles),
         cmocka_unit_test(bad_rectangles_are_refused_and_the_image_untouched),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);

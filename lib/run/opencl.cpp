@@ -579,18 +579,20 @@ void Runtime::write_pick(const RowSelection& rows) {
         pick_written_ = nullptr;
         check(e, "clWaitForEvents(partial re-stitch rows)");
     }
-    if (rows.rows.empty()) return;
-    if (rows.rows.size() > pick_capacity_) {
+    // rows by wave, or the direct copies as a copy wave's two arrays
+    pick_host_ = rows.direct ? rows.copy_dst : rows.rows;
+    if (rows.direct) pick_host_.insert(pick_host_.end(), rows.copy_src.begin(), rows.copy_src.end());
+    if (pick_host_.empty()) return;
+    if (pick_host_.size() > pick_capacity_) {
         if (pick_) cl().clReleaseMemObject(pick_);  // kept by OpenCL until the launches using it have run
         pick_ = nullptr;
         pick_capacity_ = 0;
-        const size_t capacity = std::max<size_t>(4096, rows.rows.size() + rows.rows.size() / 2);
+        const size_t capacity = std::max<size_t>(4096, pick_host_.size() + pick_host_.size() / 2);
         cl_int e = CL_SUCCESS;
         pick_ = cl().clCreateBuffer(context_, CL_MEM_READ_ONLY, capacity * 4, nullptr, &e);
         check(e, "clCreateBuffer(partial re-stitch rows)");
         pick_capacity_ = capacity;
     }
-    pick_host_.assign(rows.rows.begin(), rows.rows.end());
     check(cl().clEnqueueWriteBuffer(queue_, pick_, CL_FALSE, 0, pick_host_.size() * 4, pick_host_.data(), 0,
                                     nullptr, &pick_written_),
           "clEnqueueWriteBuffer(partial re-stitch rows)");
@@ -614,15 +616,28 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
     const bool tight = pitch == cl_ulong(width) * pixel && limit == texels * pixel;
     const cl_uint per_item = rows_per_item_;
     if (rows) write_pick(*rows);
+    // Direct copies (RowSelection::direct, a level of one copy wave) run as
+    // a copy wave of their own, laid out in pick_ as dst[n], src[n].
+    const bool direct = rows && rows->direct;
+    ISEAM_CHECK(!direct || (l.waves.size() == 1 && l.waves[0].copies), ISEAM_STATUS_INTERNAL_ERROR,
+                "partial re-stitch: direct copies for a level that is not one copy wave");
+    const cl_uint direct_rows = direct ? cl_uint(rows->copy_dst.size()) : 0;
+    const cl_mem map_buffer = direct ? pick_ : l.buffer;
     for (size_t wave = 0; wave < l.waves.size(); ++wave) {
-        const DeviceWave& w = l.waves[wave];
-        const size_t launched = rows ? rows->wave_size(wave) : w.rows;
+        DeviceWave w = l.waves[wave];
+        if (direct) {
+            w.rows = w.terms = direct_rows;
+            w.dst_base = 0;
+            w.src_base = direct_rows;
+        }
+        const bool listed = rows && !direct;  // kernels take pick_ as their row list
+        const size_t launched = listed ? rows->wave_size(wave) : w.rows;
         if (launched == 0) continue;
         // The kernels trust the bases and counts (they check the map's values):
         // upload() laid the buffer out, so this holds by construction.
         const uint64_t end = w.copies ? uint64_t(w.src_base) + w.rows : uint64_t(w.weight_base) + w.terms;
-        ISEAM_CHECK(uint64_t(w.dst_base) + w.rows <= words && end <= words &&
-                        (w.copies || uint64_t(w.off_base) + w.rows + 1 <= words),
+        ISEAM_CHECK(direct || (uint64_t(w.dst_base) + w.rows <= words && end <= words &&
+                               (w.copies || uint64_t(w.off_base) + w.rows + 1 <= words)),
                     ISEAM_STATUS_INTERNAL_ERROR, "device map wave layout exceeds its buffer (%u words)", words);
         // RGBA8 in whole 4-byte words: the packed weighted kernel.
         const bool rgba8_words = g.format == ISEAM_FORMAT_UINT8 && pixel == 4 && tight && unit == 2;
@@ -641,8 +656,8 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
         };
         // cl/stitch.cl ISEAM_PICK_PARAMS: NULL, or this wave's part of pick_
         auto set_pick = [&] {
-            check(cl().clSetKernelArg(k, i++, sizeof(cl_mem), rows ? &pick_ : nullptr), "clSetKernelArg(pick)");
-            set_arg(k, i++, cl_uint(rows ? rows->wave_begin[wave] : 0));
+            check(cl().clSetKernelArg(k, i++, sizeof(cl_mem), listed ? &pick_ : nullptr), "clSetKernelArg(pick)");
+            set_arg(k, i++, cl_uint(listed ? rows->wave_begin[wave] : 0));
             set_arg(k, i++, cl_uint(launched));
         };
         set_arg(k, i++, image);
@@ -654,7 +669,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
                 set_geometry();
             }
             set_arg(k, i++, cl_uint(pixel >> unit));
-            set_arg(k, i++, l.buffer);
+            set_arg(k, i++, map_buffer);
             set_arg(k, i++, cl_uint(w.dst_base));
             set_arg(k, i++, cl_uint(w.src_base));
             set_arg(k, i++, cl_uint(w.rows));
@@ -669,7 +684,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
                 set_arg(k, i++, channels);
             }
             set_arg(k, i++, srgb_flag);
-            set_arg(k, i++, l.buffer);
+            set_arg(k, i++, map_buffer);
             set_arg(k, i++, cl_uint(w.dst_base));
             set_arg(k, i++, cl_uint(w.off_base));
             set_arg(k, i++, cl_uint(w.src_base));

@@ -73,13 +73,13 @@ inline void prefetch(const void* p) {
 
 // The rows a call applies: all of a wave's, or a selection (partial re-stitch).
 struct AllRows {
-    static constexpr bool kScattered = false;
+    static constexpr bool kScattered = false, kScatteredTexels = false;
     size_t n;
     size_t size() const { return n; }
     uint32_t operator[](size_t i) const { return uint32_t(i); }
 };
 struct ListedRows {
-    static constexpr bool kScattered = true;
+    static constexpr bool kScattered = true, kScatteredTexels = true;
     const uint32_t* rows;
     size_t n;
     size_t size() const { return n; }
@@ -88,34 +88,41 @@ struct ListedRows {
 
 // Copy rows with the pixel size known at compile time for the common sizes,
 // so each copy is a load and a store rather than a call to memmove.
-// Listed rows (partial re-stitch) are scattered through the wave and the
-// image: ask for their map entries and, nearer, their texels ahead (hints).
+// The copies of a partial re-stitch (RowSelection::direct): all of them,
+// their texels scattered through the image.
+struct CopyList : AllRows {
+    static constexpr bool kScatteredTexels = true;
+};
+
+// Copy rows dst[r] <- src[r] for the rows r of `rows`. Listed rows (partial
+// re-stitch) are scattered through the wave and the image: ask for their map
+// entries and, nearer, their texels ahead (hints).
 template <size_t N, class Rows, class At>
-void copy_rows_n(const StitchWave& wave, const Rows& rows, At at) {
+void copy_rows_n(const uint32_t* dst, const uint32_t* src, const Rows& rows, At at) {
     constexpr size_t kAhead = 8;
     for (size_t i = 0; i < rows.size(); ++i) {
         if (Rows::kScattered && i + 2 * kAhead < rows.size()) {
-            prefetch(&wave.dst[rows[i + 2 * kAhead]]);
-            prefetch(&wave.src[rows[i + 2 * kAhead]]);
+            prefetch(&dst[rows[i + 2 * kAhead]]);
+            prefetch(&src[rows[i + 2 * kAhead]]);
         }
-        if (Rows::kScattered && i + kAhead < rows.size()) {
-            prefetch(at(wave.dst[rows[i + kAhead]]));
-            prefetch(at(wave.src[rows[i + kAhead]]));
+        if (Rows::kScatteredTexels && i + kAhead < rows.size()) {
+            prefetch(at(dst[rows[i + kAhead]]));
+            prefetch(at(src[rows[i + kAhead]]));
         }
-        std::memcpy(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), N);
+        std::memcpy(at(dst[rows[i]]), at(src[rows[i]]), N);
     }
 }
 
 template <class Rows, class At>
-void copy_rows(const StitchWave& wave, const Rows& rows, size_t pixel, At at) {
+void copy_rows(const uint32_t* dst, const uint32_t* src, const Rows& rows, size_t pixel, At at) {
     switch (pixel) {
-        case 1: return copy_rows_n<1>(wave, rows, at);
-        case 2: return copy_rows_n<2>(wave, rows, at);
-        case 4: return copy_rows_n<4>(wave, rows, at);
-        case 8: return copy_rows_n<8>(wave, rows, at);
-        case 16: return copy_rows_n<16>(wave, rows, at);
+        case 1: return copy_rows_n<1>(dst, src, rows, at);
+        case 2: return copy_rows_n<2>(dst, src, rows, at);
+        case 4: return copy_rows_n<4>(dst, src, rows, at);
+        case 8: return copy_rows_n<8>(dst, src, rows, at);
+        case 16: return copy_rows_n<16>(dst, src, rows, at);
         default:
-            for (size_t i = 0; i < rows.size(); ++i) std::memmove(at(wave.dst[rows[i]]), at(wave.src[rows[i]]), pixel);
+            for (size_t i = 0; i < rows.size(); ++i) std::memmove(at(dst[rows[i]]), at(src[rows[i]]), pixel);
     }
 }
 
@@ -181,14 +188,17 @@ void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool 
                      : image.data + size_t(index / w) * pitch + size_t(index % w) * pixel;
     };
 
+    if (rows && rows->direct)
+        return copy_rows(rows->copy_dst.data(), rows->copy_src.data(), CopyList{{rows->copy_dst.size()}}, pixel, at);
     for (size_t wv = 0; wv < lv.waves.size(); ++wv) {
         const StitchWave& wave = lv.waves[wv];
         if (rows && rows->copies[wv]) {
-            copy_rows(wave, ListedRows{rows->wave_rows(wv), rows->wave_size(wv)}, pixel, at);
+            copy_rows(wave.dst.data(), wave.src.data(), ListedRows{rows->wave_rows(wv), rows->wave_size(wv)}, pixel,
+                      at);
         } else if (rows) {
             weighted_rows(wave, ListedRows{rows->wave_rows(wv), rows->wave_size(wv)}, pixel, conv, image.channels, at);
         } else if (wave.copies_only() && wave.src.size() == wave.dst.size()) {
-            copy_rows(wave, AllRows{wave.dst.size()}, pixel, at);
+            copy_rows(wave.dst.data(), wave.src.data(), AllRows{wave.dst.size()}, pixel, at);
         } else {
             weighted_rows(wave, AllRows{wave.dst.size()}, pixel, conv, image.channels, at);
         }

@@ -21,6 +21,7 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     // that texel's tile: the row and the texel's place in the tile, so that a
     // selection tests texels without reading the rows. Two passes (count,
     // fill); rows in ascending order.
+    direct_ = level.waves.size() == 1 && wave_copies_[0];
     auto each_texel = [&](auto&& f) {
         uint32_t g = 0;
         for (const StitchWave& w : level.waves)
@@ -40,12 +41,20 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     each_texel([&](uint32_t, uint32_t index) { ++tile_offsets_[tile_of(index % width_, index / width_) + 1]; });
     for (size_t t = 0; t < tiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
     tile_rows_.resize(tile_offsets_.back());
+    if (direct_) {
+        tile_dst_.resize(tile_offsets_.back());
+        tile_src_.resize(tile_offsets_.back());
+    }
     tile_texels_.resize(tile_offsets_.back());
     vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
     each_texel([&](uint32_t g, uint32_t index) {
         const uint32_t x = index % width_, y = index / width_;
         const uint32_t i = fill[tile_of(x, y)]++;
         tile_rows_[i] = g;
+        if (direct_) {
+            tile_dst_[i] = level.waves[0].dst[g];
+            tile_src_[i] = level.waves[0].src[g];
+        }
         tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
     });
 
@@ -79,6 +88,44 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     for (const auto& e : edges) dep_rows_[next[e.first]++] = e.second;
 }
 
+// Calls f(entry) for each index entry whose texel lies in a rect: from the
+// entries of the tiles a rect overlaps, all of a tile inside it, else each
+// entry's texel tested against this rect (a texel in another rect is found
+// from that one's tiles).
+template <class F>
+void RegionIndex::each_entry_in(const vector<TexelRect>& rects, F&& f) const {
+    constexpr uint32_t kTile = 1u << kTileShift, kMask = kTile - 1;
+    for (const TexelRect& r : rects) {
+        if (r.width == 0 || r.height == 0) continue;
+        const uint32_t tx0 = r.x >> kTileShift, tx1 = (r.x + r.width - 1) >> kTileShift;
+        const uint32_t ty0 = r.y >> kTileShift, ty1 = (r.y + r.height - 1) >> kTileShift;
+        for (uint32_t ty = ty0; ty <= ty1; ++ty)
+            for (uint32_t tx = tx0; tx <= tx1; ++tx) {
+                const size_t t = size_t(ty) * tiles_x_ + tx;
+                const uint32_t x0 = tx * kTile, y0 = ty * kTile;
+                const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
+                                     uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
+                for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
+                    const uint32_t x = x0 + (tile_texels_[i] & kMask), y = y0 + (tile_texels_[i] >> kTileShift);
+                    // unsigned: x >= r.x and x < r.x + width
+                    if (covered || (x - r.x < r.width && y - r.y < r.height)) f(i);
+                }
+            }
+    }
+}
+
+size_t RegionIndex::entries_in(const vector<TexelRect>& rects) const {
+    size_t n = 0;
+    for (const TexelRect& r : rects) {
+        if (r.width == 0 || r.height == 0) continue;
+        for (uint32_t ty = r.y >> kTileShift; ty <= (r.y + r.height - 1) >> kTileShift; ++ty) {
+            const size_t row = size_t(ty) * tiles_x_;
+            n += tile_offsets_[row + ((r.x + r.width - 1) >> kTileShift) + 1] - tile_offsets_[row + (r.x >> kTileShift)];
+        }
+    }
+    return n;
+}
+
 RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
     // A clear mark set from the pool (or a new one).
     std::unique_ptr<Marks> marks;
@@ -95,45 +142,58 @@ RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
         marks->words.assign((size_t(rows) + 63) / 64, 0);
         marks->summary.assign((marks->words.size() + 63) / 64, 0);
     }
-    uint64_t* words = marks->words.data();
-    uint64_t* summary = marks->summary.data();
+    RowSelection out;
+    if (direct_) {
+        uint64_t* words = marks->words.data();
+        // One wave: no closure. Each row once (its first entry), then its
+        // bit cleared again.
+        out.direct = true;
+        const size_t most = entries_in(rects);
+        vector<uint32_t> seen(most);
+        out.copy_dst.resize(most);
+        out.copy_src.resize(most);
+        size_t n = 0;
+        each_entry_in(rects, [&](uint32_t i) {
+            const uint32_t g = tile_rows_[i];
+            const uint64_t bit = uint64_t(1) << (g & 63);
+            if (words[g >> 6] & bit) return;
+            words[g >> 6] |= bit;
+            seen[n] = g;
+            out.copy_dst[n] = tile_dst_[i];
+            out.copy_src[n] = tile_src_[i];
+            ++n;
+        });
+        for (size_t k = 0; k < n; ++k) words[seen[k] >> 6] = 0;
+        out.copy_dst.resize(n);
+        out.copy_src.resize(n);
+    } else {
+        select_rows(rects, *marks, out);
+    }
+    std::lock_guard<std::mutex> lock(marks_mutex_);
+    free_marks_.push_back(std::move(marks));
+    return out;
+}
+
+void RegionIndex::select_rows(const vector<TexelRect>& rects, Marks& marks, RowSelection& out) const {
+    uint64_t* words = marks.words.data();
+    uint64_t* summary = marks.summary.data();
     auto mark = [&](uint32_t g) {
         const uint32_t word = g >> 6;
         if (!words[word]) summary[word >> 6] |= uint64_t(1) << (word & 63);
         words[word] |= uint64_t(1) << (g & 63);
     };
 
-    // Seeds: the rows with a texel in a rect, from the entries of the tiles it
-    // overlaps (all of a tile inside the rect, else each entry's texel tested
-    // against this rect: a texel in another rect is found from that one's tiles).
-    constexpr uint32_t kTile = 1u << kTileShift, kMask = kTile - 1;
-    for (const TexelRect& r : rects) {
-        if (r.width == 0 || r.height == 0) continue;
-        const uint32_t tx0 = r.x >> kTileShift, tx1 = (r.x + r.width - 1) >> kTileShift;
-        const uint32_t ty0 = r.y >> kTileShift, ty1 = (r.y + r.height - 1) >> kTileShift;
-        for (uint32_t ty = ty0; ty <= ty1; ++ty)
-            for (uint32_t tx = tx0; tx <= tx1; ++tx) {
-                const size_t t = size_t(ty) * tiles_x_ + tx;
-                const uint32_t x0 = tx * kTile, y0 = ty * kTile;
-                const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
-                                     uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
-                for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
-                    const uint32_t x = x0 + (tile_texels_[i] & kMask), y = y0 + (tile_texels_[i] >> kTileShift);
-                    // unsigned: x >= r.x and x < r.x + width
-                    if (covered || (x - r.x < r.width && y - r.y < r.height)) mark(tile_rows_[i]);
-                }
-            }
-    }
+    // Seeds: the rows with a texel in a rect.
+    each_entry_in(rects, [&](uint32_t i) { mark(tile_rows_[i]); });
 
     // The marked rows in ascending order, taking each lowest bit first and
     // clearing it: a row's readers, marked on the way, lie in later waves,
     // so at higher bits the walk has not passed yet (the closure). The walk
     // leaves every word clear for the next call.
-    RowSelection out;
     out.copies = wave_copies_;
     out.wave_begin.assign(1, 0);
     uint32_t wave = 0;
-    for (size_t s = 0; s < marks->summary.size(); ++s)
+    for (size_t s = 0; s < marks.summary.size(); ++s)
         while (summary[s]) {
             const uint32_t word = uint32_t(s * 64 + size_t(count_trailing_zeros(summary[s])));
             summary[s] &= summary[s] - 1;
@@ -150,10 +210,6 @@ RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
             }
         }
     while (out.wave_begin.size() < wave_begin_.size()) out.wave_begin.push_back(uint32_t(out.rows.size()));
-
-    std::lock_guard<std::mutex> lock(marks_mutex_);
-    free_marks_.push_back(std::move(marks));
-    return out;
 }
 
 vector<TexelRect> checked_rects(const iseam_rect* rects, size_t count, uint32_t width, uint32_t height,
