@@ -13,11 +13,14 @@
  * what runs fast.
  *
  * Partial re-stitch (lib/run/regions.hpp): every kernel ends with `pick`,
- * `pick_base` and `picked`. With pick NULL a launch applies the wave's rows
- * 0 .. rows-1; otherwise the rows pick[pick_base .. pick_base + picked)
- * (indices into the wave, from the host), so that a few rows of a map that
- * stays on the device run without copying them out. A listed index outside
- * the wave is skipped. */
+ * `pick_base`, `picked` and `scattered`. With pick NULL a launch applies the
+ * wave's rows 0 .. rows-1; otherwise the rows pick[pick_base .. pick_base +
+ * picked) (indices into the wave, from the host), so that a few rows of a map
+ * that stays on the device run without copying them out. A listed index
+ * outside the wave is skipped. `scattered` (a partial re-stitch's launch):
+ * the rows lie far apart, so the copy kernels ask for them ahead; a whole
+ * wave's rows follow the map and the image in order, and there the hints
+ * only cost. */
 /* OpenCL's prefetch() is a no-op in PoCL; on CPU targets its clang front end
  * has the compiler builtin, which becomes a prefetch instruction. (GPUs launch
  * one row per work-item and never get here; other targets keep prefetch().) */
@@ -30,7 +33,7 @@
 #define ISEAM_PREFETCH(p, bytes) prefetch(p, bytes)
 #endif
 
-#define ISEAM_PICK_PARAMS __global const uint *pick, uint pick_base, uint picked
+#define ISEAM_PICK_PARAMS __global const uint *pick, uint pick_base, uint picked, uint scattered
 ISEAM_INLINE uint iseam_items(__global const uint* pick, uint picked, uint rows) { return pick ? picked : rows; }
 ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
     return pick ? pick[pick_base + i] : i;
@@ -80,7 +83,7 @@ ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel,
         for (uint i = first; i < end; ++i) {                                                                       \
             uint r = iseam_row(pick, pick_base, i);                                                                \
             if (r >= rows) continue;                                                                               \
-            if (1)                                                                                                 \
+            if (scattered)                                                                                         \
                 iseam_prefetch_picked((__global const uchar*)image, units * (uint)sizeof(UNIT_T), texels, 0, 0, 1,  \
                                       map, dst_base, src_base, pick, pick_base, i, end, rows);                     \
             uint d = map[dst_base + r], s = map[src_base + r];                                                     \
@@ -113,7 +116,7 @@ ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_4, uint)
         for (uint i = first; i < end; ++i) {                                                                      \
             uint r = iseam_row(pick, pick_base, i);                                                               \
             if (r >= rows) continue;                                                                              \
-            if (1)                                                                                                \
+            if (scattered)                                                                                        \
                 iseam_prefetch_picked(image, pixel, texels, pitch, width, 0, map, dst_base, src_base, pick,       \
                                       pick_base, i, end, rows);                                                   \
             long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \

@@ -659,6 +659,7 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
             check(cl().clSetKernelArg(k, i++, sizeof(cl_mem), listed ? &pick_ : nullptr), "clSetKernelArg(pick)");
             set_arg(k, i++, cl_uint(listed ? rows->wave_begin[wave] : 0));
             set_arg(k, i++, cl_uint(launched));
+            set_arg(k, i++, cl_uint(rows != nullptr));
         };
         set_arg(k, i++, image);
         if (w.copies) {
