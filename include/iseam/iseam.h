@@ -837,10 +837,13 @@ ISEAM_API iseam_status iseam_runtime_apply_cl_buffer(iseam_runtime* runtime, con
                                                      uint32_t level, const iseam_cl_image* image,
                                                      const iseam_stitch_options* options);
 /* Partial re-stitch of an image in a cl_mem buffer (a texture painted on the
- * device): the rows the rectangles make stale, selected as in
- * iseam_stitch_map_apply_region(), are uploaded and run with the usual
- * kernels; enqueued like iseam_runtime_apply_cl_buffer(). The result equals
- * a full iseam_runtime_apply_cl_buffer() of the changed image, bit for bit. */
+ * device): the rows the rectangles make stale, selected on the host as in
+ * iseam_stitch_map_apply_region(), run with the usual kernels on the map
+ * already on the device; only the selection goes there (the rows' indices,
+ * or for a level of one copy wave the copies themselves: a few bytes per
+ * row, written into a buffer the runtime keeps, without waiting). Enqueued
+ * like iseam_runtime_apply_cl_buffer(). The result equals a full
+ * iseam_runtime_apply_cl_buffer() of the changed image, bit for bit. */
 ISEAM_API iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const iseam_device_map* map,
                                                            uint32_t level, const iseam_cl_image* image,
                                                            const iseam_rect* rects, size_t rect_count,
