@@ -468,6 +468,45 @@ Runtime::~Runtime() {
     if (context_) cl().clReleaseContext(context_);
 }
 
+namespace {
+
+// A weighted wave's rows grouped by term count, fewest first, in their order
+// within a group (a counting sort): neighbouring work-items then run loops
+// of one length (GPUs: no divergence within a group of lanes; CPUs: the
+// loop's branch predicted). The rows of a wave are independent of one
+// another, so the order changes no bit of the result.
+// A wave whose offsets are not a valid CSR (an unvalidated map, where the
+// kernels' range checks are what keeps the image safe) is left as it is.
+StitchWave by_term_count(const StitchWave& w) {
+    const size_t rows = w.dst.size();
+    bool csr = w.offsets.size() == rows + 1 && w.offsets[0] == 0 && w.offsets[rows] == w.src.size() &&
+               w.weights.size() == w.src.size();
+    for (size_t r = 0; csr && r < rows; ++r) csr = w.offsets[r] <= w.offsets[r + 1];
+    if (!csr) return w;
+    uint32_t most = 0;
+    for (size_t r = 0; r < rows; ++r) most = std::max(most, w.offsets[r + 1] - w.offsets[r]);
+    vector<uint32_t> start(size_t(most) + 2, 0);
+    for (size_t r = 0; r < rows; ++r) ++start[w.offsets[r + 1] - w.offsets[r] + 1];
+    for (size_t c = 0; c + 1 < start.size(); ++c) start[c + 1] += start[c];
+    vector<uint32_t> order(rows);
+    for (size_t r = 0; r < rows; ++r) order[start[w.offsets[r + 1] - w.offsets[r]]++] = uint32_t(r);
+    StitchWave out;
+    out.dst.reserve(rows);
+    out.offsets.reserve(rows + 1);
+    out.src.reserve(w.src.size());
+    out.weights.reserve(w.weights.size());
+    out.offsets.push_back(0);
+    for (uint32_t r : order) {
+        out.dst.push_back(w.dst[r]);
+        out.src.insert(out.src.end(), w.src.begin() + w.offsets[r], w.src.begin() + w.offsets[r + 1]);
+        out.weights.insert(out.weights.end(), w.weights.begin() + w.offsets[r], w.weights.begin() + w.offsets[r + 1]);
+        out.offsets.push_back(uint32_t(out.src.size()));
+    }
+    return out;
+}
+
+}  // namespace
+
 DeviceMap* Runtime::upload(const StitchMap& map) const {
     auto out = std::make_unique<DeviceMap>();
     check(cl().clRetainContext(context_), "clRetainContext");
@@ -489,11 +528,13 @@ DeviceMap* Runtime::upload(const StitchMap& map) const {
                     "stitch map level %zu has %llu words, more than a device map holds (2^32)", l,
                     (unsigned long long)total);
         words.reserve(size_t(total));
-        for (const StitchWave& w : level.waves) {
+        for (const StitchWave& wave : level.waves) {
             DeviceWave dw;
-            dw.rows = uint32_t(w.dst.size());
-            dw.terms = uint32_t(w.src.size());
-            dw.copies = w.copies_only() && w.src.size() == w.dst.size();
+            dw.rows = uint32_t(wave.dst.size());
+            dw.terms = uint32_t(wave.src.size());
+            dw.copies = wave.copies_only() && wave.src.size() == wave.dst.size();
+            const StitchWave grouped = dw.copies ? StitchWave() : by_term_count(wave);
+            const StitchWave& w = dw.copies ? wave : grouped;
             dw.dst_base = uint32_t(append(w.dst));
             if (dw.copies) {
                 // one term per row: src[r] is the row's source

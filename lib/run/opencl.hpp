@@ -49,7 +49,10 @@ Device select_device(const Selection& selection);
 const char* error_name(cl_int error);
 
 // A stitch map in device buffers: per level one uint buffer holding every
-// wave's arrays (see cl/stitch.cl for the layout) and each wave's bases.
+// wave's arrays (see cl/stitch.cl for the layout) and each wave's bases. A
+// weighted wave's rows are grouped by term count (upload()), so a device
+// wave's row r need not be row r of the map's wave: code that names device
+// rows (partial re-stitch) reads them back (Runtime::host_rows).
 struct DeviceWave {
     bool copies = false;
     uint32_t rows = 0, terms = 0;
