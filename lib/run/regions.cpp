@@ -40,22 +40,26 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     tile_offsets_.assign(tiles + 1, 0);
     each_texel([&](uint32_t, uint32_t index) { ++tile_offsets_[tile_of(index % width_, index / width_) + 1]; });
     for (size_t t = 0; t < tiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
-    tile_rows_.resize(tile_offsets_.back());
     if (direct_) {
         tile_dst_.resize(tile_offsets_.back());
         tile_src_.resize(tile_offsets_.back());
+    } else {
+        tile_rows_.resize(tile_offsets_.back());
     }
     tile_texels_.resize(tile_offsets_.back());
     vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
     each_texel([&](uint32_t g, uint32_t index) {
         const uint32_t x = index % width_, y = index / width_;
         const uint32_t i = fill[tile_of(x, y)]++;
-        tile_rows_[i] = g;
+        const StitchWave& w = level.waves[0];
         if (direct_) {
-            tile_dst_[i] = level.waves[0].dst[g];
-            tile_src_[i] = level.waves[0].src[g];
+            tile_dst_[i] = w.dst[g];
+            tile_src_[i] = w.src[g];
+        } else {
+            tile_rows_[i] = g;
         }
-        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
+        const bool destination = direct_ && index == w.dst[g];  // a copy's dst != src
+        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask) | (destination ? kDestination : 0));
     });
 
     // Dependencies: the row that writes each texel (at most one per level) of
@@ -106,7 +110,8 @@ void RegionIndex::each_entry_in(const vector<TexelRect>& rects, F&& f) const {
                 const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
                                      uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
                 for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
-                    const uint32_t x = x0 + (tile_texels_[i] & kMask), y = y0 + (tile_texels_[i] >> kTileShift);
+                    const uint32_t x = x0 + (tile_texels_[i] & kMask);
+                    const uint32_t y = y0 + ((tile_texels_[i] >> kTileShift) & kMask);
                     // unsigned: x >= r.x and x < r.x + width
                     if (covered || (x - r.x < r.width && y - r.y < r.height)) f(i);
                 }
@@ -127,6 +132,32 @@ size_t RegionIndex::entries_in(const vector<TexelRect>& rects) const {
 }
 
 RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
+    RowSelection out;
+    if (direct_) {
+        // One wave: no closure. Each copy from its destination's entry, or
+        // from its source's when the destination lies in no rect: a pass
+        // over the entries, nothing marked.
+        out.direct = true;
+        const size_t most = entries_in(rects);
+        out.copy_dst.resize(most);
+        out.copy_src.resize(most);
+        size_t n = 0;
+        each_entry_in(rects, [&](uint32_t i) {
+            const uint32_t d = tile_dst_[i];
+            if (!(tile_texels_[i] & kDestination)) {
+                const uint32_t x = d % width_, y = d / width_;
+                for (const TexelRect& r : rects)
+                    if (x - r.x < r.width && y - r.y < r.height) return;  // unsigned, as in each_entry_in
+            }
+            out.copy_dst[n] = d;
+            out.copy_src[n] = tile_src_[i];
+            ++n;
+        });
+        out.copy_dst.resize(n);
+        out.copy_src.resize(n);
+        return out;
+    }
+
     // A clear mark set from the pool (or a new one).
     std::unique_ptr<Marks> marks;
     {
@@ -136,39 +167,13 @@ RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
             free_marks_.pop_back();
         }
     }
-    const uint32_t rows = wave_begin_.back();
     if (!marks) {
+        const uint32_t rows = wave_begin_.back();
         marks.reset(new Marks);
         marks->words.assign((size_t(rows) + 63) / 64, 0);
         marks->summary.assign((marks->words.size() + 63) / 64, 0);
     }
-    RowSelection out;
-    if (direct_) {
-        uint64_t* words = marks->words.data();
-        // One wave: no closure. Each row once (its first entry), then its
-        // bit cleared again.
-        out.direct = true;
-        const size_t most = entries_in(rects);
-        vector<uint32_t> seen(most);
-        out.copy_dst.resize(most);
-        out.copy_src.resize(most);
-        size_t n = 0;
-        each_entry_in(rects, [&](uint32_t i) {
-            const uint32_t g = tile_rows_[i];
-            const uint64_t bit = uint64_t(1) << (g & 63);
-            if (words[g >> 6] & bit) return;
-            words[g >> 6] |= bit;
-            seen[n] = g;
-            out.copy_dst[n] = tile_dst_[i];
-            out.copy_src[n] = tile_src_[i];
-            ++n;
-        });
-        for (size_t k = 0; k < n; ++k) words[seen[k] >> 6] = 0;
-        out.copy_dst.resize(n);
-        out.copy_src.resize(n);
-    } else {
-        select_rows(rects, *marks, out);
-    }
+    select_rows(rects, *marks, out);
     std::lock_guard<std::mutex> lock(marks_mutex_);
     free_marks_.push_back(std::move(marks));
     return out;

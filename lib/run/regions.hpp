@@ -24,9 +24,9 @@ struct TexelRect {
 // wave rows[wave_begin[w] .. wave_begin[w + 1]), ascending. For a level of
 // one wave of copies (every uniform build) the copies themselves instead,
 // copy_dst[i] <- copy_src[i], straight from the index: no row is read from
-// the map. A copy may be listed twice (both its texels near the rectangles);
-// within a wave a copy's source is no row's destination, so it writes the
-// same bytes again.
+// the map. A copy may be listed twice (rectangles that overlap); within a
+// wave a copy's source is no row's destination, so it then writes the same
+// bytes again.
 struct RowSelection {
     vector<uint32_t> rows;
     vector<uint32_t> wave_begin;  // waves + 1 entries
@@ -63,9 +63,10 @@ private:
     vector<uint32_t> wave_begin_;                 // wave w's rows are the global rows [begin[w], begin[w+1])
     vector<uint8_t> wave_copies_;                 // RowSelection::copies
     vector<uint32_t> tile_offsets_, tile_rows_;   // tile -> entries: the global row of each texel in it
-    vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x
+    vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x,
+    static constexpr uint16_t kDestination = 0x8000;  // | this, direct_: the texel is the copy's destination
     bool direct_ = false;                         // one wave of copies: RowSelection::direct
-    vector<uint32_t> tile_dst_, tile_src_;        // then each entry's row's copy
+    vector<uint32_t> tile_dst_, tile_src_;        // then each entry's copy instead of its row
     vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
     // Clear mark sets for select(), one per call running at once (a handle
     // may be read from several threads); a set an exception interrupted is
