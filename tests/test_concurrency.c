@@ -2,7 +2,8 @@
  * different atlas (with its own inner build threads), fill it with random
  * texels, stitch it with the reference path and, where an OpenCL device
  * exists, with a runtime of its own; meanwhile every thread also reads one
- * shared atlas and map (const use of one handle from several threads).
+ * shared atlas and map (const use of one handle from several threads),
+ * partial re-stitches included.
  * Each result must equal the one computed before, alone: the same stitch map
  * bytes, the same stitched image, seam error 0. scripts/test runs this under
  * ThreadSanitizer too. */
@@ -53,6 +54,41 @@ static uint64_t splitmix64(uint64_t* s) {
             goto done;                                                                           \
         }                                                                                        \
     } while (0)
+
+/* A partial re-stitch with the shared (adaptive, several waves) map, which
+ * every thread's calls select through at once (its region index and mark
+ * sets): a random image stitched, a rectangle of it changed, re-stitched in
+ * the rectangle; the bytes must be a full stitch's of the changed image. */
+static int shared_region_restitch(job* j) {
+    const iseam_stitch_map* map = iseam_atlas_stitch_map(j->shared);
+    const uint32_t w = iseam_atlas_width(j->shared), h = iseam_atlas_height(j->shared);
+    const size_t bytes = (size_t)w * h * 4;
+    uint8_t* part = malloc(bytes);
+    uint8_t* full = malloc(bytes);
+    uint64_t seed = 77 + (uint64_t)j->index;
+    iseam_image image = {part, w, h, 4, ISEAM_FORMAT_UINT8, 0};
+    iseam_rect r;
+    size_t i;
+    uint32_t x, y;
+    int bad = 1;
+    if (!part || !full) goto out;
+    for (i = 0; i < bytes; ++i) part[i] = (uint8_t)splitmix64(&seed);
+    if (iseam_stitch_map_apply(map, 0, &image, NULL) != ISEAM_STATUS_OK) goto out;
+    r.width = w / 3, r.height = h / 3;
+    r.x = (uint32_t)(splitmix64(&seed) % (w - r.width + 1));
+    r.y = (uint32_t)(splitmix64(&seed) % (h - r.height + 1));
+    for (y = r.y; y < r.y + r.height; ++y)
+        for (x = r.x; x < r.x + r.width; ++x) part[((size_t)y * w + x) * 4 + (x + y) % 4] ^= 0x5a;
+    memcpy(full, part, bytes);
+    if (iseam_stitch_map_apply_region(map, 0, &image, &r, 1, NULL) != ISEAM_STATUS_OK) goto out;
+    image.data = full;
+    if (iseam_stitch_map_apply(map, 0, &image, NULL) != ISEAM_STATUS_OK) goto out;
+    bad = memcmp(part, full, bytes) != 0;
+out:
+    free(part);
+    free(full);
+    return bad;
+}
 
 /* The whole use of the library by one thread; fills j's results. */
 static void* run_job(void* arg) {
@@ -110,6 +146,7 @@ static void* run_job(void* arg) {
     report = iseam_atlas_report_json(j->shared);
     JOB_CHECK(report != NULL, "shared report");
     iseam_free(report);
+    JOB_CHECK(shared_region_restitch(j) == 0, "shared region re-stitch");
 
 done:
     iseam_device_map_destroy(dmap);
@@ -150,12 +187,23 @@ static void eight_threads_build_and_stitch_as_one_would_alone(void** state) {
     pthread_t threads[kThreads];
     model_mesh shared_model;
     iseam_mesh_desc shared_desc;
+    iseam_build_options shared_options;
+    uint8_t* shared_levels;
     iseam_atlas* shared = NULL;
     int t;
     (void)state;
     assert_int_equal(model_cube_sphere(3, &shared_model), 0);
     shared_desc = model_desc(&shared_model);
-    assert_int_equal(iseam_atlas_build(&shared_desc, NULL, &shared), ISEAM_STATUS_OK);
+    /* levels 0-2: weighted rows in several waves (the region calls' marks) */
+    shared_levels = malloc(shared_desc.facet_count);
+    assert_non_null(shared_levels);
+    for (t = 0; t < (int)shared_desc.facet_count; ++t) shared_levels[t] = (uint8_t)((t * 7 + t / 5) % 3);
+    iseam_build_options_init(&shared_options);
+    shared_options.facet_levels = shared_levels;
+    shared_options.facet_level_count = shared_desc.facet_count;
+    shared_options.max_level = 2;
+    assert_int_equal(iseam_atlas_build(&shared_desc, &shared_options, &shared), ISEAM_STATUS_OK);
+    assert_true(iseam_stitch_map_level_waves(iseam_atlas_stitch_map(shared), 0) > 1);
 
     make_jobs(alone, shared);
     make_jobs(together, shared);
@@ -182,6 +230,7 @@ static void eight_threads_build_and_stitch_as_one_would_alone(void** state) {
     free_jobs(together);
     iseam_atlas_destroy(shared);
     model_free(&shared_model);
+    free(shared_levels);
 }
 
 int main(void) {
