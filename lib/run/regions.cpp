@@ -18,9 +18,10 @@ RegionIndex::RegionIndex(const StitchLevel& level)
         wave_copies_.push_back(w.copies_only() && w.src.size() == w.dst.size());
     }
     // Every texel a row touches (its destination and sources) as an entry of
-    // that texel's tile: the row and the texel's place in the tile, so that a
-    // selection tests texels without reading the rows. Two passes (count,
-    // fill); rows in ascending order.
+    // that texel's tile: the row (for a level of one copy wave, the copy
+    // itself) and the texel's place in the tile, so that a selection tests
+    // texels without reading the rows. Two passes (count, fill); rows in
+    // ascending order.
     direct_ = level.waves.size() == 1 && wave_copies_[0];
     auto each_texel = [&](auto&& f) {
         uint32_t g = 0;
