@@ -267,24 +267,33 @@ static void rectangles_on_texels_later_waves_read(void** state) {
     assert_true(carried >= chains / 2);
 }
 
+/* Builds the model with o, checks its map has at least min_waves waves, then
+ * random rectangles in every format; at least min_cases of them must rewrite
+ * texels. */
+static void pipeline_regions(const char* label, const model_mesh* model, const iseam_build_options* o,
+                             uint32_t min_waves, int trials, int min_cases) {
+    g_cases_with_work = 0;
+    iseam_mesh_desc d = model_desc(model);
+    iseam_atlas* atlas = NULL;
+    expect_ok(iseam_atlas_build(&d, o, &atlas), "iseam_atlas_build");
+    assert_true(iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), 0) >= min_waves);
+    random_regions_every_format(iseam_atlas_stitch_map(atlas), 1, iseam_atlas_width(atlas), iseam_atlas_height(atlas),
+                                trials);
+    printf("%s map %ux%u: %d cases rewrote texels\n", label, iseam_atlas_width(atlas), iseam_atlas_height(atlas),
+           g_cases_with_work);
+    assert_true(g_cases_with_work > min_cases);
+    iseam_atlas_destroy(atlas);
+}
+
 /* A map from the pipeline (one wave of copies, charts' borders), bicubic. */
 static void pipeline_map_random_rectangles(void** state) {
     (void)state;
-    g_cases_with_work = 0;
     model_mesh model;
     assert_int_equal(model_cube_sphere(5, &model), 0);
-    iseam_mesh_desc d = model_desc(&model);
     iseam_build_options o;
     iseam_build_options_init(&o);
     o.filter = ISEAM_FILTER_BICUBIC;
-    iseam_atlas* atlas = NULL;
-    expect_ok(iseam_atlas_build(&d, &o, &atlas), "iseam_atlas_build");
-    random_regions_every_format(iseam_atlas_stitch_map(atlas), 1, iseam_atlas_width(atlas), iseam_atlas_height(atlas),
-                                4);
-    printf("pipeline map %ux%u: %d cases rewrote texels\n", iseam_atlas_width(atlas), iseam_atlas_height(atlas),
-           g_cases_with_work);
-    assert_true(g_cases_with_work > 10);
-    iseam_atlas_destroy(atlas);
+    pipeline_regions("pipeline", &model, &o, 1, 4, 10);
     model_free(&model);
 }
 
@@ -292,28 +301,19 @@ static void pipeline_map_random_rectangles(void** state) {
  * from the pipeline, so the closure over later waves on real maps. */
 static void adaptive_map_random_rectangles(void** state) {
     (void)state;
-    g_cases_with_work = 0;
     model_mesh model;
     assert_int_equal(model_cube_sphere(4, &model), 0);
-    iseam_mesh_desc d = model_desc(&model);
-    uint8_t* levels = malloc(d.facet_count);
+    const size_t facets = model_desc(&model).facet_count;
+    uint8_t* levels = malloc(facets);
     assert_non_null(levels);
-    for (size_t f = 0; f < d.facet_count; ++f) levels[f] = (uint8_t)((f * 7 + f / 5) % 3);
+    for (size_t f = 0; f < facets; ++f) levels[f] = (uint8_t)((f * 7 + f / 5) % 3);
     iseam_build_options o;
     iseam_build_options_init(&o);
     o.filter = ISEAM_FILTER_BILINEAR;
     o.facet_levels = levels;
-    o.facet_level_count = d.facet_count;
+    o.facet_level_count = facets;
     o.max_level = 2;
-    iseam_atlas* atlas = NULL;
-    expect_ok(iseam_atlas_build(&d, &o, &atlas), "iseam_atlas_build");
-    assert_true(iseam_stitch_map_level_waves(iseam_atlas_stitch_map(atlas), 0) > 1);
-    random_regions_every_format(iseam_atlas_stitch_map(atlas), 1, iseam_atlas_width(atlas), iseam_atlas_height(atlas),
-                                2);
-    printf("adaptive map %ux%u: %d cases rewrote texels\n", iseam_atlas_width(atlas), iseam_atlas_height(atlas),
-           g_cases_with_work);
-    assert_true(g_cases_with_work > 5);
-    iseam_atlas_destroy(atlas);
+    pipeline_regions("adaptive", &model, &o, 2, 2, 5);
     free(levels);
     model_free(&model);
 }
