@@ -1,5 +1,6 @@
-// Bit scans: the compiler's instruction where it has one, a portable loop
-// elsewhere, so that lib/ stays ISO C++ (issue 17). Arguments must be non-zero.
+// Bit scans and a cache hint: the compiler's instruction where it has one, a
+// portable loop (or nothing) elsewhere, so that lib/ stays ISO C++ (issue 17).
+// Bit scan arguments must be non-zero.
 #pragma once
 
 #include <cstdint>
@@ -38,5 +39,14 @@ inline int count_leading_zeros(uint64_t v) {
 }
 
 inline int count_leading_zeros(uint32_t v) { return count_leading_zeros(uint64_t(v)) - 32; }
+
+// A cache hint where the compiler has one (GCC, Clang), nothing elsewhere.
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+    __builtin_prefetch(p);
+#else
+    (void)p;
+#endif
+}
 
 }  // namespace iseam

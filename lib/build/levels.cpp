@@ -1,8 +1,10 @@
 // Stage 5 (DESIGN §4.5): adaptive resolution.
 #include "build/levels.hpp"
 
+#include "bits.hpp"
 #include "build/parallel.hpp"
 #include "error.hpp"
+#include "radix_sort.hpp"
 #include "build/build_stitch_map.hpp"
 
 #include <algorithm>
@@ -228,7 +230,8 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
             }
         });
     for (size_t s = 0; s < seams.count(); ++s) value[seams.cls[s]] = memory_of_chart(seams.texel[seams.start[s]]);
-    std::sort(writes.begin(), writes.end());
+    // By atlas texel; a texel's entries are all equal unless two classes share it.
+    radix_sort(writes, [](const std::pair<uint32_t, uint32_t>& w) { return w.first; }, W * H - 1);
     writes.erase(std::unique(writes.begin(), writes.end()), writes.end());
     for (size_t i = 1; i < writes.size(); ++i)
         ISEAM_CHECK(writes[i].first != writes[i - 1].first, ISEAM_STATUS_INTERNAL_ERROR,
@@ -289,33 +292,44 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
 
     // Rows, wave by wave, each sorted by destination: copies in wave 0.
     struct Row {
-        uint32_t wave, dst, cls;  // cls kNone: a copy from src
-        uint32_t src;
+        uint32_t wave, dst;
+        uint32_t first, terms;  // terms 0: a copy from texel `first`, else term_list[first, first + terms)
     };
     vector<Row> rows;
+    rows.reserve(seams.texel.size() - seams.count() + writes.size());
     for (size_t s = 0; s < seams.count(); ++s) {
         const uint32_t src = value[seams.cls[s]];
         for (uint32_t q = seams.start[s] + 1; q < seams.start[s + 1]; ++q)
-            rows.push_back({0, memory_of_chart(seams.texel[q]), kNone, src});
+            rows.push_back({0, memory_of_chart(seams.texel[q]), src, 0});
     }
-    for (const auto& [dst, c] : writes) rows.push_back({wave[c], dst, c, 0});
-    std::sort(rows.begin(), rows.end(),
-              [](const Row& a, const Row& b) { return a.wave != b.wave ? a.wave < b.wave : a.dst < b.dst; });
+    for (const auto& [dst, c] : writes) {
+        const uint32_t d = at.determined_index[c];
+        rows.push_back({wave[c], dst, term_start[d], term_start[d + 1] - term_start[d]});
+    }
+    uint32_t last_wave = 0;
+    for (const Row& r : rows) last_wave = std::max(last_wave, r.wave);
+    radix_sort(rows, [](const Row& r) { return r.dst; }, W * H - 1);
+    radix_sort(rows, [](const Row& r) { return r.wave; }, last_wave);  // stable: by wave, then dst
     vector<StitchWave> waves;
     for (size_t i = 0; i < rows.size();) {
         StitchWave sw;
-        sw.offsets.push_back(0);
         const uint32_t w = rows[i].wave;
-        for (; i < rows.size() && rows[i].wave == w; ++i) {
+        size_t end = i, terms = 0;
+        for (; end < rows.size() && rows[end].wave == w; ++end) terms += std::max(rows[end].terms, 1u);
+        sw.dst.reserve(end - i), sw.offsets.reserve(end - i + 1), sw.src.reserve(terms), sw.weights.reserve(terms);
+        sw.offsets.push_back(0);
+        for (; i < end; ++i) {
+            // Rows go in texel order, their terms lie in class order: fetch ahead.
+            if (i + 16 < end && rows[i + 16].terms) prefetch(&term_list[rows[i + 16].first]);
             const Row& r = rows[i];
             sw.dst.push_back(r.dst);
-            if (r.cls == kNone) {
-                sw.src.push_back(r.src);
+            if (r.terms == 0) {
+                sw.src.push_back(r.first);
                 sw.weights.push_back(1.0f);
             } else {
-                const uint32_t d = at.determined_index[r.cls], b = term_start[d], e = term_start[d + 1];
-                for (uint32_t q = b; q < e; ++q) sw.src.push_back(term_list[q].first), sw.weights.push_back(term_list[q].second);
-                if (e - b > 1 || term_list[b].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += e - b;
+                for (uint32_t q = r.first; q < r.first + r.terms; ++q)
+                    sw.src.push_back(term_list[q].first), sw.weights.push_back(term_list[q].second);
+                if (r.terms > 1 || term_list[r.first].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += r.terms;
             }
             sw.offsets.push_back(uint32_t(sw.src.size()));
         }

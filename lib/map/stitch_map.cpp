@@ -38,8 +38,15 @@ void validate_stitch_map(const StitchMap& map) {
         ISEAM_CHECK(level.width == w && level.height == h, bad, "stitch map: level %zu is %ux%u, expected %ux%u", l,
                     level.width, level.height, w, h);
         const uint64_t n = uint64_t(w) * h;
-        // (dst, wave) pairs sorted by dst: each texel written once, and sources
-        // are checked against the wave that writes them.
+        // The wave writing each texel, to check that each is written once and
+        // the sources against the wave that writes them: a dense table where
+        // it costs less than 8 bytes per written texel over the level, else
+        // (dst, wave) pairs sorted by dst and searched (levels up to 65536^2
+        // texels).
+        size_t rows = 0;
+        for (const StitchWave& wave : level.waves) rows += wave.dst.size();
+        const bool dense = n <= 8 * uint64_t(rows) + 4096;
+        vector<uint32_t> writer(dense ? n : 0, UINT32_MAX);
         vector<std::pair<uint32_t, uint32_t>> written;
         for (size_t k = 0; k < level.waves.size(); ++k) {
             const StitchWave& wave = level.waves[k];
@@ -57,7 +64,14 @@ void validate_stitch_map(const StitchMap& map) {
                             wave.offsets[r + 1] - wave.offsets[r], ISEAM_MAX_ROW_TERMS);
                 ISEAM_CHECK(wave.dst[r] < n, bad, "stitch map: level %zu wave %zu row %zu writes texel %u >= %llu",
                             l, k, r, wave.dst[r], (unsigned long long)n);
-                written.emplace_back(wave.dst[r], uint32_t(k));
+                if (dense) {
+                    uint32_t& by = writer[wave.dst[r]];
+                    ISEAM_CHECK(by == UINT32_MAX, bad, "stitch map: level %zu writes texel %u twice (waves %u and %zu)",
+                                l, wave.dst[r], by, k);
+                    by = uint32_t(k);
+                } else {
+                    written.emplace_back(wave.dst[r], uint32_t(k));
+                }
             }
             for (size_t t = 0; t < wave.src.size(); ++t) {
                 ISEAM_CHECK(wave.src[t] < n, bad, "stitch map: level %zu wave %zu term %zu reads texel %u >= %llu", l,
@@ -66,23 +80,18 @@ void validate_stitch_map(const StitchMap& map) {
                             "stitch map: level %zu wave %zu term %zu has a non-finite weight", l, k, t);
             }
         }
-        if (!std::is_sorted(written.begin(), written.end())) std::sort(written.begin(), written.end());
-        for (size_t i = 1; i < written.size(); ++i)
-            ISEAM_CHECK(written[i].first != written[i - 1].first, bad,
-                        "stitch map: level %zu writes texel %u twice (waves %u and %u)", l, written[i].first,
-                        written[i - 1].second, written[i].second);
-        // The wave writing each texel, for the sources' check: a dense table
-        // where it costs less than 8 bytes per written texel over the level,
-        // else a binary search in `written` (levels up to 65536^2 texels).
-        if (n <= 8 * uint64_t(written.size()) + 4096) {
-            vector<uint32_t> writer(n, UINT32_MAX);
-            for (const auto& [dst, wave] : written) writer[dst] = wave;
+        if (dense) {
             for (size_t k = 0; k < level.waves.size(); ++k)
                 for (uint32_t s : level.waves[k].src)
                     ISEAM_CHECK(writer[s] == UINT32_MAX || writer[s] < k, bad,
                                 "stitch map: level %zu wave %zu reads texel %u, which wave %u writes", l, k, s,
                                 writer[s]);
         } else {
+            if (!std::is_sorted(written.begin(), written.end())) std::sort(written.begin(), written.end());
+            for (size_t i = 1; i < written.size(); ++i)
+                ISEAM_CHECK(written[i].first != written[i - 1].first, bad,
+                            "stitch map: level %zu writes texel %u twice (waves %u and %u)", l, written[i].first,
+                            written[i - 1].second, written[i].second);
             for (size_t k = 0; k < level.waves.size(); ++k)
                 for (uint32_t s : level.waves[k].src) {
                     auto it = std::lower_bound(written.begin(), written.end(), std::make_pair(s, 0u));

@@ -20,6 +20,7 @@
 // whatever the format: float NaN payloads and -0 survive.
 #include "run/reference.hpp"
 
+#include "bits.hpp"
 #include "error.hpp"
 #include "half.hpp"
 #include "run/pixel_codec.hpp"
@@ -61,15 +62,6 @@ const float* conversion_table() {
 
 namespace {
 
-// A cache hint where the compiler has one (GCC, Clang), nothing elsewhere:
-// lib/ stays ISO C++.
-inline void prefetch(const void* p) {
-#if defined(__GNUC__)
-    __builtin_prefetch(p);
-#else
-    (void)p;
-#endif
-}
 
 // The rows a call applies: all of a wave's, or a selection (partial re-stitch).
 struct AllRows {
