@@ -133,32 +133,51 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
                 }
             }
         });
+        // Each determined class's formula, in chunks of class ids on the
+        // pool, appended in chunk order.
         const Level& C = lv[l - 1];
-        for (uint32_t cls = 0; cls < L.classes.count; ++cls) {
-            const uint32_t t = source[cls].load(std::memory_order_relaxed);
-            if (t == UINT32_MAX) continue;
-            const uint32_t global = out.offset[l] + cls, p = L.texels.facet_of(t);
-            out.determined[global] = 1;
-            out.determined_index[global] = uint32_t(out.formula_start.size() - 1);
-            const P2 ij = L.texels.at(p, t);
-            const Mask mx = refinement_mask(g.filter, ij.x), my = refinement_mask(g.filter, ij.y);
-            const size_t first = out.formula.size();
-            for (int b = 0; b < my.n; ++b)
-                for (int a = 0; a < mx.n; ++a) {
-                    const int32_t u = C.texels.find(p, mx.index[a], my.index[b]);
-                    ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
-                                "facet %u: texel (%lld, %lld) of level %u refines texel (%lld, %lld) of level %u, "
-                                "which is not a border texel there",
-                                p, (long long)ij.x, (long long)ij.y, l, (long long)mx.index[a],
-                                (long long)my.index[b], l - 1);
-                    const uint32_t h = out.offset[l - 1] + C.classes.of[uint32_t(u)];
-                    const float w = mx.weight[a] * my.weight[b];
-                    bool merged = false;
-                    for (size_t q = first; q < out.formula.size() && !merged; ++q)
-                        if (out.formula[q].first == h) out.formula[q].second += w, merged = true;
-                    if (!merged) out.formula.push_back({h, w});
-                }
-            out.formula_start.push_back(uint32_t(out.formula.size()));
+        struct Formulas {
+            vector<uint32_t> cls, terms;                 // per determined class of the chunk
+            vector<std::pair<uint32_t, float>> formula;  // their terms, in class order
+        };
+        const size_t nc = L.classes.count, parts = chunk_count(nc, 4096, threads);
+        vector<Formulas> part(parts);
+        parallel_chunks(nc, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
+            Formulas& F = part[chunk];
+            for (uint32_t cls = uint32_t(begin); cls < end; ++cls) {
+                const uint32_t t = source[cls].load(std::memory_order_relaxed);
+                if (t == UINT32_MAX) continue;
+                const uint32_t p = L.texels.facet_of(t);
+                const P2 ij = L.texels.at(p, t);
+                const Mask mx = refinement_mask(g.filter, ij.x), my = refinement_mask(g.filter, ij.y);
+                const size_t first = F.formula.size();
+                for (int b = 0; b < my.n; ++b)
+                    for (int a = 0; a < mx.n; ++a) {
+                        const int32_t u = C.texels.find(p, mx.index[a], my.index[b]);
+                        ISEAM_CHECK(u >= 0, ISEAM_STATUS_INTERNAL_ERROR,
+                                    "facet %u: texel (%lld, %lld) of level %u refines texel (%lld, %lld) of level %u, "
+                                    "which is not a border texel there",
+                                    p, (long long)ij.x, (long long)ij.y, l, (long long)mx.index[a],
+                                    (long long)my.index[b], l - 1);
+                        const uint32_t h = out.offset[l - 1] + C.classes.of[uint32_t(u)];
+                        const float w = mx.weight[a] * my.weight[b];
+                        bool merged = false;
+                        for (size_t q = first; q < F.formula.size() && !merged; ++q)
+                            if (F.formula[q].first == h) F.formula[q].second += w, merged = true;
+                        if (!merged) F.formula.push_back({h, w});
+                    }
+                F.cls.push_back(cls);
+                F.terms.push_back(uint32_t(F.formula.size() - first));
+            }
+        });
+        for (const Formulas& F : part) {
+            for (size_t i = 0; i < F.cls.size(); ++i) {
+                const uint32_t global = out.offset[l] + F.cls[i];
+                out.determined[global] = 1;
+                out.determined_index[global] = uint32_t(out.formula_start.size() - 1);
+                out.formula_start.push_back(out.formula_start.back() + F.terms[i]);
+            }
+            out.formula.insert(out.formula.end(), F.formula.begin(), F.formula.end());
         }
         progress("levels", double(l) / top);
     }

@@ -135,18 +135,18 @@ constexpr uint32_t kErosions[] = {16, 4};
 struct Probe {
     RunRows rows;
     uint32_t dy = 0;
-    vector<uint32_t> order;  // non-empty rows, longest run first (ties: lower row)
-    struct Word {
-        uint32_t level, shift;  // read level `level`'s word mask from word `shift` on
+    struct Row {
+        uint32_t row;           // a non-empty row
+        uint32_t level, shift;  // of its longest run: read level `level`'s word mask from word `shift` on
         bool two;               // the run starts inside a word: its window also reaches the next word
     };
-    vector<Word> word;       // per entry of order, from the row's longest run
+    vector<Row> order;  // longest run first (ties: lower row)
 };
 
 // One quarter turn of one chart.
 struct Shape {
     RunRows raw;                   // the footprint, at (padding, padding) inside test; empty when padding == 0
-    std::array<vector<uint32_t>, kBands> need;  // per band and test row (see kBands)
+    vector<uint32_t> need;  // per band, per test row (kBands rows of test().h; see kBands)
     std::array<uint32_t, kBands> key{};  // per band: the lowest row with the largest need
     Probe exact;                   // the footprint dilated by the padding: what must be free
     vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
@@ -155,6 +155,8 @@ struct Shape {
     bool usable = false;           // allowed and not the same shape as a smaller turn
 
     const RunRows& test() const { return exact.rows; }
+    const uint32_t* need_of(int b) const { return need.data() + size_t(b) * test().h; }
+    uint32_t largest_need(int b) const { return need_of(b)[key[b]]; }
     const RunRows& blit() const { return raw.h ? raw : test(); }
 };
 
@@ -200,12 +202,12 @@ Probe probe_of(RunRows rows, uint32_t dy) {
     for (uint32_t v = 0; v <= rows.w; ++v) count[v + 1] += count[v];
     p.order.resize(count[rows.w + 1]);
     for (uint32_t y = 0; y < rows.h; ++y)
-        if (longest[y]) p.order[count[rows.w - longest[y]]++] = y;
-    for (uint32_t y : p.order) {
+        if (longest[y]) p.order[count[rows.w - longest[y]]++].row = y;
+    for (Probe::Row& o : p.order) {
         const Run* best = nullptr;
-        for (uint32_t k = rows.start[y]; k < rows.start[y + 1]; ++k)
+        for (uint32_t k = rows.start[o.row]; k < rows.start[o.row + 1]; ++k)
             if (!best || rows.runs[k].b - rows.runs[k].a > best->b - best->a) best = &rows.runs[k];
-        p.word.push_back({floor_log2(best->b - best->a), best->a >> 6, (best->a & 63) != 0});
+        o.level = floor_log2(best->b - best->a), o.shift = best->a >> 6, o.two = (best->a & 63) != 0;
     }
     p.rows = std::move(rows);
     return p;
@@ -221,7 +223,8 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
         test = std::move(raw);
     }
     const uint32_t h = test.h;
-    for (int b = 0; b < kBands; ++b) s.need[b].assign(h, 0);
+    s.need.assign(size_t(kBands) * h, 0);
+    auto need = [&](uint32_t b, uint32_t y) -> uint32_t& { return s.need[size_t(b) * h + y]; };
     // band: row y is the AND of test rows y .. y + rows - 1.
     RunRows band;
     vector<std::pair<uint32_t, Probe>> eroded;
@@ -229,7 +232,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
         const RunRows& cur = b ? band : test;
         for (uint32_t y = 0; y < cur.h; ++y)
             for (uint32_t k = cur.start[y]; k < cur.start[y + 1]; ++k)
-                s.need[b][y] = std::max(s.need[b][y], cur.runs[k].b - cur.runs[k].a);
+                need(b, y) = std::max(need(b, y), cur.runs[k].b - cur.runs[k].a);
         if (rows > 1 && !cur.runs.empty() &&
             std::find(std::begin(kErosions), std::end(kErosions), rows) != std::end(kErosions))
             eroded.emplace_back(rows, probe_of(cur, rows - 1));
@@ -237,7 +240,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     }
     for (int b = 0; b < kBands; ++b)
         for (uint32_t y = 0; y < h; ++y)
-            if (s.need[b][y] > s.need[b][s.key[b]]) s.key[b] = y;
+            if (need(uint32_t(b), y) > need(uint32_t(b), s.key[b])) s.key[b] = y;
     std::sort(eroded.begin(), eroded.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     s.eroded = std::move(eroded);
     s.exact = probe_of(std::move(test), 0);
@@ -422,7 +425,7 @@ public:
     bool rows_may_fit(const Shape& s, uint32_t y) const {
         for (int b = kBands - 1; b >= 0; --b) {
             const uint32_t* f = &free_[b][y];
-            const uint32_t* need = s.need[b].data();
+            const uint32_t* need = s.need_of(b);
             for (uint32_t cy = 0; cy < s.test().h; ++cy)
                 if (f[cy] < need[cy]) return false;
         }
@@ -448,9 +451,8 @@ public:
         }
         cand[masks_] = 0;
         const uint32_t top_level = levels_ - 1;
-        for (size_t n = 0; n < pr.order.size(); ++n) {
-            const Probe::Word& wp = pr.word[n];
-            const u64* open = &open_[std::min(wp.level, top_level)][(size_t(y) + pr.order[n]) * masks_];
+        for (const Probe::Row& wp : pr.order) {
+            const u64* open = &open_[std::min(wp.level, top_level)][(size_t(y) + wp.row) * masks_];
             u64 any = 0;
             for (uint32_t m = 0; m < masks_; ++m) {
                 // Bit q of the result: word q + shift (or + shift + 1 when two) is open.
@@ -466,8 +468,8 @@ public:
                 u64 f = 0;  // bit x - base: column x collides
                 if (base + 63 > xmax) f = kAll << (xmax - base + 1);
                 for (size_t n = 0; n < pr.order.size() && f != kAll; ++n) {
-                    const size_t row = (size_t(y) + pr.order[n]) * stride_;
-                    const uint32_t cy = pr.order[n];
+                    const uint32_t cy = pr.order[n].row;
+                    const size_t row = (size_t(y) + cy) * stride_;
                     for (uint32_t k = t.start[cy]; k < t.start[cy + 1]; ++k) {
                         const Run run = t.runs[k];
                         uint32_t lv = floor_log2(run.b - run.a);
@@ -705,7 +707,7 @@ Strip pack_strip(const vector<Chart>& charts, const vector<uint32_t>& order, uin
                 for (;;) {
                     uint32_t next = skip_holes(y);
                     for (int b = 0; b < kBands; ++b) {
-                        const uint32_t need = s.need[b][s.key[b]];
+                        const uint32_t need = s.largest_need(b);
                         if (need) next = std::max(next, bm.next_row(b, next + s.key[b], need) - s.key[b]);
                     }
                     if (next == y) return y;
@@ -813,7 +815,7 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
         for (const Shape& s : ch.turn) {
             if (!s.usable) continue;
             if (s.raw_w <= lim_w && s.raw_h <= lim_h) narrowest = std::min(narrowest, s.raw_w);
-            longest = std::max(longest, s.need[0][s.key[0]]);
+            longest = std::max(longest, s.largest_need(0));
         }
         ISEAM_CHECK(narrowest != UINT32_MAX, ISEAM_STATUS_LIMIT_EXCEEDED,
                     "chart %u spans %ux%u texels, which does not fit %s %ux%u%s", c, ch.turn[0].raw_w,
@@ -1048,7 +1050,12 @@ FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const 
             for (size_t c = begin; c < end; ++c) charts[c] = chart_of(footprints[c], c, options);
         },
         [&](size_t, size_t) { progress("pack", 0.0); });  // lets a long setup be cancelled
-    return pack_charts(charts, options, &progress);
+    FootprintPacking packing = pack_charts(charts, options, &progress);
+    // Tens of thousands of small charts hold millions of small blocks: freed on the pool too.
+    parallel_chunks(n, chunk_count(n, 256, options.threads), options.threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t c = begin; c < end; ++c) charts[c] = Chart();
+    });
+    return packing;
 }
 
 }  // namespace iseam
