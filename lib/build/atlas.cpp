@@ -299,7 +299,7 @@ Atlas build_stages(Mesh mesh, const BuildOptions& o, const Progress& progress) {
     if (s.adaptive) {
         AdaptiveRows rows;
         map_levels[0] = std::move(adaptive_stitch_map(o.filter, s.packing.width, s.packing.height, mesh, s.at,
-                                                      s.seams, place, g, rows).levels[0]);
+                                                      s.seams, place, g, threads, rows).levels[0]);
         r.weighted_rows = rows.weighted_rows;
         r.weighted_terms = rows.weighted_terms;
         s.at = AdaptiveTexels();

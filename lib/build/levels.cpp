@@ -218,7 +218,7 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
 
 StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const Mesh& m, const AdaptiveTexels& at,
                               const SeamClasses& seams, const Placement& place, const FilterGeometry& g,
-                              AdaptiveRows& stats) {
+                              unsigned threads, AdaptiveRows& stats) {
     const size_t nf = m.facet_count();
     const uint32_t classes = at.offset.back();
     constexpr uint32_t kNone = UINT32_MAX;
@@ -260,53 +260,75 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
     // with real texels is read where a row writes it (one wave later), one
     // without is expanded (its own terms, weights multiplied); any other class
     // is read at its value texel. Terms of a class of level l lie below l, so
-    // classes in id order (level by level) find their terms' waves known.
+    // classes level by level find their terms' waves known.
     // As CSR over determined classes (their index order is class order).
     vector<uint32_t> term_start{0};
     vector<std::pair<uint32_t, float>> term_list;
     term_start.reserve(at.formula_start.size());
     term_list.reserve(at.formula.size());
+    // Classes of one level do not read each other: each level's classes run
+    // in chunks on the pool, appended in chunk order.
     vector<uint32_t> wave(classes, 0);
-    vector<std::pair<uint32_t, float>> stack, out;
-    for (uint32_t c = 0; c < classes; ++c) {
-        if (!at.determined[c]) continue;
-        ISEAM_CHECK(at.determined_index[c] == term_start.size() - 1, ISEAM_STATUS_INTERNAL_ERROR,
-                    "determined classes out of order");
-        out.clear();
-        // Depth-first over formulas without real texels.
-        stack.assign(1, {c, 1.0f});
-        uint32_t w = 0;
-        while (!stack.empty()) {
-            const auto [cls, weight] = stack.back();
-            stack.pop_back();
-            const uint32_t di = at.determined_index[cls];
-            for (uint32_t q = at.formula_start[di]; q < at.formula_start[di + 1]; ++q) {
-                const uint32_t h = at.formula[q].first;
-                const float wh = weight * at.formula[q].second;
-                ISEAM_CHECK(h < cls, ISEAM_STATUS_INTERNAL_ERROR, "class %u refines class %u of no lower level", cls, h);
-                if (at.determined[h] && value[h] == kNone) {
-                    stack.push_back({h, wh});
-                    continue;
+    struct Terms {
+        vector<uint32_t> cls, count;                 // per determined class of the chunk
+        vector<std::pair<uint32_t, float>> list;     // their terms, in class order
+    };
+    for (size_t l = 0; l + 1 < at.offset.size(); ++l) {
+        const uint32_t lo = at.offset[l], hi = at.offset[l + 1];
+        const size_t parts = chunk_count(hi - lo, 4096, threads);
+        vector<Terms> part(parts);
+        parallel_chunks(hi - lo, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
+            Terms& T = part[chunk];
+            vector<std::pair<uint32_t, float>> stack, out;
+            for (uint32_t c = lo + uint32_t(begin); c < lo + end; ++c) {
+                if (!at.determined[c]) continue;
+                out.clear();
+                // Depth-first over formulas without real texels.
+                stack.assign(1, {c, 1.0f});
+                uint32_t w = 0;
+                while (!stack.empty()) {
+                    const auto [cls, weight] = stack.back();
+                    stack.pop_back();
+                    const uint32_t di = at.determined_index[cls];
+                    for (uint32_t q = at.formula_start[di]; q < at.formula_start[di + 1]; ++q) {
+                        const uint32_t h = at.formula[q].first;
+                        const float wh = weight * at.formula[q].second;
+                        ISEAM_CHECK(h < lo, ISEAM_STATUS_INTERNAL_ERROR, "class %u refines class %u of no lower level",
+                                    cls, h);
+                        if (at.determined[h] && value[h] == kNone) {
+                            stack.push_back({h, wh});
+                            continue;
+                        }
+                        ISEAM_CHECK(value[h] != kNone, ISEAM_STATUS_INTERNAL_ERROR,
+                                    "class %u is read by a refinement but has no atlas texel", h);
+                        if (at.determined[h]) w = std::max(w, wave[h] + 1);
+                        out.push_back({value[h], wh});
+                    }
                 }
-                ISEAM_CHECK(value[h] != kNone, ISEAM_STATUS_INTERNAL_ERROR,
-                            "class %u is read by a refinement but has no atlas texel", h);
-                if (at.determined[h]) w = std::max(w, wave[h] + 1);
-                out.push_back({value[h], wh});
+                std::sort(out.begin(), out.end());
+                size_t n = 0;
+                for (size_t q = 0; q < out.size(); ++q) {
+                    if (n > 0 && out[n - 1].first == out[q].first) out[n - 1].second += out[q].second;
+                    else out[n++] = out[q];
+                }
+                ISEAM_CHECK(n <= ISEAM_MAX_ROW_TERMS, ISEAM_STATUS_LIMIT_EXCEEDED,
+                            "a refined texel reads %zu texels, more than %u; use fewer level differences between "
+                            "neighbours",
+                            n, ISEAM_MAX_ROW_TERMS);
+                T.cls.push_back(c);
+                T.count.push_back(uint32_t(n));
+                T.list.insert(T.list.end(), out.begin(), out.begin() + ptrdiff_t(n));
+                wave[c] = w;
             }
+        });
+        for (const Terms& T : part) {
+            for (size_t i = 0; i < T.cls.size(); ++i) {
+                ISEAM_CHECK(at.determined_index[T.cls[i]] == term_start.size() - 1, ISEAM_STATUS_INTERNAL_ERROR,
+                            "determined classes out of order");
+                term_start.push_back(term_start.back() + T.count[i]);
+            }
+            term_list.insert(term_list.end(), T.list.begin(), T.list.end());
         }
-        std::sort(out.begin(), out.end());
-        size_t n = 0;
-        for (size_t q = 0; q < out.size(); ++q) {
-            if (n > 0 && out[n - 1].first == out[q].first) out[n - 1].second += out[q].second;
-            else out[n++] = out[q];
-        }
-        out.resize(n);
-        ISEAM_CHECK(n <= ISEAM_MAX_ROW_TERMS, ISEAM_STATUS_LIMIT_EXCEEDED,
-                    "a refined texel reads %zu texels, more than %u; use fewer level differences between neighbours",
-                    n, ISEAM_MAX_ROW_TERMS);
-        term_list.insert(term_list.end(), out.begin(), out.end());
-        term_start.push_back(uint32_t(term_list.size()));
-        wave[c] = w;
     }
 
     // Rows, wave by wave, each sorted by destination: copies in wave 0.

@@ -53,10 +53,11 @@ struct AdaptiveRows {
 };
 // The stitch map of an adaptive atlas: copies of the seam classes (which
 // leave out the determined ones) and weighted rows of every real texel of a
-// determined class, in waves by dependency.
+// determined class, in waves by dependency. Runs on `threads` threads; the
+// result does not depend on it.
 StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t width, uint32_t height, const Mesh& mesh,
                               const AdaptiveTexels& at, const SeamClasses& seams, const Placement& place,
-                              const FilterGeometry& g, AdaptiveRows& stats);
+                              const FilterGeometry& g, unsigned threads, AdaptiveRows& stats);
 
 // Each built facet's level from the options (DESIGN §4.5): o.facet_levels
 // per input facet (input_offsets: the input's facet corner offsets when a
