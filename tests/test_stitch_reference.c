@@ -564,6 +564,16 @@ static void create_rejects_wave_order_violation(void** state) {
     row_wave_add(&w1, 2, 1, s5, one);
     waves[0] = w0.view, waves[1] = w1.view;
     assert_int_equal(create_one_level(4, 4, 2, waves), ISEAM_STATUS_INVALID_STITCH_MAP);
+    assert_non_null(strstr(iseam_last_error(), "writes texel 2 twice (waves 0 and 1)"));
+    /* the same on a level of few rows over many texels (the sorted check, not
+       the dense table), and twice within one wave on both */
+    assert_int_equal(create_one_level(256, 256, 2, waves), ISEAM_STATUS_INVALID_STITCH_MAP);
+    assert_non_null(strstr(iseam_last_error(), "writes texel 2 twice (waves 0 and 1)"));
+    row_wave_add(&w0, 2, 1, s5, one);
+    assert_int_equal(create_one_level(4, 4, 1, &w0.view), ISEAM_STATUS_INVALID_STITCH_MAP);
+    assert_non_null(strstr(iseam_last_error(), "writes texel 2 twice (waves 0 and 0)"));
+    assert_int_equal(create_one_level(256, 256, 1, &w0.view), ISEAM_STATUS_INVALID_STITCH_MAP);
+    assert_non_null(strstr(iseam_last_error(), "writes texel 2 twice (waves 0 and 0)"));
     /* the same two rows in the right order are fine */
     row_wave_begin(&w0);
     row_wave_begin(&w1);
