@@ -351,30 +351,40 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
     for (const Row& r : rows) last_wave = std::max(last_wave, r.wave);
     radix_sort(rows, [](const Row& r) { return r.dst; }, W * H - 1);
     radix_sort(rows, [](const Row& r) { return r.wave; }, last_wave);  // stable: by wave, then dst
+    // Each wave's arrays sized from the rows' term counts, then filled in
+    // chunks of rows on the pool.
     vector<StitchWave> waves;
     for (size_t i = 0; i < rows.size();) {
         StitchWave sw;
         const uint32_t w = rows[i].wave;
-        size_t end = i, terms = 0;
-        for (; end < rows.size() && rows[end].wave == w; ++end) terms += std::max(rows[end].terms, 1u);
-        sw.dst.reserve(end - i), sw.offsets.reserve(end - i + 1), sw.src.reserve(terms), sw.weights.reserve(terms);
+        size_t end = i;
         sw.offsets.push_back(0);
-        for (; i < end; ++i) {
-            // Rows go in texel order, their terms lie in class order: fetch ahead.
-            if (i + 16 < end && rows[i + 16].terms) prefetch(&term_list[rows[i + 16].first]);
-            const Row& r = rows[i];
-            sw.dst.push_back(r.dst);
-            if (r.terms == 0) {
-                sw.src.push_back(r.first);
-                sw.weights.push_back(1.0f);
-            } else {
-                for (uint32_t q = r.first; q < r.first + r.terms; ++q)
-                    sw.src.push_back(term_list[q].first), sw.weights.push_back(term_list[q].second);
-                if (r.terms > 1 || term_list[r.first].second != 1.0f) ++stats.weighted_rows, stats.weighted_terms += r.terms;
+        for (; end < rows.size() && rows[end].wave == w; ++end)
+            sw.offsets.push_back(sw.offsets.back() + std::max(rows[end].terms, 1u));
+        const Row* wr = &rows[i];
+        const size_t n = end - i, chunks = chunk_count(n, 16384, threads);
+        sw.dst.resize(n), sw.src.resize(sw.offsets.back()), sw.weights.resize(sw.offsets.back());
+        vector<AdaptiveRows> counts(chunks);
+        parallel_chunks(n, chunks, threads, [&](size_t chunk, size_t begin, size_t stop) {
+            for (size_t j = begin; j < stop; ++j) {
+                // Rows go in texel order, their terms lie in class order: fetch ahead.
+                if (j + 16 < stop && wr[j + 16].terms) prefetch(&term_list[wr[j + 16].first]);
+                const Row& r = wr[j];
+                const uint32_t o = sw.offsets[j];
+                sw.dst[j] = r.dst;
+                if (r.terms == 0) {
+                    sw.src[o] = r.first, sw.weights[o] = 1.0f;
+                    continue;
+                }
+                for (uint32_t q = 0; q < r.terms; ++q)
+                    sw.src[o + q] = term_list[r.first + q].first, sw.weights[o + q] = term_list[r.first + q].second;
+                if (r.terms > 1 || term_list[r.first].second != 1.0f)
+                    ++counts[chunk].weighted_rows, counts[chunk].weighted_terms += r.terms;
             }
-            sw.offsets.push_back(uint32_t(sw.src.size()));
-        }
+        });
+        for (const AdaptiveRows& c : counts) stats.weighted_rows += c.weighted_rows, stats.weighted_terms += c.weighted_terms;
         waves.push_back(std::move(sw));
+        i = end;
     }
     return checked_stitch_map(filter, W, H, std::move(waves));
 }
