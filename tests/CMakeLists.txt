@@ -213,6 +213,11 @@ add_test(NAME seam_oracle_mip COMMAND test_seam_oracle --mip)
 set_tests_properties(seam_oracle_mip PROPERTIES LABELS "oracle" TIMEOUT 900)
 add_test(NAME seam_oracle_levels COMMAND test_seam_oracle --levels)
 set_tests_properties(seam_oracle_levels PROPERTIES LABELS "oracle" TIMEOUT 900)
+# The oracles take most of a run: started first (a fresh build directory has
+# no timings for ctest to order by), so that the short tests fill the other
+# slots instead of the last oracle running alone at the end.
+set_tests_properties(seam_oracle_levels PROPERTIES COST 500)
+set_tests_properties(seam_oracle_large seam_oracle seam_oracle_mip PROPERTIES COST 200)
 if(ISEAM_SANITIZE)
   # ASan + UBSan make the oracle 3-5x slower: the trimmed model list.
   set_tests_properties(seam_oracle seam_oracle_mip seam_oracle_levels PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")

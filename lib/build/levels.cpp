@@ -311,6 +311,8 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
                     if (n > 0 && out[n - 1].first == out[q].first) out[n - 1].second += out[q].second;
                     else out[n++] = out[q];
                 }
+                // (A row of no terms would read as a copy: see Row.)
+                ISEAM_CHECK(n > 0, ISEAM_STATUS_INTERNAL_ERROR, "class %u refines to no texel", c);
                 ISEAM_CHECK(n <= ISEAM_MAX_ROW_TERMS, ISEAM_STATUS_LIMIT_EXCEEDED,
                             "a refined texel reads %zu texels, more than %u; use fewer level differences between "
                             "neighbours",
