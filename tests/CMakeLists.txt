@@ -219,8 +219,12 @@ set_tests_properties(seam_oracle_levels PROPERTIES LABELS "oracle" TIMEOUT 900)
 set_tests_properties(seam_oracle_levels PROPERTIES COST 500)
 set_tests_properties(seam_oracle_large seam_oracle seam_oracle_mip PROPERTIES COST 200)
 if(ISEAM_SANITIZE)
-  # ASan + UBSan make the oracle 3-5x slower: the trimmed model list.
+  # ASan + UBSan make the oracle 3-5x slower: the trimmed model list, and room
+  # in the time limit (the levels oracle took 632 s of a fresh-clone CI run on
+  # this 2-core machine while the other tests ran beside it; the limit only
+  # catches a hang).
   set_tests_properties(seam_oracle seam_oracle_mip seam_oracle_levels PROPERTIES ENVIRONMENT "ISEAM_TEST_QUICK=1")
+  set_tests_properties(seam_oracle seam_oracle_large seam_oracle_mip seam_oracle_levels PROPERTIES TIMEOUT 2400)
 endif()
 
 # Segment tests
