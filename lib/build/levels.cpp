@@ -59,6 +59,14 @@ bool meets_edge(const Mesh& m, const Connectivity& k, const vector<P2>& corners,
     return square_meets_segment(texel_centre(g, ij.x, ij.y), g.half_width, g.closed, corners[c], corners[k.next[c]]);
 }
 
+// One chunk's share of a CSR list built on the pool (weighted terms per
+// class), appended in chunk order.
+struct ChunkTerms {
+    vector<uint32_t> cls, count;                // per class of the chunk that has terms
+    vector<std::pair<uint32_t, float>> list;    // their terms, in class order
+    void add(uint32_t c, size_t first) { cls.push_back(c), count.push_back(uint32_t(list.size() - first)); }
+};
+
 }  // namespace
 
 TexelFrame scale_frame(const TexelFrame& base, unsigned l) {
@@ -136,21 +144,17 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
         // Each determined class's formula, in chunks of class ids on the
         // pool, appended in chunk order.
         const Level& C = lv[l - 1];
-        struct Formulas {
-            vector<uint32_t> cls, terms;                 // per determined class of the chunk
-            vector<std::pair<uint32_t, float>> formula;  // their terms, in class order
-        };
         const size_t nc = L.classes.count, parts = chunk_count(nc, 4096, threads);
-        vector<Formulas> part(parts);
+        vector<ChunkTerms> part(parts);
         parallel_chunks(nc, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
-            Formulas& F = part[chunk];
+            ChunkTerms& F = part[chunk];
             for (uint32_t cls = uint32_t(begin); cls < end; ++cls) {
                 const uint32_t t = source[cls].load(std::memory_order_relaxed);
                 if (t == UINT32_MAX) continue;
                 const uint32_t p = L.texels.facet_of(t);
                 const P2 ij = L.texels.at(p, t);
                 const Mask mx = refinement_mask(g.filter, ij.x), my = refinement_mask(g.filter, ij.y);
-                const size_t first = F.formula.size();
+                const size_t first = F.list.size();
                 for (int b = 0; b < my.n; ++b)
                     for (int a = 0; a < mx.n; ++a) {
                         const int32_t u = C.texels.find(p, mx.index[a], my.index[b]);
@@ -162,22 +166,21 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
                         const uint32_t h = out.offset[l - 1] + C.classes.of[uint32_t(u)];
                         const float w = mx.weight[a] * my.weight[b];
                         bool merged = false;
-                        for (size_t q = first; q < F.formula.size() && !merged; ++q)
-                            if (F.formula[q].first == h) F.formula[q].second += w, merged = true;
-                        if (!merged) F.formula.push_back({h, w});
+                        for (size_t q = first; q < F.list.size() && !merged; ++q)
+                            if (F.list[q].first == h) F.list[q].second += w, merged = true;
+                        if (!merged) F.list.push_back({h, w});
                     }
-                F.cls.push_back(cls);
-                F.terms.push_back(uint32_t(F.formula.size() - first));
+                F.add(cls, first);
             }
         });
-        for (const Formulas& F : part) {
+        for (const ChunkTerms& F : part) {
             for (size_t i = 0; i < F.cls.size(); ++i) {
                 const uint32_t global = out.offset[l] + F.cls[i];
                 out.determined[global] = 1;
                 out.determined_index[global] = uint32_t(out.formula_start.size() - 1);
-                out.formula_start.push_back(out.formula_start.back() + F.terms[i]);
+                out.formula_start.push_back(out.formula_start.back() + F.count[i]);
             }
-            out.formula.insert(out.formula.end(), F.formula.begin(), F.formula.end());
+            out.formula.insert(out.formula.end(), F.list.begin(), F.list.end());
         }
         progress("levels", double(l) / top);
     }
@@ -269,16 +272,12 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
     // Classes of one level do not read each other: each level's classes run
     // in chunks on the pool, appended in chunk order.
     vector<uint32_t> wave(classes, 0);
-    struct Terms {
-        vector<uint32_t> cls, count;                 // per determined class of the chunk
-        vector<std::pair<uint32_t, float>> list;     // their terms, in class order
-    };
     for (size_t l = 0; l + 1 < at.offset.size(); ++l) {
         const uint32_t lo = at.offset[l], hi = at.offset[l + 1];
         const size_t parts = chunk_count(hi - lo, 4096, threads);
-        vector<Terms> part(parts);
+        vector<ChunkTerms> part(parts);
         parallel_chunks(hi - lo, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
-            Terms& T = part[chunk];
+            ChunkTerms& T = part[chunk];
             vector<std::pair<uint32_t, float>> stack, out;
             for (uint32_t c = lo + uint32_t(begin); c < lo + end; ++c) {
                 if (!at.determined[c]) continue;
@@ -317,13 +316,13 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
                             "a refined texel reads %zu texels, more than %u; use fewer level differences between "
                             "neighbours",
                             n, ISEAM_MAX_ROW_TERMS);
-                T.cls.push_back(c);
-                T.count.push_back(uint32_t(n));
+                const size_t first = T.list.size();
                 T.list.insert(T.list.end(), out.begin(), out.begin() + ptrdiff_t(n));
+                T.add(c, first);
                 wave[c] = w;
             }
         });
-        for (const Terms& T : part) {
+        for (const ChunkTerms& T : part) {
             for (size_t i = 0; i < T.cls.size(); ++i) {
                 ISEAM_CHECK(at.determined_index[T.cls[i]] == term_start.size() - 1, ISEAM_STATUS_INTERNAL_ERROR,
                             "determined classes out of order");
