@@ -18,7 +18,8 @@
  *   - bilinear with an even scale leaves no constrained inner texel;
  *   - the build is deterministic (UVs and stitch map bytes);
  *   - the outputs are the ones recorded in tests/data/golden_outputs.txt: the
- *     FNV-1a digests of atlas.ism and atlas.obj per configuration, written by
+ *     FNV-1a digests of atlas.ism and atlas.obj per configuration (the
+ *     adaptive ones of --levels too, keyed by their level mode), written by
  *     an earlier build of the pipeline (ISEAM_GOLDEN_WRITE=FILE appends this
  *     run's lines to FILE instead of checking). A restructured pipeline must
  *     give the same bytes; a deliberate change regenerates the file.
@@ -1798,6 +1799,7 @@ static void run_levels_config(const oracle_input* in, iseam_filter filter, enum 
     nc = iseam_atlas_corner_count(atlas);
     assert_int_equal(mc_topology_build(mesh.facet_sizes, mesh.corners, mesh.facet_count, mesh.vertex_count, &topo), 0);
     check_uv_map(&topo, iseam_atlas_texel_coords(atlas), W, H, filter, &pairs);
+    check_golden(atlas, filter, g_ctx.scale, coalesce); /* the key's model names the level mode */
     for (fmt = 0; fmt < 2; ++fmt) {
         const iseam_format format = fmt == 0 ? ISEAM_FORMAT_UINT8 : ISEAM_FORMAT_FLOAT32;
         const uint64_t seed = 0x1e5e1000u + (uint64_t)fmt * 7919 + (uint64_t)filter * 104729 + mode * 31;
