@@ -2,7 +2,7 @@
  * an image stitched in full, then changed inside random rectangles, must come
  * out of a region apply byte for byte as out of a full stitch of the changed
  * image -- reference path and OpenCL (where a device exists), every format,
- * channel count, sRGB and row padding, crafted maps of several waves and
+ * channel count, sRGB and row padding, crafted maps of one or several waves and
  * weighted rows and maps from the pipeline. Rectangles placed on a texel
  * that later waves read check that the selection is closed over the waves. */
 #include <stdarg.h>
@@ -167,9 +167,11 @@ static void check_region(const iseam_stitch_map* map, const iseam_device_map* dm
     free(changed.bytes);
 }
 
-/* 1 to 4 random rectangles inside w x h, some empty, some 1 x 1. */
+/* 1 to 6 random rectangles inside w x h, some empty, some 1 x 1 (more than
+ * the four that one launch of the device selection takes). */
+enum { kMostRects = 6 };
 static size_t random_rects(uint32_t w, uint32_t h, iseam_rect* out) {
-    const size_t n = 1 + crafted_rng_below(4);
+    const size_t n = 1 + crafted_rng_below(kMostRects);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t kind = crafted_rng_below(8);
         iseam_rect r;
@@ -193,7 +195,7 @@ static void random_regions_every_format(const iseam_stitch_map* map, uint32_t le
                 for (int srgb = 0; srgb <= (kFormats[f] == ISEAM_FORMAT_UINT8); ++srgb)
                     for (int t = 0; t < trials; ++t) {
                         host_image img = host_image_new(w, h, c, kFormats[f], t % 2 ? 3 : 0, 1);
-                        iseam_rect rects[4];
+                        iseam_rect rects[kMostRects];
                         const size_t n = random_rects(w, h, rects);
                         check_region(map, dmap, l, &img, rects, n, srgb, 1);
                         free(img.bytes);
@@ -208,6 +210,10 @@ static void crafted_maps_random_rectangles(void** state) {
     crafted_map copies = craft_map(47, 33, 1, 3, 0, 0.3);
     random_regions_every_format(copies.map, 1, 47, 33, 6);
     iseam_stitch_map_destroy(copies.map);
+    /* one wave of copies per level, sources anywhere: the device selects */
+    crafted_map one_wave = craft_map(70, 45, 2, 1, 0, 0.4);
+    random_regions_every_format(one_wave.map, 2, 70, 45, 6);
+    iseam_stitch_map_destroy(one_wave.map);
     crafted_map mixed = craft_map(64, 40, 2, 5, 2, 0.3);
     random_regions_every_format(mixed.map, 2, 64, 40, 6);
     iseam_stitch_map_destroy(mixed.map);
