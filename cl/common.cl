@@ -9,12 +9,16 @@
  * `inline` functions out of line, with the format a run-time argument). */
 #define ISEAM_INLINE inline __attribute__((always_inline))
 
-/* The formats (ISEAM_UINT8 ... ISEAM_FLOAT32, as iseam_format) and the
+/* The formats (ISEAM_UINT8 ... ISEAM_FLOAT32, as iseam_format), the
  * conversion table's offsets (LUT_UNORM8, LUT_SRGB_DECODE, LUT_SRGB_ENCODE,
- * LUT_UNORM16, as lib/run/tables.hpp) come from the host as -D build
- * options (opencl.cpp build_options), so they are defined once. */
+ * LUT_UNORM16, LUT_SRGB_BUCKETS) and the sRGB buckets' constants
+ * (SRGB_BUCKET_SHIFT, _FIRST, _COUNT), as lib/run/tables.hpp, come from the
+ * host as -D build options (opencl.cpp build_options), so they are defined
+ * once. */
 #if !defined(ISEAM_UINT8) || !defined(ISEAM_UINT16) || !defined(ISEAM_HALF) || !defined(ISEAM_FLOAT32) || \
-    !defined(LUT_UNORM8) || !defined(LUT_SRGB_DECODE) || !defined(LUT_SRGB_ENCODE) || !defined(LUT_UNORM16)
+    !defined(LUT_UNORM8) || !defined(LUT_SRGB_DECODE) || !defined(LUT_SRGB_ENCODE) || !defined(LUT_UNORM16) || \
+    !defined(LUT_SRGB_BUCKETS) || !defined(SRGB_BUCKET_SHIFT) || !defined(SRGB_BUCKET_FIRST) ||                \
+    !defined(SRGB_BUCKET_COUNT)
 #error "build the stitch kernels with the host's -D constants (lib/run/opencl.cpp build_options)"
 #endif
 
@@ -76,15 +80,28 @@ ISEAM_INLINE uint iseam_float_to_half(float f) {
     return sign | r;
 }
 
-/* tables.hpp: srgb_encode, the same binary search over the same thresholds. */
-ISEAM_INLINE uint iseam_srgb_encode(__global const float* thresholds, float x) {
-    uint lo = 0u, hi = 255u;
-    while (lo < hi) {
-        uint mid = (lo + hi + 1u) >> 1;
-        if (x >= thresholds[mid]) lo = mid;
-        else hi = mid - 1u;
-    }
-    return lo;
+/* tables.hpp srgb_encode, the same steps over the same table: the count of
+ * thresholds at or below x from x's bucket, plus one where x reaches the
+ * next threshold. */
+ISEAM_INLINE uint iseam_srgb_encode(__global const float* lut, float x) {
+    __global const float* thresholds = lut + LUT_SRGB_ENCODE;
+    if (!(x >= thresholds[1])) return 0u;
+    if (x >= thresholds[255]) return 255u;
+    uint n = (uint)lut[LUT_SRGB_BUCKETS + (as_uint(x) >> SRGB_BUCKET_SHIFT) - SRGB_BUCKET_FIRST];
+    return n + (x >= thresholds[n + 1u] ? 1u : 0u);
+}
+
+/* iseam_srgb_encode on three lanes, without branches. Lanes outside
+ * [threshold 1, threshold 255) read a clamped bucket and are replaced. */
+ISEAM_INLINE uint3 iseam_srgb_encode3(__global const float* lut, float3 x) {
+    __global const float* thresholds = lut + LUT_SRGB_ENCODE;
+    uint3 b = min((as_uint3(x) >> SRGB_BUCKET_SHIFT) - (uint3)(SRGB_BUCKET_FIRST), (uint3)(SRGB_BUCKET_COUNT - 1u));
+    __global const float* buckets = lut + LUT_SRGB_BUCKETS;
+    uint3 n = min(convert_uint3((float3)(buckets[b.x], buckets[b.y], buckets[b.z])), (uint3)(254u));
+    float3 next = (float3)(thresholds[n.x + 1u], thresholds[n.y + 1u], thresholds[n.z + 1u]);
+    n -= as_uint3(x >= next); /* true is all ones: n + 1 */
+    n = select(n, (uint3)(0u), as_uint3(!(x >= (float3)(thresholds[1]))));
+    return select(n, (uint3)(255u), as_uint3(x >= (float3)(thresholds[255])));
 }
 
 /* rint() of s in [0, 65535] as two additions: adding 2^23 leaves no
@@ -95,6 +112,13 @@ ISEAM_INLINE float iseam_clamp_scaled(float acc, float maxv) {
     if (!(s > 0.0f)) s = 0.0f;
     if (s > maxv) s = maxv;
     return (s + 8388608.0f) - 8388608.0f; /* not folded: OpenCL C without -cl-fast-relaxed-math keeps IEEE sums */
+}
+
+/* iseam_clamp_scaled on four lanes: the same IEEE operations on each (fmax
+ * and fmin give 0 for NaN, as the scalar tests do). */
+ISEAM_INLINE float4 iseam_clamp_scaled4(float4 acc, float maxv) {
+    float4 s = fmin(fmax(acc * maxv, (float4)(0.0f)), (float4)(maxv));
+    return (s + (float4)(8388608.0f)) - (float4)(8388608.0f);
 }
 
 /* Channel c of a pixel as float. srgb_c: this channel goes through the sRGB
@@ -110,7 +134,7 @@ ISEAM_INLINE float iseam_decode(__global const uchar* p, uint c, int format, int
 ISEAM_INLINE void iseam_encode(__global uchar* p, uint c, float acc, int format, int srgb_c,
                                __global const float* lut) {
     if (format == ISEAM_UINT8) {
-        p[c] = srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
+        p[c] = srgb_c ? (uchar)iseam_srgb_encode(lut, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
     } else if (format == ISEAM_UINT16) {
         store_u16(p + 2u * c, (uint)iseam_clamp_scaled(acc, 65535.0f));
     } else if (format == ISEAM_HALF) {

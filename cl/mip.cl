@@ -17,8 +17,7 @@ ISEAM_INLINE void iseam_box_texel(__global const uchar* a, __global const uchar*
         if (format == ISEAM_UINT8) {
             if (srgb && !(channels == 4u && ch == 3u)) {
                 __global const float* dec = lut + LUT_SRGB_DECODE;
-                out[ch] = (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE,
-                                                   iseam_average4(dec[a[ch]], dec[b[ch]], dec[c[ch]], dec[d[ch]]));
+                out[ch] = (uchar)iseam_srgb_encode(lut, iseam_average4(dec[a[ch]], dec[b[ch]], dec[c[ch]], dec[d[ch]]));
             } else {
                 out[ch] = (uchar)(((uint)a[ch] + (uint)b[ch] + (uint)c[ch] + (uint)d[ch] + 2u) >> 2);
             }

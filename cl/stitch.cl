@@ -228,9 +228,6 @@ ISEAM_WEIGHTED_KERNEL(stitch_weighted_f32, ISEAM_FLOAT32)
 ISEAM_INLINE float4 iseam_decode_rgba8(uchar4 p, uint colour, __global const float* lut) {
     return (float4)(lut[colour + p.x], lut[colour + p.y], lut[colour + p.z], lut[LUT_UNORM8 + p.w]);
 }
-ISEAM_INLINE uchar iseam_encode_u8(float acc, int srgb_c, __global const float* lut) {
-    return srgb_c ? (uchar)iseam_srgb_encode(lut + LUT_SRGB_ENCODE, acc) : (uchar)iseam_clamp_scaled(acc, 255.0f);
-}
 
 __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_units, ulong texels, int srgb,
                                           __global const uint* map, uint dst_base, uint off_base, uint src_base,
@@ -273,7 +270,8 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
             acc = acc + term;
         }
         if (bad) continue;
-        image[d] = (uchar4)(iseam_encode_u8(acc.x, srgb, lut), iseam_encode_u8(acc.y, srgb, lut),
-                            iseam_encode_u8(acc.z, srgb, lut), iseam_encode_u8(acc.w, 0, lut));
+        uchar4 out = convert_uchar4(iseam_clamp_scaled4(acc, 255.0f));
+        if (srgb) out.xyz = convert_uchar3(iseam_srgb_encode3(lut, acc.xyz));
+        image[d] = out;
     }
 }

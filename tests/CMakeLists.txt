@@ -160,7 +160,7 @@ elseif(CMAKE_BUILD_TYPE STREQUAL "Debug")
 endif()
 
 # Stage tests: C++ tests of lib/ internals, linked to the objects
-foreach(stage geometry transitions classes coalesce_pack radix_sort)
+foreach(stage geometry transitions classes coalesce_pack radix_sort tables)
   add_executable(test_${stage} test_${stage}.cpp)
   target_link_libraries(test_${stage} PRIVATE iseam_objects iseam_models PkgConfig::CMOCKA)
   target_include_directories(test_${stage} PRIVATE ${PROJECT_SOURCE_DIR}/examples)

@@ -38,7 +38,7 @@ void box(const uint8_t* a, const uint8_t* b, const uint8_t* c, const uint8_t* d,
     if constexpr (F == ISEAM_FORMAT_UINT8) {
         if (srgb_c) {
             const float* dec = lut + kLutSrgbDecode;
-            *out = srgb_encode(lut + kLutSrgbEncode, average(dec[*a], dec[*b], dec[*c], dec[*d]));
+            *out = srgb_encode(lut, average(dec[*a], dec[*b], dec[*c], dec[*d]));
         } else {
             *out = uint8_t((uint32_t(*a) + *b + *c + *d + 2) >> 2);
         }

@@ -54,7 +54,7 @@ struct PixelCodec {
     void encode(float acc, uint8_t* pixel, uint32_t c) const {
         switch (format) {
             case ISEAM_FORMAT_UINT8:
-                pixel[c] = is_srgb_channel(c) ? srgb_encode(lut + kLutSrgbEncode, acc)
+                pixel[c] = is_srgb_channel(c) ? srgb_encode(lut, acc)
                                               : uint8_t(clamp_scaled(acc, 255.0f));
                 break;
             case ISEAM_FORMAT_UINT16: {

@@ -51,6 +51,13 @@ Table::Table() {
     t[kLutSrgbEncode] = -std::numeric_limits<float>::infinity();
     for (uint32_t n = 1; n < 256; ++n) t[kLutSrgbEncode + n] = float(srgb_to_linear((n - 0.5) / 255.0));
     for (uint32_t v = 0; v < 65536; ++v) t[kLutUnorm16 + v] = float(v) / 65535.0f;
+    for (uint32_t b = 0, n = 0; b < kSrgbBucketCount; ++b) {
+        const uint32_t bits = (kSrgbBucketFirst + b) << kSrgbBucketShift;
+        float start;
+        std::memcpy(&start, &bits, sizeof start);
+        while (n < 255 && t[kLutSrgbEncode + n + 1] <= start) ++n;
+        t[kLutSrgbBuckets + b] = float(n);
+    }
 }
 
 }  // namespace
