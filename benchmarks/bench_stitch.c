@@ -90,6 +90,26 @@ static double best_time(timed_fn f, void* ctx, double budget, int max) {
     return t[0];
 }
 
+/* Median over `pairs` rounds of f then g, each timed alone, of time(f) /
+ * time(g). The load of this shared machine drifts within seconds; a ratio
+ * of two calls made one right after the other is far steadier than one of
+ * best times taken seconds apart. */
+static int cmp_double(const void* a, const void* b);
+static double paired_ratio(timed_fn f, void* fc, timed_fn g, void* gc, int pairs) {
+    double r[64];
+    if (pairs > 64) pairs = 64;
+    for (int i = 0; i < pairs; ++i) {
+        double t0 = now();
+        f(fc);
+        const double tf = now() - t0;
+        t0 = now();
+        g(gc);
+        r[i] = tf / (now() - t0);
+    }
+    qsort(r, (size_t)pairs, sizeof *r, cmp_double);
+    return pairs % 2 ? r[pairs / 2] : 0.5 * (r[pairs / 2 - 1] + r[pairs / 2]);
+}
+
 /* Host images: 2 MiB aligned, on huge pages with --huge-pages (fewer TLB
  * misses for scattered texels; only a hint to the kernel). */
 static int g_huge_pages;
@@ -328,6 +348,7 @@ typedef struct bench_ctx {
     uint32_t* pixels_out;
     const uint32_t* pixels_in;
     uint32_t n;
+    const iseam_stitch_options* options; /* NULL: the defaults */
 } bench_ctx;
 
 static void run_memcpy(void* p) {
@@ -345,7 +366,7 @@ static void run_cl_gather(void* p) {
 }
 static void run_cl_buffer(void* p) {
     bench_ctx* c = p;
-    CHECK(iseam_runtime_apply_cl_buffer(c->rt, c->dmap, 0, &c->cl_image, NULL));
+    CHECK(iseam_runtime_apply_cl_buffer(c->rt, c->dmap, 0, &c->cl_image, c->options));
     CHECK(iseam_runtime_finish(c->rt));
 }
 static void run_cl_host(void* p) {
@@ -551,8 +572,6 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     sc.gather_global = (nlines + 255) / 256 * 256;
     run_cl_gather(&sc);
     const double t_sweep = best_time(run_cl_gather, &sc, 0.3, 20);
-    clReleaseMemObject(m_lines);
-    free(lines);
 
     /* OpenCL stitch on a device buffer (the per-frame path) */
     CHECK(iseam_runtime_upload(env->rt, map, &c.dmap));
@@ -560,6 +579,9 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     c.cl_image = ci;
     run_cl_buffer(&c);
     const double t_cl = best_time(run_cl_buffer, &c, budget, 30);
+    const double per_sweep = paired_ratio(run_cl_gather, &sc, run_cl_buffer, &c, 15);  /* t_sweep / t_cl */
+    clReleaseMemObject(m_lines);
+    free(lines);
     /* OpenCL stitch on host memory */
     iseam_image hi = {c.b, w, h, 4, ISEAM_FORMAT_UINT8, 0};
     c.host_image = hi;
@@ -580,7 +602,7 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
            "%7.3f %8.1f %5.2f\n",
            size, label, (unsigned long long)rows, 100.0 * rows / texels, mi.waves, (double)nlines / rows,
            2.0 * bytes / t_memcpy / 1e9, r_cg / 1e6, r_hg / 1e6, mg, r_sw / 1e6, r_sw / r_cg, 1e3 * t_cl, r_cl / 1e6,
-           r_cl / r_cg, mr, r_cl / r_sw, 1e3 * t_clhost, 1e3 * t_ref, r_ref / 1e6, r_ref / r_hg);
+           r_cl / r_cg, mr, per_sweep, 1e3 * t_clhost, 1e3 * t_ref, r_ref / 1e6, r_ref / r_hg);
     fflush(stdout);
     clReleaseMemObject(image);
     clReleaseMemObject(g_src);
@@ -590,6 +612,48 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
     free(idx);
     free(c.a);
     free(c.b);
+}
+
+/* The weighted crafted map against the copies map of the same size (the
+ * same rows, 20 % of them 4-term rows in a second wave), on the device
+ * buffer path: out[0], out[1] the best times in ms, out[2] the paired ratio
+ * of their rates (= t_copies / t_weighted, the rows being the same); out[3],
+ * out[4] the same for the weighted map stitched with sRGB colour. */
+static void weighted_pair(const bench_env* env, const iseam_stitch_map* copies, const iseam_stitch_map* weighted,
+                          double out[5]) {
+    iseam_stitch_map_info mi;
+    mi.struct_size = sizeof mi;
+    CHECK(iseam_stitch_map_get_info(copies, &mi));
+    const size_t bytes = (size_t)mi.width * mi.height * 4;
+    uint8_t* pixels = image_alloc(bytes);
+    for (size_t i = 0; i < bytes; ++i) pixels[i] = (uint8_t)rng();
+    cl_int e;
+    cl_mem image = clCreateBuffer(env->ctx, CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, bytes, pixels, &e);
+    CL_CHECK(e);
+    bench_ctx c[2];
+    const iseam_stitch_map* maps[2] = {copies, weighted};
+    for (int i = 0; i < 2; ++i) {
+        memset(&c[i], 0, sizeof c[i]);
+        c[i].rt = env->rt;
+        c[i].map = maps[i];
+        iseam_cl_image ci = {image, 0, mi.width, mi.height, 4, ISEAM_FORMAT_UINT8, 0};
+        c[i].cl_image = ci;
+        CHECK(iseam_runtime_upload(env->rt, maps[i], &c[i].dmap));
+        run_cl_buffer(&c[i]);
+    }
+    out[0] = 1e3 * best_time(run_cl_buffer, &c[0], 0.3, 30);
+    out[1] = 1e3 * best_time(run_cl_buffer, &c[1], 0.3, 30);
+    out[2] = paired_ratio(run_cl_buffer, &c[0], run_cl_buffer, &c[1], 15);
+    iseam_stitch_options srgb;
+    iseam_stitch_options_init(&srgb);
+    srgb.srgb = 1;
+    c[1].options = &srgb;
+    run_cl_buffer(&c[1]);
+    out[3] = 1e3 * best_time(run_cl_buffer, &c[1], 0.3, 30);
+    out[4] = paired_ratio(run_cl_buffer, &c[0], run_cl_buffer, &c[1], 15);
+    for (int i = 0; i < 2; ++i) iseam_device_map_destroy(c[i].dmap);
+    clReleaseMemObject(image);
+    free(pixels);
 }
 
 /* ------------------------------------------------------- partial re-stitch */
@@ -804,7 +868,9 @@ int main(int argc, char** argv) {
            "such line read and written once in address order (the least traffic any stitch of the map causes on\n"
            "a row-major image), ceil = sweep / gatherCL, the best ratio a kernel could reach; CL:\n"
            "iseam_runtime_apply_cl_buffer + finish; ratio: CL / gatherCL and ref / gatherC; /map: CL / mapgthr;\n"
-           "/swp: CL / sweep; CLhost: iseam_runtime_apply on host memory; ref: iseam_stitch_map_apply (one thread)\n\n");
+           "/swp: CL / sweep, the median of 15 ratios of a sweep and a stitch run one right after the other\n"
+           "(paired_ratio: steadier than the ratio of the two best-of columns); CLhost: iseam_runtime_apply on host\n"
+           "memory; ref: iseam_stitch_map_apply (one thread)\n\n");
     printf("%-9s %-8s %8s %4s %2s %4s | %6s %8s %8s %8s %8s %5s | %7s %8s %5s %5s %5s %8s | %7s %8s %5s\n", "atlas",
            "map", "rows", "rows", "wv", "line", "memcpy", "gatherCL", "gatherC", "mapgthr", "sweep", "ceil", "CL ms",
            "CL", "ratio", "/map", "/swp", "CLhost", "ref ms", "ref", "ratio");
@@ -812,13 +878,17 @@ int main(int argc, char** argv) {
            "", "%", "", "/row", "GB/s", "Mtex/s", "Mtex/s", "Mtex/s", "Mtex/s", "", "", "Mtex/s", "", "", "", "ms", "",
            "Mtex/s", "");
 
-    for (int si = 0; si < nsizes; ++si)
-        for (int weighted = 0; weighted <= 1; ++weighted) {
-            uint64_t rows = 0;
-            iseam_stitch_map* map = chart_map(sizes[si], chart, weighted, &rows);
-            bench_map(&env, weighted ? "weighted" : "copies", map);
-            iseam_stitch_map_destroy(map);
-        }
+    double weighted_pairs[8][5];  /* weighted_pair's */
+    for (int si = 0; si < nsizes; ++si) {
+        uint64_t rows = 0;
+        iseam_stitch_map* copies = chart_map(sizes[si], chart, 0, &rows);
+        iseam_stitch_map* weighted = chart_map(sizes[si], chart, 1, &rows);
+        bench_map(&env, "copies", copies);
+        bench_map(&env, "weighted", weighted);
+        weighted_pair(&env, copies, weighted, weighted_pairs[si]);
+        iseam_stitch_map_destroy(copies);
+        iseam_stitch_map_destroy(weighted);
+    }
     for (int m = 0; m < ncubes; ++m) {
         double seconds = 0;
         iseam_stitch_map* map = cube_map(cubes[m][0], cubes[m][1], &seconds);
@@ -832,6 +902,16 @@ int main(int argc, char** argv) {
         CHECK(iseam_stitch_map_load(maps[m], &map));
         bench_map(&env, "pipeline", map);
         iseam_stitch_map_destroy(map);
+    }
+
+    if (nsizes > 0) {
+        printf("\nweighted / copies: the crafted maps' CL rates (Mtex/s of the whole map, both maps with the same\n"
+               "rows), as the median of 15 ratios of the two maps stitched one right after the other on one image;\n"
+               "sRGB: the weighted map stitched with sRGB colour channels (copies are the same bytes either way)\n");
+        printf("%-9s %10s %11s %6s | %11s %6s\n", "atlas", "copies ms", "weighted ms", "ratio", "sRGB ms", "ratio");
+        for (int si = 0; si < nsizes; ++si)
+            printf("%4ux%-4u %10.3f %11.3f %6.2f | %11.3f %6.2f\n", sizes[si], sizes[si], weighted_pairs[si][0],
+                   weighted_pairs[si][1], weighted_pairs[si][2], weighted_pairs[si][3], weighted_pairs[si][4]);
     }
 
     /* fixed costs: one row per wave, 1 vs 17 waves, on a 1K² image */
