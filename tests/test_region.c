@@ -167,8 +167,9 @@ static void check_region(const iseam_stitch_map* map, const iseam_device_map* dm
     free(changed.bytes);
 }
 
-/* 1 to 6 random rectangles inside w x h, some empty, some 1 x 1 (more than
- * the four that one launch of the device selection takes). */
+/* 1 to 6 random rectangles inside w x h, some empty, some 1 x 1; several in
+ * one call exercise the selection's test of a copy's destination against
+ * every rectangle. */
 enum { kMostRects = 6 };
 static size_t random_rects(uint32_t w, uint32_t h, iseam_rect* out) {
     const size_t n = 1 + crafted_rng_below(kMostRects);
