@@ -615,7 +615,7 @@ static void bench_map(const bench_env* env, const char* label, const iseam_stitc
 }
 
 /* The weighted crafted map against the copies map of the same size (the
- * same rows, 20 % of them 4-term rows in a second wave), on the device
+ * same rows, every fifth one a 4-term row in a second wave there), on the device
  * buffer path: out[0], out[1] the best times in ms, out[2] the paired ratio
  * of their rates (= t_copies / t_weighted, the rows being the same); out[3],
  * out[4] the same for the weighted map stitched with sRGB colour. */
@@ -881,7 +881,9 @@ int main(int argc, char** argv) {
     double weighted_pairs[8][5];  /* weighted_pair's */
     for (int si = 0; si < nsizes; ++si) {
         uint64_t rows = 0;
+        const uint64_t seed = rng_state; /* both maps from the same draws: the same rows and sources */
         iseam_stitch_map* copies = chart_map(sizes[si], chart, 0, &rows);
+        rng_state = seed;
         iseam_stitch_map* weighted = chart_map(sizes[si], chart, 1, &rows);
         bench_map(&env, "copies", copies);
         bench_map(&env, "weighted", weighted);
