@@ -154,6 +154,7 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     parallel_chunks(
         nc, edge_chunks, threads,
         [&](size_t chunk, size_t begin, size_t end) {
+            vector<std::pair<uint32_t, uint32_t>> pairs;  // moved to on_edge[chunk] (see parallel.hpp)
             for (uint32_t c = uint32_t(begin); c < end; ++c) {
                 const int32_t o = k.opposite[c];
                 if (o < 0 || uint32_t(o) < c) continue;
@@ -174,9 +175,10 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
                                 "%lld) is not a border texel there",
                                 (long long)ij.x, (long long)ij.y, p, q, (long long)image.x, (long long)image.y);
                     classes.unite(t, uint32_t(u));
-                    if (point_on_segment(centre, a, b)) on_edge[chunk].emplace_back(t, uint32_t(u));
+                    if (point_on_segment(centre, a, b)) pairs.emplace_back(t, uint32_t(u));
                 });
             }
+            on_edge[chunk] = std::move(pairs);
         },
         [&](size_t done, size_t all) { progress("classes", 0.6 * double(done) / double(all)); });
 
@@ -211,8 +213,10 @@ Classes compute_classes(const Mesh& m, const Connectivity& k, const TexelFrame& 
     });
     vector<size_t> constrained(facet_chunks, 0);
     parallel_chunks(n, facet_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        size_t count = 0;
         for (size_t t = begin; t < end; ++t)
-            if (inner[t] && (point[out.of[t]].load(std::memory_order_relaxed) & kTwo)) ++constrained[chunk];
+            if (inner[t] && (point[out.of[t]].load(std::memory_order_relaxed) & kTwo)) ++count;
+        constrained[chunk] = count;
     });
     for (size_t c : constrained) out.constrained_inner_texels += c;
     for (const auto& p : point)

@@ -147,7 +147,7 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
         const size_t nc = L.classes.count, parts = chunk_count(nc, 4096, threads);
         vector<ChunkTerms> part(parts);
         parallel_chunks(nc, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
-            ChunkTerms& F = part[chunk];
+            ChunkTerms F;  // filled here, then moved to part[chunk] (see parallel.hpp)
             for (uint32_t cls = uint32_t(begin); cls < end; ++cls) {
                 const uint32_t t = source[cls].load(std::memory_order_relaxed);
                 if (t == UINT32_MAX) continue;
@@ -172,6 +172,7 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
                     }
                 F.add(cls, first);
             }
+            part[chunk] = std::move(F);
         });
         for (const ChunkTerms& F : part) {
             for (size_t i = 0; i < F.cls.size(); ++i) {
@@ -277,7 +278,7 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
         const size_t parts = chunk_count(hi - lo, 4096, threads);
         vector<ChunkTerms> part(parts);
         parallel_chunks(hi - lo, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
-            ChunkTerms& T = part[chunk];
+            ChunkTerms T;  // filled here, then moved to part[chunk] (see parallel.hpp)
             vector<std::pair<uint32_t, float>> stack, out;
             for (uint32_t c = lo + uint32_t(begin); c < lo + end; ++c) {
                 if (!at.determined[c]) continue;
@@ -321,6 +322,7 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
                 T.add(c, first);
                 wave[c] = w;
             }
+            part[chunk] = std::move(T);
         });
         for (const ChunkTerms& T : part) {
             for (size_t i = 0; i < T.cls.size(); ++i) {
@@ -367,6 +369,7 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
         sw.dst.resize(n), sw.src.resize(sw.offsets.back()), sw.weights.resize(sw.offsets.back());
         vector<AdaptiveRows> counts(chunks);
         parallel_chunks(n, chunks, threads, [&](size_t chunk, size_t begin, size_t stop) {
+            AdaptiveRows count;
             for (size_t j = begin; j < stop; ++j) {
                 // Rows go in texel order, their terms lie in class order: fetch ahead.
                 if (j + 16 < stop && wr[j + 16].terms) prefetch(&term_list[wr[j + 16].first]);
@@ -380,8 +383,9 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
                 for (uint32_t q = 0; q < r.terms; ++q)
                     sw.src[o + q] = term_list[r.first + q].first, sw.weights[o + q] = term_list[r.first + q].second;
                 if (r.terms > 1 || term_list[r.first].second != 1.0f)
-                    ++counts[chunk].weighted_rows, counts[chunk].weighted_terms += r.terms;
+                    ++count.weighted_rows, count.weighted_terms += r.terms;
             }
+            counts[chunk] = count;
         });
         for (const AdaptiveRows& c : counts) stats.weighted_rows += c.weighted_rows, stats.weighted_terms += c.weighted_terms;
         waves.push_back(std::move(sw));

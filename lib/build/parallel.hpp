@@ -1,7 +1,12 @@
 // The build's thread pool (DESIGN §1: deterministic whatever the thread count).
 // Work is split into contiguous chunks of an index range; each chunk writes
 // only its own outputs, and callers combine chunk results in chunk order, so
-// the result does not depend on which thread ran which chunk.
+// the result does not depend on which thread ran which chunk. A chunk builds
+// its output in a local and moves it into its slot once, at the end: slots of
+// neighbouring chunks share cache lines, and the threads run neighbouring
+// chunks, so growing a vector or a count in place in its slot makes the cores
+// fight over those lines at every write (false sharing; on 2 cores the term
+// expansion of the adaptive stitch map ran slower than on one).
 #pragma once
 
 #include "function_ref.hpp"

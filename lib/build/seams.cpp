@@ -44,11 +44,13 @@ vector<Member> seam_members(size_t facets, const BorderTexels& tx, const Classes
     // in id order), concatenated.
     vector<vector<Member>> parts(chunks);
     parallel_chunks(facets, chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        vector<Member> part;  // filled here, then moved to parts[chunk] (see parallel.hpp)
         for (uint32_t f = uint32_t(begin); f < end; ++f)
             tx.for_each(f, [&](uint32_t t, P2 at) {
                 const uint32_t c = cl.of[t];
-                if (reach[c].load(std::memory_order_relaxed) & kTwo) parts[chunk].push_back({key_of(f, at), c, t, f});
+                if (reach[c].load(std::memory_order_relaxed) & kTwo) part.push_back({key_of(f, at), c, t, f});
             });
+        parts[chunk] = std::move(part);
     });
     vector<std::atomic<Key>>().swap(reach);
     size_t n = 0;
@@ -111,7 +113,7 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
     parallel_chunks(seams, seam_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
         vector<ClassMember> list;
         vector<uint64_t> keys;
-        Part& part = parts[chunk];
+        Part part;  // filled here, then moved to parts[chunk] (see parallel.hpp)
         for (size_t s = begin; s < end; ++s) {
             list.clear(), keys.clear();
             for (uint32_t k = group[s]; k < group[s + 1]; ++k) {
@@ -127,6 +129,7 @@ SeamClasses seam_classes(const Mesh& m, const vector<P2>& corners, const BorderT
             part.sizes.push_back(uint32_t(keys.size()));
             part.cls.push_back(members[group[s]].cls);
         }
+        parts[chunk] = std::move(part);
     });
     SeamClasses out;
     out.start.push_back(0);

@@ -170,7 +170,7 @@ BorderTexels border_texels(const Mesh& m, const vector<P2>& corners, const Filte
     parallel_chunks(
         nf, chunks, threads,
         [&](size_t chunk, size_t begin, size_t end) {
-            Part& part = parts[chunk];
+            Part part;  // filled here, then moved to parts[chunk] (see parallel.hpp)
             part.begin = begin;
             vector<Span> scratch;
             vector<EdgeSpan> spans;
@@ -199,6 +199,7 @@ BorderTexels border_texels(const Mesh& m, const vector<P2>& corners, const Filte
                 t.first[f + 1] = uint32_t(part.edges.size() - texels_before);
                 t.run_first[f + 1] = uint32_t(part.runs.size() - runs_before);
             }
+            parts[chunk] = std::move(part);
         },
         [&](size_t done, size_t all) { progress("texels", 0.8 * double(done) / double(all)); });
     uint64_t total = 0;
