@@ -557,8 +557,9 @@ typedef struct iseam_seam_error_result {
  * on the edge are located on each side by interpolating that side's UVs and the
  * image is sampled there with the filter; the two values are compared. For
  * NEAREST, whose value is ambiguous on texel boundaries, each point is moved by
- * a small offset perpendicular to the edge, mapped to the other side by the
- * similarity the two sides' edge UVs define. */
+ * a small offset perpendicular to the edge (a small fraction of a texel of the
+ * side whose texels are smaller, where levels differ), mapped to the other side
+ * by the similarity the two sides' edge UVs define. */
 ISEAM_API iseam_status iseam_seam_error(const iseam_mesh_desc* mesh, const iseam_image* image, iseam_filter filter,
                                         const iseam_seam_error_options* options, iseam_seam_error_result* out_result);
 

@@ -11,9 +11,10 @@
 //  * s uniform in (0, 1) from a splitmix64 stream seeded with `seed`, edges in
 //    (min vertex, max vertex) order: deterministic;
 //  * NEAREST: the edge point is moved perpendicular to the edge, to a random
-//    side, by 2e-3 texel and mapped to side 2 by the similarity taking side 1's
-//    endpoints onto side 2's; points closer than 4e-3 texel to a grid line they
-//    could cross are redrawn (64 tries), lines the edge lies on (up to UV
+//    side, by 2e-3 texel of the finer side (the sides' texels differ in size
+//    across a level change) and mapped to side 2 by the similarity taking side
+//    1's endpoints onto side 2's; points closer than 4e-3 texel to a grid line
+//    they could cross are redrawn (64 tries), lines the edge lies on (up to UV
 //    rounding) are what the offset leaves. Offsets and tolerances grow with the
 //    float32 rounding of UVs in atlases above 4096 texels. Zero-length edges
 //    get no NEAREST sample;
@@ -145,7 +146,11 @@ iseam_seam_error_result seam_error(const Mesh& mesh, const ImageView& image, ise
         const V2 a1 = texel_point(e.c1), b1 = texel_point(e.n1);
         const V2 a2 = texel_point(e.n2), b2 = texel_point(e.c2);
         const V2 d1{b1.x - a1.x, b1.y - a1.y}, d2{b2.x - a2.x, b2.y - a2.y};
-        const double len1_sq = d1.x * d1.x + d1.y * d1.y;
+        const double len1_sq = d1.x * d1.x + d1.y * d1.y, len2_sq = d2.x * d2.x + d2.y * d2.y;
+        // NEAREST's offset, in side 1's texels, is at most `offset` on either
+        // side: where the sides' resolutions differ (adaptive levels), it is
+        // measured on the finer one.
+        const double side_offset = len2_sq > len1_sq ? offset * std::sqrt(len1_sq / len2_sq) : offset;
 
         for (uint32_t k = 0; k < samples_per_edge; ++k) {
             V2 p{}, q{};
@@ -168,7 +173,7 @@ iseam_seam_error_result seam_error(const Mesh& mesh, const ImageView& image, ise
                     // z -> a2 + (z - a1) * d2 / d1 (complex numbers) to side 2.
                     const double len1 = std::sqrt(len1_sq);
                     const double sign = left ? 1.0 : -1.0;
-                    p = {e1.x - sign * offset * d1.y / len1, e1.y + sign * offset * d1.x / len1};
+                    p = {e1.x - sign * side_offset * d1.y / len1, e1.y + sign * side_offset * d1.x / len1};
                     const V2 z{p.x - a1.x, p.y - a1.y};
                     const V2 ratio{(d2.x * d1.x + d2.y * d1.y) / len1_sq, (d2.y * d1.x - d2.x * d1.y) / len1_sq};
                     q = {a2.x + z.x * ratio.x - z.y * ratio.y, a2.y + z.x * ratio.y + z.y * ratio.x};

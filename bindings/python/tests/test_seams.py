@@ -62,6 +62,42 @@ def test_stitching_makes_seams_invisible(library, model, filter, dtype):
     assert np.array_equal(sm.apply(stitched), stitched)
 
 
+def jittered_patch(n=14, seed=2):
+    """A flat n x n patch of triangles from a jittered grid, its UVs the
+    positions at a non-integer scale, every facet moved by its own quarter
+    turn and shift: every interior edge a seam, at no special angle."""
+    rng = np.random.default_rng(seed)
+    i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="xy")
+    xy = np.stack([i, j], -1).reshape(-1, 2).astype(np.float64)
+    inner = (xy > 0).all(1) & (xy < n).all(1)
+    xy[inner] += rng.uniform(-0.3, 0.3, (int(inner.sum()), 2))
+    V = np.column_stack([xy, np.zeros(len(xy))])
+    F = []
+    for y in range(n):
+        for x in range(n):
+            a, b, c, d = y * (n + 1) + x, y * (n + 1) + x + 1, (y + 1) * (n + 1) + x + 1, (y + 1) * (n + 1) + x
+            F += [[a, b, c], [a, c, d]]
+    F = np.array(F, np.uint32)
+    UV = models.randomize_gpp(F, (xy * 1.37)[F.reshape(-1)], seed=seed)
+    return V, F, UV
+
+
+def test_seam_error_follows_level_changes_with_nearest(library):
+    # Across a level change a side's texels are up to 8x smaller: NEAREST's
+    # offset off the edge must stay below a texel of the finer side there too,
+    # or a point lands in a fine texel just past a corner that the edge misses
+    # (not constrained, rightly) and the metric reports a seam that is not there.
+    V, F, UV = jittered_patch()
+    levels = np.random.default_rng(7).integers(0, 4, len(F))
+    atlas = iseam.build(positions=V, facets=F, uvs=UV, filter="nearest", scale=3, facet_levels=levels)
+    image = random_image(atlas, np.float32, 1, seed=11)
+    before = iseam.seam_error(atlas, image, samples_per_edge=64, seed=5)
+    after = iseam.seam_error(atlas, atlas.stitch_map.apply(image), samples_per_edge=64, seed=5)
+    assert before.seam_edges == after.seam_edges > 300
+    assert before.max_error > 0.5
+    assert after.max_error == 0.0, after  # NEAREST: refinement and copies are exact
+
+
 def test_seam_error_takes_arrays_and_meshes(library, tmp_path):
     V, F, UV = MODELS["torus"]
     atlas = iseam.build(positions=V, facets=F, uvs=UV, scale=4, filter="bicubic")
