@@ -1727,7 +1727,8 @@ static double* stretched_positions(const iseam_mesh_desc* d) {
  * level changes within 1e-6 for float32 and, for uint8, half a step (the
  * rounding of a weighted row) with two levels, n - 1 half steps with n (at a
  * vertex where several levels meet a finer row reads a coarser row's rounded
- * result). OpenCL must give the reference's bytes, sRGB too. */
+ * result), and the public metric (iseam_seam_error) on the atlas's UVs
+ * within the same bound. OpenCL must give the reference's bytes, sRGB too. */
 static void run_levels_config(const oracle_input* in, iseam_filter filter, enum level_mode mode, int coalesce,
                               iseam_runtime* runtime) {
     iseam_atlas* atlas = NULL;
@@ -1830,6 +1831,17 @@ static void run_levels_config(const oracle_input* in, iseam_filter filter, enum 
         }
         ORACLE_CHECK(after.max_error <= 1e-9, "%s: seam error %.3g between facets of one level (%zu edges)",
                      fmt ? "f32" : "u8", after.max_error, after.seam_edges);
+        {
+            /* The public metric (iseam_seam_error, `iseam check`) on the
+             * atlas's UVs agrees: within the level changes' bound. */
+            iseam_seam_error_options mo;
+            iseam_seam_error_result metric;
+            iseam_seam_error_options_init(&mo);
+            mo.seed = seed + 5;
+            assert_int_equal(iseam_seam_error(&mesh, &im.view, filter, &mo, &metric), ISEAM_STATUS_OK);
+            ORACLE_CHECK(metric.max_error <= tolerance + 1e-6, "%s: iseam_seam_error %.3g (x255 = %.3f) after stitching",
+                         fmt ? "f32" : "u8", metric.max_error, metric.max_error * 255);
+        }
         ORACLE_CHECK(after_level.max_error <= tolerance, "%s: seam error %.3g (x255 = %.3f) where the level changes (%zu edges)",
                      fmt ? "f32" : "u8", after_level.max_error, after_level.max_error * 255, after_level.seam_edges);
         if (mode != kDensity || rep.facets_per_level[0] < mesh.facet_count)
