@@ -64,5 +64,7 @@ const cli_command kCheck = {
     "edge whose two facets have different UVs) random points are located on each side by\n"
     "that side's UVs, IMAGE is sampled there with the filter, and the two values compared.\n"
     "Errors are in the image's normalised units (uint8 and uint16 mapped to [0,1]), and also\n"
-    "given in 8-bit steps (x 255). A stitched atlas gives 0 for copies.\n",
+    "given in 8-bit steps (x 255). A stitched atlas gives 0 where its seams are copies (the\n"
+    "interpolating filters now and then one float32 rounding, about 1e-7, off); where facet\n"
+    "levels differ, uint8 images may show up to (n - 1)/2 steps where n levels meet.\n",
     kOptions, sizeof kOptions / sizeof kOptions[0]};
