@@ -130,6 +130,11 @@ constexpr int kBands = 6;  // band b: 2^b rows
 // the shape put at any of B consecutive rows, so if it fits nowhere at row y,
 // the shape fits nowhere in rows y .. y + B - 1.
 constexpr uint32_t kErosions[] = {16, 4};
+// A shape gets the erosion by B rows only when it is at least this many
+// times B rows tall: a shorter one's eroded test costs a search of its own
+// per B rows and rarely skips them (random facet levels: tens of thousands
+// of charts of a few texels, whose placement the erosions slowed by 10 %).
+constexpr uint32_t kErosionMinRows = 4;
 
 // Rows tested together against the atlas, `dy` rows above the candidate row.
 struct Probe {
@@ -233,7 +238,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
         for (uint32_t y = 0; y < cur.h; ++y)
             for (uint32_t k = cur.start[y]; k < cur.start[y + 1]; ++k)
                 need(b, y) = std::max(need(b, y), cur.runs[k].b - cur.runs[k].a);
-        if (rows > 1 && !cur.runs.empty() &&
+        if (rows > 1 && !cur.runs.empty() && h >= kErosionMinRows * rows &&
             std::find(std::begin(kErosions), std::end(kErosions), rows) != std::end(kErosions))
             eroded.emplace_back(rows, probe_of(cur, rows - 1));
         if (2 * rows <= h) band = and_rows(cur, rows);
