@@ -145,7 +145,9 @@ const cli_command kTransfer = {
     "(|d| <= 8) and a whole-texel shift: copied where the facet keeps its texel size, refined\n"
     "with the filter's subdivision masks where it gets finer (the filtered texture is kept\n"
     "exactly), averaged under the new texel where it gets coarser. Texels no facet needs\n"
-    "are 0. Then NEW_DIR/atlas.ism is applied, so the result is seamless. A mesh pair that\n"
-    "is not the same facets, or a facet whose UVs do not map that way, is an error naming\n"
-    "the facet. On failure nothing is written.\n",
+    "are 0. Then NEW_DIR/atlas.ism is applied, so the result is seamless. The two builds'\n"
+    "base scales (--scale) must differ by a power of two: give the new build the old one's\n"
+    "(two automatic scales seldom do). A mesh pair that is not the same facets, or a facet\n"
+    "whose UVs do not map that way, is an error naming the facet. On failure nothing is\n"
+    "written.\n",
     kOptions, sizeof kOptions / sizeof kOptions[0]};

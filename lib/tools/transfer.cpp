@@ -121,6 +121,21 @@ FacetMap facet_map(size_t f, const Mesh& old_mesh, const vector<int64_t>& P, con
             m.t = {shift.x / kOne, shift.y / kOne};
             return m;
         }
+    // What the facet's texels do instead: the size ratio of its longest old edge.
+    double old_len = 0, new_len = 0;
+    for (uint32_t k = 1; k < n; ++k) {
+        const double px = double(at(P, c0 + k).x - p0.x), py = double(at(P, c0 + k).y - p0.y);
+        const double qx = double(at(Q, c0 + k).x - q0.x), qy = double(at(Q, c0 + k).y - q0.y);
+        if (std::hypot(px, py) > old_len) old_len = std::hypot(px, py), new_len = std::hypot(qx, qy);
+    }
+    const double ratio = old_len > 0 ? new_len / old_len : 0;
+    const double nearest = ratio > 0 ? std::exp2(std::round(std::log2(ratio))) : 0;
+    if (ratio > 0 && std::fabs(ratio / nearest - 1) > 1e-6)
+        fail(ISEAM_STATUS_INVALID_ARGUMENT,
+             format("transfer: facet %zu: an old texel spans %.6g new ones, not a power of two, so its texels "
+                    "cannot be transferred: the new atlas's base scale must be the old one's times a power of two "
+                    "(an automatic scale usually is not: build the new atlas with --scale / scale = the old one's)",
+                    f, ratio));
     fail(ISEAM_STATUS_INVALID_ARGUMENT,
          format("transfer: facet %zu: its texel coordinates in the new atlas are not those of the old atlas under a "
                 "quarter turn, a scale 2^d (|d| <= %d) and a shift, so its texels cannot be transferred (are both "

@@ -46,6 +46,9 @@ expect_failure "not a directory" transfer a a/stitched.png missing -o bad/x.png
 expect_failure "missing.png" transfer a missing.png b -o bad/x.png
 mkdir empty
 expect_failure "atlas.obj: missing" transfer a a/stitched.png empty -o bad/x.png
+# Base scales 4 and 6: an old texel spans 1.5 new ones (two automatic scales often differ so).
+run build grid.obj -o s6 --filter bicubic --scale 6 --no-coalesce --quiet
+expect_failure "not a power of two" transfer a a/stitched.png s6 -o bad/x.png
 # Another mesh: one vertex of the grid moved (the facets differ).
 mkdir other
 awk '/^v / && !done { $2 = $2 + 0.25; done = 1 } { print }' b/atlas.obj >other/atlas.obj
