@@ -8,8 +8,11 @@
 #   benchmarks/bench_region.sh [BUILD_DIR] [-- bench_stitch --region arguments]
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
-[ $# -gt 0 ] && shift
+build=$root/build
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then  # BUILD_DIR is optional: "-- ARGS" alone is fine
+    build=$1
+    shift
+fi
 [ "${1:-}" = "--" ] && shift
 if [ ! -e "$build/lib/libiseam.so" ] || [ ! -e "$build/bin/iseam" ]; then
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
