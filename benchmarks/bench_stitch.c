@@ -741,13 +741,27 @@ static void bench_region(iseam_runtime* rt, cl_context ctx, const char* label, c
         CHECK(iseam_runtime_finish(rt));
         part_cl[i] = now() - t0;
     }
+    /* the runtime's floor for a region call: a 1 x 1 rectangle at the
+     * destination of a random row of the first wave (a row or two to apply) */
+    double one_cl[15];
+    iseam_wave_view v0;
+    CHECK(iseam_stitch_map_get_wave(fresh, 0, 0, &v0));
+    for (int i = 0; i < 15; ++i) {
+        const uint32_t d = v0.dst[rng() % v0.rows];
+        const iseam_rect r = {d % w, d / w, 1, 1};
+        const double t0 = now();
+        CHECK(iseam_runtime_apply_cl_buffer_region(rt, dmap, 0, &ci, &r, 1, NULL));
+        CHECK(iseam_runtime_finish(rt));
+        one_cl[i] = now() - t0;
+    }
     const double first_ref = part_ref[0], first_cl = part_cl[0];
     /* the first call of each path built its index: the median is of the others */
     const double fr = median(full_ref, 9), fc = median(full_cl, 9);
     const double pr = median(part_ref + 1, 14), pc = median(part_cl + 1, 14);
-    printf("%-9s %-18s %9llu %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%%\n", "", label,
+    const double oc = median(one_cl, 15);
+    printf("%-9s %-18s %9llu %8.0f | %8.3f %8.2f %8.3f %6.1f%% | %8.3f %8.2f %8.3f %6.1f%% %8.3f %6.1f%%\n", "", label,
            (unsigned long long)mi.rows, median(rows, 15), fr * 1e3, first_ref * 1e3, pr * 1e3, 100.0 * pr / fr,
-           fc * 1e3, first_cl * 1e3, pc * 1e3, 100.0 * pc / fc);
+           fc * 1e3, first_cl * 1e3, pc * 1e3, 100.0 * pc / fc, oc * 1e3, 100.0 * oc / fc);
     iseam_device_map_destroy(dmap);
     iseam_stitch_map_destroy(fresh);
     CL_CHECK(clReleaseMemObject(buffer));
@@ -764,12 +778,13 @@ static int region_table(int argc, char** argv, uint32_t s) {
            "stitch (median of 9); first: the first region call on a fresh map, which builds the level's index;\n"
            "region: later calls; %%: region / full; dst rows: rows whose destination is in the rectangle;\n"
            "host: iseam_stitch_map_apply[_region] (iseam_runtime_apply_region runs the same code); CL buffer:\n"
-           "iseam_runtime_apply_cl_buffer[_region] + finish on an image in a cl_mem\n\n",
+           "iseam_runtime_apply_cl_buffer[_region] + finish on an image in a cl_mem; 1 row: the same call\n"
+           "for a 1x1 rectangle at a row's destination (median of 15), the runtime's floor for any region call\n\n",
            info.device.name, info.device.platform, s, s);
-    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "map", "rows", "dst rows", "host",
-           "first", "region", "%", "CL buf", "first", "region", "%");
-    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms", "ms",
-           "ms", "");
+    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s %8s %7s\n", "", "map", "rows", "dst rows", "host",
+           "first", "region", "%", "CL buf", "first", "region", "%", "1 row", "%");
+    printf("%-9s %-18s %9s %8s | %8s %8s %8s %7s | %8s %8s %8s %7s %8s %7s\n", "", "", "", "", "ms", "ms", "ms", "", "ms",
+           "ms", "ms", "", "ms", "");
     for (int i = 1; i < argc; ++i) {
         uint32_t n, k;
         if (!strcmp(argv[i], "--cube") && i + 1 < argc && sscanf(argv[i + 1], "%u:%u", &n, &k) == 2) {
