@@ -12,6 +12,7 @@
 //   the row to run alone (default all); seeds: chart sets per row (default 3)
 #include "error.hpp"
 #include "build/pack.hpp"
+#include "build/parallel.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -143,7 +144,9 @@ int main(int argc, char** argv) {
         double texels;
         PackOptions o;
     };
-    PackOptions def, norot, pow2, square, pad2;
+    PackOptions def, norot, pow2, square, pad2, many, one_piece;
+    many.threads = one_piece.threads = thread_count(0);  // a split packs its halves on two threads
+    one_piece.split = false;
     norot.rotate = false;
     pow2.power_of_two = true;
     square.square = true;
@@ -164,6 +167,8 @@ int main(int argc, char** argv) {
         {"mixed, 60 charts, 1M", true, 60, 1e6, def},
         {"mixed, 60, no turns", true, 60, 1e6, norot},
         {"mixed, 20 charts, 250K", true, 20, 2.5e5, def},
+        {"small, 30000 charts, 1M", true, 30000, 1e6, many},
+        {"small, 30000, one piece", true, 30000, 1e6, one_piece},
     };
     const Progress quiet(nullptr, nullptr);
     std::printf("%-28s %7s %9s %11s %11s %9s\n", "configuration", "charts", "texels", "atlas", "utilisation", "ms");

@@ -316,6 +316,65 @@ static void progress_can_cancel_packing(void** state) {
     assert_true(calls >= 1);
 }
 
+// Enough small charts for the split packing (kPackSplitCharts): the halves
+// side by side still keep the padding between any two charts and take little
+// more area than one piece, the result is the same on one thread and on
+// three, and it can be cancelled.
+static void many_charts_pack_in_parts(void** state) {
+    (void)state;
+    const iseam::vector<Footprint> fps = blobs(5, int(kPackSplitCharts) + 500, 3);
+    PackOptions o;
+    o.padding = 1;
+    const FootprintPacking p = pack_footprints(fps, o, quiet);
+    const iseam::vector<int> owner = check_packing(fps, p);
+    for (int64_t y = 0; y < int64_t(p.height); ++y)
+        for (int64_t x = 0; x < int64_t(p.width); ++x) {
+            const int c = owner[size_t(y) * p.width + size_t(x)];
+            if (c < 0) continue;
+            for (int64_t v = std::max<int64_t>(0, y - 1); v <= std::min<int64_t>(p.height - 1, y + 1); ++v)
+                for (int64_t u = std::max<int64_t>(0, x - 1); u <= std::min<int64_t>(p.width - 1, x + 1); ++u) {
+                    const int o2 = owner[size_t(v) * p.width + size_t(u)];
+                    if (o2 >= 0 && o2 != c) fail_msg("charts %d and %d closer than the padding at (%lld, %lld)", c, o2,
+                                                     (long long)x, (long long)y);
+                }
+        }
+    // padded area over the atlas: the two halves waste little
+    uint64_t padded = 0;
+    for (const Footprint& f : fps) {
+        std::set<std::pair<int32_t, int32_t>> grown;
+        for (const auto& t : f)
+            for (int dj = 0; dj <= 1; ++dj)
+                for (int di = 0; di <= 1; ++di) grown.insert({t.first + di, t.second + dj});
+        padded += grown.size();
+    }
+    const double fill = double(padded) / (double(p.width) * p.height);
+    print_message("many charts: %zu in %ux%u, padded fill %.3f\n", fps.size(), p.width, p.height, fill);
+    assert_true(fill > 0.6);
+    // and cost little area against one piece
+    PackOptions whole = o;
+    whole.split = false;
+    const FootprintPacking w = pack_footprints(fps, whole, quiet);
+    check_packing(fps, w);
+    const double ratio = double(p.width) * p.height / (double(w.width) * w.height);
+    print_message("many charts: split %ux%u, one piece %ux%u (area x %.4f)\n", p.width, p.height, w.width, w.height,
+                  ratio);
+    assert_true(ratio < 1.02);
+    assert_true(w.width != p.width || w.height != p.height || w.placed[0].dx != p.placed[0].dx ||
+                w.placed[0].dy != p.placed[0].dy);  // the split did happen
+    o.threads = 3;
+    const FootprintPacking q = pack_footprints(fps, o, quiet);
+    assert_int_equal(q.width, p.width);
+    assert_int_equal(q.height, p.height);
+    for (size_t c = 0; c < fps.size(); ++c)
+        if (q.placed[c].r != p.placed[c].r || q.placed[c].dx != p.placed[c].dx || q.placed[c].dy != p.placed[c].dy)
+            fail_msg("chart %zu placed differently on 3 threads", c);
+    o.threads = 2;
+    int calls = 0;
+    const Progress cancel(cancel_packing, &calls);
+    const Error e = expect_error([&] { pack_footprints(fps, o, cancel); });
+    assert_int_equal(e.status(), ISEAM_STATUS_CANCELLED);
+}
+
 static void boxes_pack_without_overlap(void** state) {
     (void)state;
     // The box interface (pack_boxes) on the same packer: 200 boxes, some negative corners.
@@ -353,6 +412,7 @@ int main(void) {
         cmocka_unit_test(duplicate_texels_are_merged),
         cmocka_unit_test(progress_can_cancel_packing),
         cmocka_unit_test(boxes_pack_without_overlap),
+        cmocka_unit_test(many_charts_pack_in_parts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

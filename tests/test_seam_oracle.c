@@ -1935,8 +1935,20 @@ static void oracle_levels_generated_models(void** state) {
         if (strstr(list[k].name, "~r1")) run_levels_config(&list[k], ISEAM_FILTER_BICUBIC, kRandom, 0, rt);
         model_free(&list[k].model);
     }
+    /* Enough charts for the packer's split (lib/build/pack.hpp
+     * kPackSplitCharts): random levels leave about one chart per two facets. */
+    {
+        oracle_input big;
+        model_mesh m;
+        size_t one = 0;
+        const int rc = model_cube_sphere(64, &m);
+        add_generated(&big, &one, "cube_sphere_64", rc, m);
+        run_levels_config(&big, ISEAM_FILTER_NEAREST, kRandom, 1, rt);
+        run_levels_config(&big, ISEAM_FILTER_BILINEAR, kRandom, 1, rt);
+        model_free(&big.model);
+    }
     if (rt) iseam_runtime_destroy(rt);
-    printf("oracle levels: %zu generated models in %.1fs, %d failures\n", n, now_seconds() - t0, g_total_failures);
+    printf("oracle levels: %zu generated models in %.1fs, %d failures\n", n + 1, now_seconds() - t0, g_total_failures);
     assert_int_equal(g_total_failures, 0);
 }
 

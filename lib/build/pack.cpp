@@ -34,7 +34,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 namespace iseam {
 
@@ -646,6 +648,8 @@ private:
 
 constexpr uint32_t kHoleRows = 16, kHoleTries = 16;
 constexpr double kHoleShrink = 0.75;
+// Split packing (pack_charts): from kPackSplitCharts charts, in this many parts.
+constexpr uint32_t kSplitParts = 2;
 
 struct Spot {
     uint32_t x = 0, y = 0;  // test shape's corner in the bitmap (= the raw footprint's in the atlas)
@@ -851,23 +855,43 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
     // Padding is shared between neighbours: count half of each dilation.
     const double area = double(texels) + 0.5 * double(test_texels - texels);
 
-    // OR levels up to the longest run, within a memory budget for the bitmap.
-    auto expected_rows = [&](uint32_t width) {  // generous: half the expected utilisation
-        return std::min<double>(std::max<double>(width, 2.0 * area / width) + 2.0 * o.padding, lim_h + 2.0 * o.padding);
+    // OR levels up to the longest run, within a memory budget for the bitmap;
+    // `share` of the area goes into the strip (a part of a split, below).
+    auto expected_rows = [&](uint32_t width, double share) {  // generous: half the expected utilisation
+        return std::min<double>(std::max<double>(width, 2.0 * share * area / width) + 2.0 * o.padding,
+                                lim_h + 2.0 * o.padding);
     };
-    auto bitmap_words = [&](uint32_t width, uint32_t levels) {
+    auto bitmap_words = [&](uint32_t width, uint32_t levels, double share) {
         const double words = std::ceil((width + 2.0 * o.padding) / 64.0) + 1;
-        return levels * words * expected_rows(width);
+        return levels * words * expected_rows(width, share);
     };
-    auto levels_for = [&](uint32_t width) {
+    auto levels_for = [&](uint32_t width, double share) {
         const double budget = double(size_t(1) << 28) / 8;  // 256 MiB of words
         // Runs longer than the widest level are tested in several windows:
         // past 2^7 columns the extra reads cost less than the memory levels
         // take (a full bitmap each).
         uint32_t lv = std::min(floor_log2(longest) + 1, 8u);
-        while (lv > 1 && bitmap_words(width, lv) > budget) --lv;
+        while (lv > 1 && bitmap_words(width, lv, share) > budget) --lv;
         return lv;
     };
+
+    // Split packing. Tens of thousands of charts (random facet levels give one
+    // per two facets) fill any strip evenly, and one thread placing them took
+    // most of such a build. So `order` is dealt, largest first, to kSplitParts
+    // lists of about equal padded area (each chart to the list with the least
+    // so far; ties: the first), each list is packed into its share of the
+    // width, and the parts are set side by side, `padding` apart. The deal
+    // depends on the charts alone: the result is the same on any thread count.
+    vector<vector<uint32_t>> parts;
+    if (o.split && !fixed && order.size() >= kPackSplitCharts) {
+        parts.resize(kSplitParts);
+        vector<uint64_t> dealt(kSplitParts, 0);
+        for (uint32_t c : order) {
+            const size_t k = size_t(std::min_element(dealt.begin(), dealt.end()) - dealt.begin());
+            parts[k].push_back(c);
+            dealt[k] += charts[c].test_texels;
+        }
+    }
 
     const double trials = fixed ? 1 : order.size() <= 200 ? 12 : order.size() <= 1000 ? 4 : 2;  // roughly, see below
     const double total_work = double(order.size()) * trials;
@@ -907,6 +931,62 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
             return bounded && s.w * s.h >= bound.w * bound.h && !better(s, bound);
         };
     };
+    // The width of each part of a split strip `width` wide (0: no split).
+    auto split_width = [&](uint32_t width) -> uint32_t {
+        if (parts.empty() || width < (kSplitParts - 1) * o.padding) return 0;
+        const uint32_t w = (width - (kSplitParts - 1) * o.padding) / kSplitParts;
+        return w >= min_width ? w : 0;
+    };
+    // The parts of a split packed at once, one per thread, each stopped when
+    // `hopeless` says so of its own used width and height (lower bounds of
+    // the whole's) or another part stopped; progress from the building thread.
+    auto pack_split = [&](uint32_t width, FunctionRef<bool(uint32_t, uint32_t)> hopeless) {
+        const uint32_t w = split_width(width);
+        vector<Strip> strips(parts.size());
+        std::atomic<bool> stop{false};
+        std::atomic<size_t> placed{0};
+        size_t reported = 0;
+        const std::thread::id building = std::this_thread::get_id();
+        parallel_chunks(parts.size(), parts.size(), o.threads, [&](size_t k, size_t, size_t) {
+            auto part_hopeless = [&](uint32_t used, uint32_t height) {
+                if (stop.load(std::memory_order_relaxed) || hopeless(used, height)) stop = true;
+                return stop.load(std::memory_order_relaxed);
+            };
+            auto part_tick = [&] {
+                const size_t n = placed.fetch_add(1, std::memory_order_relaxed) + 1;
+                if (std::this_thread::get_id() != building) return;
+                try {
+                    for (; reported < n; ++reported) tick();
+                } catch (...) {  // cancelled: the other parts stop too
+                    stop = true;
+                    throw;
+                }
+            };
+            const double share = 1.0 / double(parts.size());
+            strips[k] = pack_strip(charts, parts[k], w, o.padding, levels_for(w, share),
+                                   uint32_t(expected_rows(w, share)), part_hopeless, part_tick);
+        });
+        for (; reported < placed; ++reported) tick();
+        Strip out;
+        out.complete = true;
+        out.spot.resize(charts.size());
+        uint32_t x0 = 0;  // the part's first atlas column
+        for (size_t k = 0; k < parts.size(); ++k) {
+            const Strip& part = strips[k];
+            out.complete = out.complete && part.complete;
+            out.placed += part.placed;
+            out.height = std::max(out.height, part.height);
+            for (uint32_t c : parts[k]) {
+                out.spot[c] = part.spot[c];
+                out.spot[c].x += x0;
+            }
+            if (part.used_width) {
+                out.used_width = x0 + part.used_width;
+                x0 = out.used_width + o.padding;
+            }
+        }
+        return out;
+    };
     // Trials queued by attempt() while `batch` is set run together on the
     // pool, each stopped against the best found before the batch. A trial
     // that a sequential run would stop cannot beat the best it would meet
@@ -919,19 +999,21 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
         width = std::max(min_width, std::min(width, lim_w));
         if (std::find(tried.begin(), tried.end(), std::make_pair(width, &ord)) != tried.end()) return;
         tried.emplace_back(width, &ord);
-        if (batch) {
+        if (batch && !(&ord == &order && split_width(width))) {  // split trials use every thread themselves
             queued.emplace_back(width, &ord);
             return;
         }
-        last = pack_strip(charts, ord, width, o.padding, levels_for(width), uint32_t(expected_rows(width)),
-                          hopeless_against(have, best_size), tick);
+        last = &ord == &order && split_width(width) ? pack_split(width, hopeless_against(have, best_size))
+                                                    : pack_strip(charts, ord, width, o.padding, levels_for(width, 1),
+                                                                 uint32_t(expected_rows(width, 1)),
+                                                                 hopeless_against(have, best_size), tick);
         keep(last);
     };
     // Bitmaps of the batch's trials exist at once: only small ones run in parallel.
     auto run_batch = [&] {
         batch = false;
         double largest = 0;
-        for (const auto& q : queued) largest = std::max(largest, 8 * bitmap_words(q.first, levels_for(q.first)));
+        for (const auto& q : queued) largest = std::max(largest, 8 * bitmap_words(q.first, levels_for(q.first, 1), 1));
         const unsigned threads = largest * std::max(1u, o.threads) <= double(256u << 20) ? o.threads : 1;
         vector<Strip> strips(queued.size());
         const auto bounded = hopeless_against(have, best_size);
@@ -939,8 +1021,8 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
             queued.size(), queued.size(), threads,
             [&](size_t k, size_t, size_t) {
                 const uint32_t width = queued[k].first;
-                strips[k] = pack_strip(charts, *queued[k].second, width, o.padding, levels_for(width),
-                                       uint32_t(expected_rows(width)), bounded, [] {});
+                strips[k] = pack_strip(charts, *queued[k].second, width, o.padding, levels_for(width, 1),
+                                       uint32_t(expected_rows(width, 1)), bounded, [] {});
             },
             [&](size_t finished, size_t all) {
                 if (progress) (*progress)("pack", std::min(0.99, (done + double(finished * order.size())) / total_work));
@@ -1008,8 +1090,15 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
                 run_batch();
             }
         }
-        // Nothing fitted within max_size: the widest strip allowed is the last chance.
+        // Nothing fitted within max_size: the widest strip allowed is the last
+        // chance, in one piece if split in two did not fit (a split costs a
+        // little fill).
         if (!have) attempt(lim_w, order);
+        if (!have && !parts.empty()) {
+            parts.clear();
+            tried.clear();
+            attempt(lim_w, order);
+        }
         ISEAM_CHECK(have, ISEAM_STATUS_LIMIT_EXCEEDED,
                     "the atlas would exceed the maximum size %u: the chart footprints cover %llu texels (%.0f%% of the "
                     "%ux%u available), and even %u wide the packer ran out of rows after %zu of %zu charts; lower the "

@@ -22,8 +22,13 @@ struct PackOptions {
     bool rotate = true;          // allow quarter turns of charts
     uint32_t padding = 0;        // free texels kept between two footprints (0: they may touch; they
                                  // already carry their border texels); none at the atlas edges
-    unsigned threads = 1;        // threads for preparing the charts (the result does not depend on it)
+    unsigned threads = 1;        // threads for preparing and placing the charts (the result does not depend on it)
+    bool split = true;           // split packing from kPackSplitCharts charts (false: one piece; to compare)
 };
+
+// From this many charts the packer places two halves of them side by side,
+// in parallel (pack.cpp, pack_charts: split packing); not with a fixed size.
+constexpr size_t kPackSplitCharts = 8192;
 
 // Atlas texel index of chart texel (i, j) = R^r (i, j) + (dx, dy), where
 // R (i, j) = (-j, i) is a quarter turn counter-clockwise.
@@ -86,6 +91,11 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, cons
 // (ties: squarer, then narrower, then the earlier trial). One heuristic step:
 // an atlas block of 16 rows that 16 charts in a row passed over is skipped by
 // charts of more than 3/4 of the texels of the last of them (see pack.cpp).
+// From kPackSplitCharts charts (no fixed size) each trial is split: the charts
+// are dealt, in order, to two lists of about equal padded area, each packed so
+// into half the width (on two threads) and the halves set side by side,
+// `padding` apart; when that does not fit max_size, the widest strip is tried
+// in one piece.
 //
 // Every footprint texel lands in [0, width) x [0, height); no two footprints
 // share a texel. Deterministic. Calls progress("pack", fraction) now and then.
