@@ -174,6 +174,10 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
             }
             part[chunk] = std::move(F);
         });
+        size_t determined = 0, terms = 0;
+        for (const ChunkTerms& F : part) determined += F.cls.size(), terms += F.list.size();
+        out.formula_start.reserve(out.formula_start.size() + determined);
+        out.formula.reserve(out.formula.size() + terms);
         for (const ChunkTerms& F : part) {
             for (size_t i = 0; i < F.cls.size(); ++i) {
                 const uint32_t global = out.offset[l] + F.cls[i];
@@ -186,32 +190,40 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
         progress("levels", double(l) / top);
     }
 
-    // Real texels: facet f's own level, gathered facet by facet.
+    // Real texels: facet f's own level. Offsets first, then the facets'
+    // copies in chunks on the pool (each writes only its facets' ranges).
     BorderTexels& R = out.texels;
     R.first.assign(nf + 1, 0);
     R.run_first.assign(nf + 1, 0);
     R.simple.assign(nf, 0);
-    vector<uint32_t> labels;
+    for (uint32_t f = 0; f < nf; ++f) {
+        const BorderTexels& T = lv[levels[f]].texels;
+        R.first[f + 1] = R.first[f] + (T.first[f + 1] - T.first[f]);
+        R.run_first[f + 1] = R.run_first[f] + (T.run_first[f + 1] - T.run_first[f]);
+    }
+    R.edges.resize(R.first[nf]);
+    R.runs.resize(R.run_first[nf]);
+    vector<uint32_t> labels(R.first[nf]);
     out.frame.corners.resize(m.corner_count());
     out.frame.transition.resize(m.corner_count());
-    for (uint32_t f = 0; f < nf; ++f) {
-        const Level& L = lv[levels[f]];
-        const BorderTexels& T = L.texels;
-        R.simple[f] = T.simple[f];
-        const uint32_t shift = uint32_t(R.edges.size()) - T.first[f];
-        for (uint32_t r = T.run_first[f]; r < T.run_first[f + 1]; ++r)
-            R.runs.push_back({T.runs[r].i, T.runs[r].j, T.runs[r].start + shift});
-        for (uint32_t t = T.first[f]; t < T.first[f + 1]; ++t) {
-            R.edges.push_back(T.edges[t]);
-            labels.push_back(out.offset[levels[f]] + L.classes.of[t]);
+    parallel_chunks(nf, chunk_count(nf, 4096, threads), threads, [&](size_t, size_t begin, size_t end) {
+        for (uint32_t f = uint32_t(begin); f < end; ++f) {
+            const Level& L = lv[levels[f]];
+            const BorderTexels& T = L.texels;
+            R.simple[f] = T.simple[f];
+            const uint32_t shift = R.first[f] - T.first[f];
+            for (uint32_t r = T.run_first[f], o = R.run_first[f]; r < T.run_first[f + 1]; ++r, ++o)
+                R.runs[o] = {T.runs[r].i, T.runs[r].j, T.runs[r].start + shift};
+            for (uint32_t t = T.first[f], o = R.first[f]; t < T.first[f + 1]; ++t, ++o) {
+                R.edges[o] = T.edges[t];
+                labels[o] = out.offset[levels[f]] + L.classes.of[t];
+            }
+            for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
+                out.frame.corners[c] = L.frame.corners[c];
+                out.frame.transition[c] = L.frame.transition[c];
+            }
         }
-        R.first[f + 1] = uint32_t(R.edges.size());
-        R.run_first[f + 1] = uint32_t(R.runs.size());
-        for (uint32_t c = m.facet_offsets[f]; c < m.facet_offsets[f + 1]; ++c) {
-            out.frame.corners[c] = L.frame.corners[c];
-            out.frame.transition[c] = L.frame.transition[c];
-        }
-    }
+    });
     R.runs.push_back({0, 0, uint32_t(R.edges.size())});
     out.classes.of = Labels::of(labels);
     out.classes.count = classes;
@@ -339,21 +351,35 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
         uint32_t wave, dst;
         uint32_t first, terms;  // terms 0: a copy from texel `first`, else term_list[first, first + terms)
     };
-    vector<Row> rows;
-    rows.reserve(seams.texel.size() - seams.count() + writes.size());
+    // `writes` are in destination order already: their rows are dealt to
+    // their waves in that order, and the seams' copies, sorted on their own,
+    // merged into wave 0 (a copy first where both have one destination,
+    // which checked_stitch_map refuses): the order of a stable sort of all
+    // rows by destination, then by wave.
+    vector<Row> copies;
+    copies.reserve(seams.texel.size() - seams.count());
     for (size_t s = 0; s < seams.count(); ++s) {
         const uint32_t src = value[seams.cls[s]];
         for (uint32_t q = seams.start[s] + 1; q < seams.start[s + 1]; ++q)
-            rows.push_back({0, memory_of_chart(seams.texel[q]), src, 0});
+            copies.push_back({0, memory_of_chart(seams.texel[q]), src, 0});
     }
+    radix_sort(copies, [](const Row& r) { return r.dst; }, W * H - 1);
+    uint32_t last_wave = 0;
+    for (const auto& w : writes) last_wave = std::max(last_wave, wave[w.second]);
+    vector<size_t> wave_begin(last_wave + 2, 0);  // rows of wave w: [wave_begin[w], wave_begin[w + 1])
+    wave_begin[1] = copies.size();
+    for (const auto& w : writes) ++wave_begin[wave[w.second] + 1];
+    for (size_t w = 1; w < wave_begin.size(); ++w) wave_begin[w] += wave_begin[w - 1];
+    vector<Row> rows(wave_begin.back()), first_wave;
+    vector<size_t> next(wave_begin.begin(), wave_begin.end() - 1);
     for (const auto& [dst, c] : writes) {
         const uint32_t d = at.determined_index[c];
-        rows.push_back({wave[c], dst, term_start[d], term_start[d + 1] - term_start[d]});
+        const Row r{wave[c], dst, term_start[d], term_start[d + 1] - term_start[d]};
+        if (r.wave == 0) first_wave.push_back(r);
+        else rows[next[r.wave]++] = r;
     }
-    uint32_t last_wave = 0;
-    for (const Row& r : rows) last_wave = std::max(last_wave, r.wave);
-    radix_sort(rows, [](const Row& r) { return r.dst; }, W * H - 1);
-    radix_sort(rows, [](const Row& r) { return r.wave; }, last_wave);  // stable: by wave, then dst
+    std::merge(copies.begin(), copies.end(), first_wave.begin(), first_wave.end(), rows.begin(),
+               [](const Row& a, const Row& b) { return a.dst < b.dst; });
     // Each wave's arrays sized from the rows' term counts, then filled in
     // chunks of rows on the pool.
     vector<StitchWave> waves;
