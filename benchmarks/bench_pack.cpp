@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
     };
     PackOptions def, norot, pow2, square, pad2, many, one_piece;
     many.threads = one_piece.threads = thread_count(0);  // a split packs its halves on two threads
-    one_piece.split = false;
+    one_piece.split_from = 0;
     norot.rotate = false;
     pow2.power_of_two = true;
     square.square = true;

@@ -352,7 +352,7 @@ static void many_charts_pack_in_parts(void** state) {
     assert_true(fill > 0.6);
     // and cost little area against one piece
     PackOptions whole = o;
-    whole.split = false;
+    whole.split_from = 0;
     const FootprintPacking w = pack_footprints(fps, whole, quiet);
     check_packing(fps, w);
     const double ratio = double(p.width) * p.height / (double(w.width) * w.height);
@@ -373,6 +373,52 @@ static void many_charts_pack_in_parts(void** state) {
     const Progress cancel(cancel_packing, &calls);
     const Error e = expect_error([&] { pack_footprints(fps, o, cancel); });
     assert_int_equal(e.status(), ISEAM_STATUS_CANCELLED);
+}
+
+// Near the maximum size a split can fail where one piece fits: the packer
+// then tries the widest strip in one piece. With a split from 2 charts, at
+// every maximum size where one piece fits the split packing fits too, and at
+// some of them it gave exactly the one-piece result (the fallback ran).
+static void a_split_that_does_not_fit_falls_back_to_one_piece(void** state) {
+    (void)state;
+    const iseam::vector<Footprint> fps = blobs(8, 80, 6);
+    PackOptions split, whole;
+    split.split_from = 2;
+    whole.split_from = 0;
+    const FootprintPacking free_split = pack_footprints(fps, split, quiet);
+    const FootprintPacking free_whole = pack_footprints(fps, whole, quiet);
+    auto same = [&](const FootprintPacking& a, const FootprintPacking& b) {
+        if (a.width != b.width || a.height != b.height) return false;
+        for (size_t c = 0; c < fps.size(); ++c)
+            if (a.placed[c].r != b.placed[c].r || a.placed[c].dx != b.placed[c].dx || a.placed[c].dy != b.placed[c].dy)
+                return false;
+        return true;
+    };
+    assert_false(same(free_split, free_whole));  // unconstrained, the split does differ
+    int fits = 0, fell_back = 0;
+    for (uint32_t m = std::max(free_whole.width, free_whole.height); m > 0; --m) {
+        whole.max_size = split.max_size = m;
+        FootprintPacking w;
+        try {
+            w = pack_footprints(fps, whole, quiet);
+        } catch (const Error& e) {
+            assert_int_equal(e.status(), ISEAM_STATUS_LIMIT_EXCEEDED);
+            break;  // one piece no longer fits
+        }
+        ++fits;
+        FootprintPacking p;
+        try {
+            p = pack_footprints(fps, split, quiet);
+        } catch (const Error& e) {
+            fail_msg("maximum size %u: one piece fits, the split packing failed: %s", m, e.what());
+        }
+        check_packing(fps, p);
+        assert_true(p.width <= m && p.height <= m);
+        fell_back += same(p, w) ? 1 : 0;
+    }
+    print_message("fallback: one piece fits %d maximum sizes, the split fell back at %d\n", fits, fell_back);
+    assert_true(fits > 0);
+    assert_true(fell_back > 0);
 }
 
 static void boxes_pack_without_overlap(void** state) {
@@ -413,6 +459,7 @@ int main(void) {
         cmocka_unit_test(progress_can_cancel_packing),
         cmocka_unit_test(boxes_pack_without_overlap),
         cmocka_unit_test(many_charts_pack_in_parts),
+        cmocka_unit_test(a_split_that_does_not_fit_falls_back_to_one_piece),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -648,7 +648,7 @@ private:
 
 constexpr uint32_t kHoleRows = 16, kHoleTries = 16;
 constexpr double kHoleShrink = 0.75;
-// Split packing (pack_charts): from kPackSplitCharts charts, in this many parts.
+// Split packing (pack_charts): from PackOptions::split_from charts, in this many parts.
 constexpr uint32_t kSplitParts = 2;
 
 struct Spot {
@@ -883,7 +883,7 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
     // width, and the parts are set side by side, `padding` apart. The deal
     // depends on the charts alone: the result is the same on any thread count.
     vector<vector<uint32_t>> parts;
-    if (o.split && !fixed && order.size() >= kPackSplitCharts) {
+    if (o.split_from && !fixed && order.size() >= o.split_from) {
         parts.resize(kSplitParts);
         vector<uint64_t> dealt(kSplitParts, 0);
         for (uint32_t c : order) {

@@ -12,6 +12,10 @@
 
 namespace iseam {
 
+// From this many charts the packer places two halves of them side by side,
+// in parallel (pack.cpp, pack_charts: split packing); not with a fixed size.
+constexpr size_t kPackSplitCharts = 8192;
+
 struct PackOptions {
     uint32_t max_size = 16384;   // largest atlas side, texels; ISEAM_STATUS_LIMIT_EXCEEDED beyond
     bool power_of_two = false;   // round each side up to a power of two
@@ -23,12 +27,8 @@ struct PackOptions {
     uint32_t padding = 0;        // free texels kept between two footprints (0: they may touch; they
                                  // already carry their border texels); none at the atlas edges
     unsigned threads = 1;        // threads for preparing and placing the charts (the result does not depend on it)
-    bool split = true;           // split packing from kPackSplitCharts charts (false: one piece; to compare)
+    size_t split_from = kPackSplitCharts;  // split packing from this many charts (0: never; benchmarks and tests)
 };
-
-// From this many charts the packer places two halves of them side by side,
-// in parallel (pack.cpp, pack_charts: split packing); not with a fixed size.
-constexpr size_t kPackSplitCharts = 8192;
 
 // Atlas texel index of chart texel (i, j) = R^r (i, j) + (dx, dy), where
 // R (i, j) = (-j, i) is a quarter turn counter-clockwise.
@@ -91,7 +91,7 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, cons
 // (ties: squarer, then narrower, then the earlier trial). One heuristic step:
 // an atlas block of 16 rows that 16 charts in a row passed over is skipped by
 // charts of more than 3/4 of the texels of the last of them (see pack.cpp).
-// From kPackSplitCharts charts (no fixed size) each trial is split: the charts
+// From options.split_from charts (no fixed size) each trial is split: the charts
 // are dealt, in order, to two lists of about equal padded area, each packed so
 // into half the width (on two threads) and the halves set side by side,
 // `padding` apart; when that does not fit max_size, the widest strip is tried
