@@ -92,10 +92,10 @@ ChartFootprints chart_footprints(const FilterGeometry& g, const Mesh& mesh, cons
 // an atlas block of 16 rows that 16 charts in a row passed over is skipped by
 // charts of more than 3/4 of the texels of the last of them (see pack.cpp).
 // From options.split_from charts (no fixed size) each trial is split: the charts
-// are dealt, in order, to two lists of about equal padded area, each packed so
-// into half the width (on two threads) and the halves set side by side,
-// `padding` apart; when that does not fit max_size, the widest strip is tried
-// in one piece.
+// are dealt, in order, to two lists of about equal padded area, each list is
+// packed into half the width (the two on two threads), and the halves are set
+// side by side, `padding` apart; when that does not fit max_size, the widest
+// strip is tried in one piece.
 //
 // Every footprint texel lands in [0, width) x [0, height); no two footprints
 // share a texel. Deterministic. Calls progress("pack", fraction) now and then.
