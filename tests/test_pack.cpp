@@ -102,6 +102,35 @@ Footprint ell(int w, int h, int ox, int oy) {
     return fp;
 }
 
+// No two texels of different charts closer than padding + 1 (Chebyshev);
+// reports the first pair that is.
+bool charts_keep_padding(const iseam::vector<int>& owner, const FootprintPacking& p, int d) {
+    for (int64_t y = 0; y < int64_t(p.height); ++y)
+        for (int64_t x = 0; x < int64_t(p.width); ++x) {
+            const int c = owner[size_t(y) * p.width + size_t(x)];
+            if (c < 0) continue;
+            for (int64_t v = std::max<int64_t>(0, y - d); v <= std::min<int64_t>(p.height - 1, y + d); ++v)
+                for (int64_t u = std::max<int64_t>(0, x - d); u <= std::min<int64_t>(p.width - 1, x + d); ++u) {
+                    const int o2 = owner[size_t(v) * p.width + size_t(u)];
+                    if (o2 >= 0 && o2 != c) {
+                        print_message("charts %d and %d closer than the padding at (%lld, %lld)\n", c, o2,
+                                      (long long)x, (long long)y);
+                        return false;
+                    }
+                }
+        }
+    return true;
+}
+
+// The same size and every chart placed the same.
+bool same_packing(const FootprintPacking& a, const FootprintPacking& b) {
+    if (a.width != b.width || a.height != b.height || a.placed.size() != b.placed.size()) return false;
+    for (size_t c = 0; c < a.placed.size(); ++c)
+        if (a.placed[c].r != b.placed[c].r || a.placed[c].dx != b.placed[c].dx || a.placed[c].dy != b.placed[c].dy)
+            return false;
+    return true;
+}
+
 }  // namespace
 
 static void footprints_never_overlap_and_stay_inside(void** state) {
@@ -234,19 +263,7 @@ static void padding_keeps_free_texels_between_charts(void** state) {
     const FootprintPacking p = pack_footprints(fps, o, quiet);
     const iseam::vector<int> owner = check_packing(fps, p);
     // Any two texels of different charts are at least padding + 1 apart (Chebyshev).
-    const int d = int(o.padding);
-    bool touching = false;
-    for (int64_t y = 0; y < int64_t(p.height); ++y)
-        for (int64_t x = 0; x < int64_t(p.width); ++x) {
-            const int c = owner[size_t(y) * p.width + size_t(x)];
-            if (c < 0) continue;
-            for (int64_t v = std::max<int64_t>(0, y - d); v <= std::min<int64_t>(p.height - 1, y + d); ++v)
-                for (int64_t u = std::max<int64_t>(0, x - d); u <= std::min<int64_t>(p.width - 1, x + d); ++u) {
-                    const int o2 = owner[size_t(v) * p.width + size_t(u)];
-                    touching = touching || (o2 >= 0 && o2 != c);
-                }
-        }
-    assert_false(touching);
+    assert_true(charts_keep_padding(owner, p, int(o.padding)));
     // Without padding the same charts do touch somewhere (the test above could fail).
     const FootprintPacking q = pack_footprints(fps, PackOptions(), quiet);
     const iseam::vector<int> tight = check_packing(fps, q);
@@ -264,13 +281,7 @@ static void packing_is_deterministic(void** state) {
     const iseam::vector<Footprint> fps = blobs(17, 250, 12);
     const FootprintPacking a = pack_footprints(fps, PackOptions(), quiet);
     const FootprintPacking b = pack_footprints(fps, PackOptions(), quiet);
-    assert_int_equal(a.width, b.width);
-    assert_int_equal(a.height, b.height);
-    for (size_t c = 0; c < fps.size(); ++c) {
-        assert_int_equal(a.placed[c].r, b.placed[c].r);
-        assert_int_equal(a.placed[c].dx, b.placed[c].dx);
-        assert_int_equal(a.placed[c].dy, b.placed[c].dy);
-    }
+    assert_true(same_packing(a, b));
 }
 
 static void empty_footprints_and_no_charts(void** state) {
@@ -326,18 +337,7 @@ static void many_charts_pack_in_parts(void** state) {
     PackOptions o;
     o.padding = 1;
     const FootprintPacking p = pack_footprints(fps, o, quiet);
-    const iseam::vector<int> owner = check_packing(fps, p);
-    for (int64_t y = 0; y < int64_t(p.height); ++y)
-        for (int64_t x = 0; x < int64_t(p.width); ++x) {
-            const int c = owner[size_t(y) * p.width + size_t(x)];
-            if (c < 0) continue;
-            for (int64_t v = std::max<int64_t>(0, y - 1); v <= std::min<int64_t>(p.height - 1, y + 1); ++v)
-                for (int64_t u = std::max<int64_t>(0, x - 1); u <= std::min<int64_t>(p.width - 1, x + 1); ++u) {
-                    const int o2 = owner[size_t(v) * p.width + size_t(u)];
-                    if (o2 >= 0 && o2 != c) fail_msg("charts %d and %d closer than the padding at (%lld, %lld)", c, o2,
-                                                     (long long)x, (long long)y);
-                }
-        }
+    assert_true(charts_keep_padding(check_packing(fps, p), p, int(o.padding)));
     // padded area over the atlas: the two halves waste little
     uint64_t padded = 0;
     for (const Footprint& f : fps) {
@@ -359,15 +359,9 @@ static void many_charts_pack_in_parts(void** state) {
     print_message("many charts: split %ux%u, one piece %ux%u (area x %.4f)\n", p.width, p.height, w.width, w.height,
                   ratio);
     assert_true(ratio < 1.02);
-    assert_true(w.width != p.width || w.height != p.height || w.placed[0].dx != p.placed[0].dx ||
-                w.placed[0].dy != p.placed[0].dy);  // the split did happen
+    assert_false(same_packing(p, w));  // the split did happen
     o.threads = 3;
-    const FootprintPacking q = pack_footprints(fps, o, quiet);
-    assert_int_equal(q.width, p.width);
-    assert_int_equal(q.height, p.height);
-    for (size_t c = 0; c < fps.size(); ++c)
-        if (q.placed[c].r != p.placed[c].r || q.placed[c].dx != p.placed[c].dx || q.placed[c].dy != p.placed[c].dy)
-            fail_msg("chart %zu placed differently on 3 threads", c);
+    assert_true(same_packing(pack_footprints(fps, o, quiet), p));
     o.threads = 2;
     int calls = 0;
     const Progress cancel(cancel_packing, &calls);
@@ -387,14 +381,7 @@ static void a_split_that_does_not_fit_falls_back_to_one_piece(void** state) {
     whole.split_from = 0;
     const FootprintPacking free_split = pack_footprints(fps, split, quiet);
     const FootprintPacking free_whole = pack_footprints(fps, whole, quiet);
-    auto same = [&](const FootprintPacking& a, const FootprintPacking& b) {
-        if (a.width != b.width || a.height != b.height) return false;
-        for (size_t c = 0; c < fps.size(); ++c)
-            if (a.placed[c].r != b.placed[c].r || a.placed[c].dx != b.placed[c].dx || a.placed[c].dy != b.placed[c].dy)
-                return false;
-        return true;
-    };
-    assert_false(same(free_split, free_whole));  // unconstrained, the split does differ
+    assert_false(same_packing(free_split, free_whole));  // unconstrained, the split does differ
     int fits = 0, fell_back = 0;
     for (uint32_t m = std::max(free_whole.width, free_whole.height); m > 0; --m) {
         whole.max_size = split.max_size = m;
@@ -414,7 +401,7 @@ static void a_split_that_does_not_fit_falls_back_to_one_piece(void** state) {
         }
         check_packing(fps, p);
         assert_true(p.width <= m && p.height <= m);
-        fell_back += same(p, w) ? 1 : 0;
+        fell_back += same_packing(p, w) ? 1 : 0;
     }
     print_message("fallback: one piece fits %d maximum sizes, the split fell back at %d\n", fits, fell_back);
     assert_true(fits > 0);

@@ -999,14 +999,14 @@ FootprintPacking pack_charts(const vector<Chart>& charts, const PackOptions& o, 
         width = std::max(min_width, std::min(width, lim_w));
         if (std::find(tried.begin(), tried.end(), std::make_pair(width, &ord)) != tried.end()) return;
         tried.emplace_back(width, &ord);
-        if (batch && !(&ord == &order && split_width(width))) {  // split trials use every thread themselves
+        const bool split = &ord == &order && split_width(width);
+        if (batch && !split) {  // split trials use every thread themselves
             queued.emplace_back(width, &ord);
             return;
         }
-        last = &ord == &order && split_width(width) ? pack_split(width, hopeless_against(have, best_size))
-                                                    : pack_strip(charts, ord, width, o.padding, levels_for(width, 1),
-                                                                 uint32_t(expected_rows(width, 1)),
-                                                                 hopeless_against(have, best_size), tick);
+        last = split ? pack_split(width, hopeless_against(have, best_size))
+                     : pack_strip(charts, ord, width, o.padding, levels_for(width, 1), uint32_t(expected_rows(width, 1)),
+                                  hopeless_against(have, best_size), tick);
         keep(last);
     };
     // Bitmaps of the batch's trials exist at once: only small ones run in parallel.
