@@ -12,13 +12,13 @@
 /* The formats (ISEAM_UINT8 ... ISEAM_FLOAT32, as iseam_format), the
  * conversion table's offsets (LUT_UNORM8, LUT_SRGB_DECODE, LUT_SRGB_ENCODE,
  * LUT_UNORM16, LUT_SRGB_BUCKETS) and the sRGB buckets' constants
- * (SRGB_BUCKET_SHIFT, _FIRST, _COUNT), as lib/run/tables.hpp, come from the
+ * (SRGB_BUCKET_SHIFT, _CUT_SHIFT, _FIRST, _COUNT), as lib/run/tables.hpp, come from the
  * host as -D build options (opencl.cpp build_options), so they are defined
  * once. */
 #if !defined(ISEAM_UINT8) || !defined(ISEAM_UINT16) || !defined(ISEAM_HALF) || !defined(ISEAM_FLOAT32) || \
     !defined(LUT_UNORM8) || !defined(LUT_SRGB_DECODE) || !defined(LUT_SRGB_ENCODE) || !defined(LUT_UNORM16) || \
-    !defined(LUT_SRGB_BUCKETS) || !defined(SRGB_BUCKET_SHIFT) || !defined(SRGB_BUCKET_FIRST) ||                \
-    !defined(SRGB_BUCKET_COUNT)
+    !defined(LUT_SRGB_BUCKETS) || !defined(SRGB_BUCKET_SHIFT) || !defined(SRGB_BUCKET_CUT_SHIFT) ||            \
+    !defined(SRGB_BUCKET_FIRST) || !defined(SRGB_BUCKET_COUNT)
 #error "build the stitch kernels with the host's -D constants (lib/run/opencl.cpp build_options)"
 #endif
 
@@ -80,28 +80,33 @@ ISEAM_INLINE uint iseam_float_to_half(float f) {
     return sign | r;
 }
 
-/* tables.hpp srgb_encode, the same steps over the same table: the count of
- * thresholds at or below x from x's bucket, plus one where x reaches the
- * next threshold. */
+/* tables.hpp srgb_encode, the same steps over the same table: x's bucket
+ * entry, a word (n << SRGB_BUCKET_CUT_SHIFT) | cut, holds the count of
+ * thresholds at or below the bucket's start, plus one where x's low bits
+ * reach the cut. */
+#define SRGB_LOW_MASK ((1u << SRGB_BUCKET_SHIFT) - 1u)
+#define SRGB_CUT_MASK ((1u << SRGB_BUCKET_CUT_SHIFT) - 1u)
 ISEAM_INLINE uint iseam_srgb_encode(__global const float* lut, float x) {
     __global const float* thresholds = lut + LUT_SRGB_ENCODE;
     if (!(x >= thresholds[1])) return 0u;
     if (x >= thresholds[255]) return 255u;
-    uint n = (uint)lut[LUT_SRGB_BUCKETS + (as_uint(x) >> SRGB_BUCKET_SHIFT) - SRGB_BUCKET_FIRST];
-    return n + (x >= thresholds[n + 1u] ? 1u : 0u);
+    uint bits = as_uint(x);
+    uint e = ((__global const uint*)(lut + LUT_SRGB_BUCKETS))[(bits >> SRGB_BUCKET_SHIFT) - SRGB_BUCKET_FIRST];
+    return (e >> SRGB_BUCKET_CUT_SHIFT) + ((bits & SRGB_LOW_MASK) >= (e & SRGB_CUT_MASK) ? 1u : 0u);
 }
 
-/* iseam_srgb_encode on three lanes, without branches. Lanes outside
- * [threshold 1, threshold 255) read a clamped bucket and are replaced. */
-ISEAM_INLINE uint3 iseam_srgb_encode3(__global const float* lut, float3 x) {
-    __global const float* thresholds = lut + LUT_SRGB_ENCODE;
-    uint3 b = min((as_uint3(x) >> SRGB_BUCKET_SHIFT) - (uint3)(SRGB_BUCKET_FIRST), (uint3)(SRGB_BUCKET_COUNT - 1u));
-    __global const float* buckets = lut + LUT_SRGB_BUCKETS;
-    uint3 n = min(convert_uint3((float3)(buckets[b.x], buckets[b.y], buckets[b.z])), (uint3)(254u));
-    float3 next = (float3)(thresholds[n.x + 1u], thresholds[n.y + 1u], thresholds[n.z + 1u]);
-    n -= as_uint3(x >= next); /* true is all ones: n + 1 */
-    n = select(n, (uint3)(0u), as_uint3(!(x >= (float3)(thresholds[1]))));
-    return select(n, (uint3)(255u), as_uint3(x >= (float3)(thresholds[255])));
+/* iseam_srgb_encode on three lanes, without branches; lo and hi are
+ * thresholds 1 and 255, read once by the caller (a kernel's stores to the
+ * image might alias the table, so the compiler would read them per row).
+ * Lanes outside [lo, hi) read a clamped bucket and are replaced. */
+ISEAM_INLINE uint3 iseam_srgb_encode3(__global const float* lut, float3 x, float lo, float hi) {
+    uint3 bits = as_uint3(x);
+    uint3 b = min((bits >> SRGB_BUCKET_SHIFT) - (uint3)(SRGB_BUCKET_FIRST), (uint3)(SRGB_BUCKET_COUNT - 1u));
+    __global const uint* buckets = (__global const uint*)(lut + LUT_SRGB_BUCKETS);
+    uint3 e = (uint3)(buckets[b.x], buckets[b.y], buckets[b.z]);
+    uint3 n = (e >> SRGB_BUCKET_CUT_SHIFT) - as_uint3((bits & SRGB_LOW_MASK) >= (e & SRGB_CUT_MASK)); /* true: n + 1 */
+    n = select(n, (uint3)(0u), as_uint3(!(x >= (float3)(lo))));
+    return select(n, (uint3)(255u), as_uint3(x >= (float3)(hi)));
 }
 
 /* rint() of s in [0, 65535] as two additions: adding 2^23 leaves no

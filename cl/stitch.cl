@@ -224,9 +224,12 @@ ISEAM_WEIGHTED_KERNEL(stitch_weighted_f32, ISEAM_FLOAT32)
 /* RGBA8 on tightly packed, 4-byte aligned rows (the common texture): each
  * term one 4-byte load of a uchar4, decoded through the same table, summed
  * in the same order and encoded by the same rules as iseam_weighted_row, so
- * the bits are those of every other path. `texels` bounds every index. */
-ISEAM_INLINE float4 iseam_decode_rgba8(uchar4 p, uint colour, __global const float* lut) {
-    return (float4)(lut[colour + p.x], lut[colour + p.y], lut[colour + p.z], lut[LUT_UNORM8 + p.w]);
+ * the bits are those of every other path. `texels` bounds every index.
+ * Terms go in blocks of four where the row has four left (one vector load of
+ * their sources and of their weights, one range check): a weighted row's
+ * cost is its instructions, and the per-term loop was half of them. */
+ISEAM_INLINE float4 iseam_decode_rgba8(uchar4 p, __global const float* colour, __global const float* alpha) {
+    return (float4)(colour[p.x], colour[p.y], colour[p.z], alpha[p.w]);
 }
 
 __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_units, ulong texels, int srgb,
@@ -234,7 +237,9 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
                                           uint weight_base, uint rows, uint terms, __global const float* lut,
                                           uint per_item, ISEAM_PICK_PARAMS) {
     image += base_units;
-    const uint colour = srgb ? LUT_SRGB_DECODE : LUT_UNORM8;
+    __global const float* colour = lut + (srgb ? LUT_SRGB_DECODE : LUT_UNORM8);
+    __global const float* alpha = lut + LUT_UNORM8;
+    const float encode_lo = lut[LUT_SRGB_ENCODE + 1u], encode_hi = lut[LUT_SRGB_ENCODE + 255u];
     uint first = (uint)get_global_id(0) * per_item;
     uint end = min(first + per_item, iseam_items(pick, picked, rows));
     for (uint i = first; i < end; ++i) {
@@ -250,28 +255,55 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
         }
         uint k0 = map[off_base + r], k1 = map[off_base + r + 1u];
         if (k0 >= k1 || k1 > terms) continue;
-        uint d = map[dst_base + r], s = map[src_base + k0];
-        if ((ulong)d >= texels || (ulong)s >= texels) continue;
-        float w = as_float(map[weight_base + k0]);
-        if (k1 - k0 == 1u && w == 1.0f) {
-            image[d] = image[s];
-            continue;
+        uint d = map[dst_base + r];
+        if ((ulong)d >= texels) continue;
+        float4 acc;
+        uint k = k0;
+        if (k1 - k0 >= 4u) {
+            uint4 s4 = vload4(0, map + src_base + k);
+            if ((ulong)max(max(s4.x, s4.y), max(s4.z, s4.w)) >= texels) continue;
+            float4 w4 = as_float4(vload4(0, map + weight_base + k));
+            acc = w4.x * iseam_decode_rgba8(image[s4.x], colour, alpha);
+            acc = acc + w4.y * iseam_decode_rgba8(image[s4.y], colour, alpha);
+            acc = acc + w4.z * iseam_decode_rgba8(image[s4.z], colour, alpha);
+            acc = acc + w4.w * iseam_decode_rgba8(image[s4.w], colour, alpha);
+            k += 4u;
+        } else {
+            uint s = map[src_base + k];
+            if ((ulong)s >= texels) continue;
+            float w = as_float(map[weight_base + k]);
+            if (k1 - k0 == 1u && w == 1.0f) {
+                image[d] = image[s];
+                continue;
+            }
+            acc = w * iseam_decode_rgba8(image[s], colour, alpha);
+            k += 1u;
         }
-        float4 acc = w * iseam_decode_rgba8(image[s], colour, lut);
         bool bad = false;
-        for (uint k = k0 + 1u; k < k1; ++k) {
-            s = map[src_base + k];
+        for (; k + 4u <= k1; k += 4u) {
+            uint4 s4 = vload4(0, map + src_base + k);
+            if ((ulong)max(max(s4.x, s4.y), max(s4.z, s4.w)) >= texels) {
+                bad = true;
+                break;
+            }
+            float4 w4 = as_float4(vload4(0, map + weight_base + k));
+            acc = acc + w4.x * iseam_decode_rgba8(image[s4.x], colour, alpha);
+            acc = acc + w4.y * iseam_decode_rgba8(image[s4.y], colour, alpha);
+            acc = acc + w4.z * iseam_decode_rgba8(image[s4.z], colour, alpha);
+            acc = acc + w4.w * iseam_decode_rgba8(image[s4.w], colour, alpha);
+        }
+        for (; !bad && k < k1; ++k) {
+            uint s = map[src_base + k];
             if ((ulong)s >= texels) {
                 bad = true;
                 break;
             }
-            w = as_float(map[weight_base + k]);
-            float4 term = w * iseam_decode_rgba8(image[s], colour, lut);
+            float4 term = as_float(map[weight_base + k]) * iseam_decode_rgba8(image[s], colour, alpha);
             acc = acc + term;
         }
         if (bad) continue;
         uchar4 out = convert_uchar4(iseam_clamp_scaled4(acc, 255.0f));
-        if (srgb) out.xyz = convert_uchar3(iseam_srgb_encode3(lut, acc.xyz));
+        if (srgb) out.xyz = convert_uchar3(iseam_srgb_encode3(lut, acc.xyz, encode_lo, encode_hi));
         image[d] = out;
     }
 }

@@ -534,6 +534,67 @@ static void unvalidated_map_stays_inside_the_image(void** state) {
     iseam_device_map_destroy(dmap);
 }
 
+/* The packed RGBA8 kernel checks a row's terms four at a time: a bad
+ * source anywhere in a row (in a block of four, in the tail after one, in a
+ * second block) skips the whole row, and rows of every length around the
+ * blocks are applied as the reference applies them. The expected image is
+ * the reference's, stitching a valid map of only the good rows. */
+static void unvalidated_rgba8_rows_skip_a_bad_term_anywhere(void** state) {
+    (void)state;
+    enum { W = 8, H = 6, N = W * H, ROWS = 9 };
+    /* term counts, and the position of a bad source (-1: none) */
+    const uint32_t count[ROWS] = {4, 4, 6, 9, 5, 8, 3, 1, 12};
+    const int bad_at[ROWS] = {-1, 2, 5, 6, -1, -1, -1, -1, -1};
+    uint32_t dst[ROWS], off[ROWS + 1], src[64], good_dst[ROWS], good_off[ROWS + 1], good_src[64];
+    float weights[64], good_weights[64];
+    uint32_t rows = 0, terms = 0, good_rows = 0, good_terms = 0;
+    off[0] = good_off[0] = 0;
+    for (uint32_t r = 0; r < ROWS; ++r) {
+        dst[r] = 30 + r;
+        for (uint32_t k = 0; k < count[r]; ++k) {
+            src[terms] = (int)k == bad_at[r] ? N + 2 * r : (r * 5 + k * 3) % 30;
+            weights[terms] = count[r] == 1 ? 1.0f : 1.0f / (float)count[r];
+            ++terms;
+        }
+        off[++rows] = terms;
+        if (bad_at[r] >= 0) continue;
+        good_dst[good_rows] = dst[r];
+        memcpy(good_src + good_terms, src + off[r], count[r] * sizeof *src);
+        memcpy(good_weights + good_terms, weights + off[r], count[r] * sizeof *weights);
+        good_terms += count[r];
+        good_off[++good_rows] = good_terms;
+    }
+    const iseam_wave_view all = {rows, terms, dst, off, src, weights};
+    const iseam_wave_view good = {good_rows, good_terms, good_dst, good_off, good_src, good_weights};
+    iseam_device_map* dmap = NULL;
+    expect_ok(iseam_testing_upload_unvalidated(g_runtime, W, H, 1, &all, &dmap), "iseam_testing_upload_unvalidated");
+    iseam_stitch_map* map = NULL;
+    const uint32_t one_wave = 1;
+    expect_ok(iseam_stitch_map_create(ISEAM_FILTER_BILINEAR, W, H, 1, &one_wave, &good, &map),
+              "iseam_stitch_map_create");
+    for (int srgb = 0; srgb <= 1; ++srgb) {
+        iseam_stitch_options o;
+        iseam_stitch_options_init(&o);
+        o.srgb = srgb;
+        host_image want = host_image_new(W, H, 4, ISEAM_FORMAT_UINT8, 0, 1);
+        uint8_t* before = malloc(want.size);
+        memcpy(before, want.bytes, want.size);
+        host_image got = want;
+        got.bytes = malloc(want.size);
+        memcpy(got.bytes, want.bytes, want.size);
+        got.image.data = got.bytes;
+        expect_ok(iseam_stitch_map_apply(map, 0, &want.image, &o), "iseam_stitch_map_apply");
+        expect_ok(iseam_runtime_apply(g_runtime, dmap, 0, &got.image, &o), "iseam_runtime_apply");
+        assert_true(memcmp(want.bytes, before, want.size) != 0); /* the good rows changed something */
+        assert_memory_equal(got.bytes, want.bytes, want.size);
+        free(before);
+        free(want.bytes);
+        free(got.bytes);
+    }
+    iseam_stitch_map_destroy(map);
+    iseam_device_map_destroy(dmap);
+}
+
 /* ------------------------------------------------------------ no device */
 
 static void no_device_gives_clear_status(void** state) {
@@ -593,6 +654,7 @@ int main(int argc, char** argv) {
         cmocka_unit_test(weighted_rows_match_reference),
         cmocka_unit_test(several_waves_match_reference),
         cmocka_unit_test(weighted_rows_with_nan_inputs_match_reference),
+        cmocka_unit_test(unvalidated_rgba8_rows_skip_a_bad_term_anywhere),
         cmocka_unit_test(several_levels_match_reference),
         cmocka_unit_test(large_map_matches_reference_every_work_split),
         cmocka_unit_test(pipeline_maps_match_reference),

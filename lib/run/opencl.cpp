@@ -159,10 +159,10 @@ string build_options(cl_device_id device) {
     string options = format(
         "-DISEAM_UINT8=%d -DISEAM_UINT16=%d -DISEAM_HALF=%d -DISEAM_FLOAT32=%d -DLUT_UNORM8=%zuu "
         "-DLUT_SRGB_DECODE=%zuu -DLUT_SRGB_ENCODE=%zuu -DLUT_UNORM16=%zuu -DLUT_SRGB_BUCKETS=%zuu "
-        "-DSRGB_BUCKET_SHIFT=%uu -DSRGB_BUCKET_FIRST=%uu -DSRGB_BUCKET_COUNT=%uu",
+        "-DSRGB_BUCKET_SHIFT=%uu -DSRGB_BUCKET_CUT_SHIFT=%uu -DSRGB_BUCKET_FIRST=%uu -DSRGB_BUCKET_COUNT=%uu",
         int(ISEAM_FORMAT_UINT8), int(ISEAM_FORMAT_UINT16), int(ISEAM_FORMAT_HALF), int(ISEAM_FORMAT_FLOAT32),
         kLutUnorm8, kLutSrgbDecode, kLutSrgbEncode, kLutUnorm16, kLutSrgbBuckets, kSrgbBucketShift,
-        kSrgbBucketFirst, kSrgbBucketCount);
+        kSrgbBucketCutShift, kSrgbBucketFirst, kSrgbBucketCount);
     const string v = device_string(device, CL_DEVICE_OPENCL_C_VERSION);  // "OpenCL C 1.2 ..."
     int major = 1, minor = 0;
     if (std::sscanf(v.c_str(), "OpenCL C %d.%d", &major, &minor) == 2 && (major > 1 || minor >= 2))

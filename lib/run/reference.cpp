@@ -56,7 +56,12 @@ Table::Table() {
         float start;
         std::memcpy(&start, &bits, sizeof start);
         while (n < 255 && t[kLutSrgbEncode + n + 1] <= start) ++n;
-        t[kLutSrgbBuckets + b] = float(n);
+        uint32_t cut = 1u << kSrgbBucketShift, next_bits = 0;
+        if (n < 255) std::memcpy(&next_bits, &t[kLutSrgbEncode + n + 1], sizeof next_bits);
+        if (n < 255 && next_bits >> kSrgbBucketShift == kSrgbBucketFirst + b)
+            cut = next_bits & ((1u << kSrgbBucketShift) - 1);
+        const uint32_t entry = (n << kSrgbBucketCutShift) | cut;
+        std::memcpy(&t[kLutSrgbBuckets + b], &entry, sizeof entry);  // a word, not a float (tables.hpp)
     }
 }
 
