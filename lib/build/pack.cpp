@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <memory>
 #include <cmath>
 #include <thread>
 
@@ -60,12 +61,91 @@ struct Run {
     uint32_t a, b;  // columns [a, b)
 };
 
+// Where the charts' arrays come from. Random facet levels make tens of
+// thousands of charts of a few texels, each with a few dozen small arrays
+// (nefertiti: 54,081 charts, 1.3 M blocks); from the heap, allocating and
+// freeing them took a third of the packer, and freeing on the pool did not
+// help (glibc frees another thread's blocks under a lock). So each chunk of
+// charts is prepared with an arena of its own: its arrays are bump-allocated
+// from blocks that are freed together when the charts are gone.
+class ChartArena : public Allocated {
+public:
+    ChartArena() = default;
+    ChartArena(const ChartArena&) = delete;
+    ChartArena& operator=(const ChartArena&) = delete;
+    ~ChartArena() {
+        for (void* b : blocks_) deallocate(b);
+    }
+    // bytes (a multiple of 16) from the current block, or NULL for an array
+    // too large to share a block (it goes to the heap).
+    void* get(size_t bytes) {
+        if (bytes > kBlock / 8) return nullptr;
+        if (bytes > left_) {
+            blocks_.push_back(allocate(kBlock));
+            next_ = static_cast<char*>(blocks_.back()), left_ = kBlock;
+        }
+        void* p = next_;
+        next_ += bytes, left_ -= bytes;
+        return p;
+    }
+
+private:
+    static constexpr size_t kBlock = size_t(64) << 10;
+    vector<void*> blocks_;
+    char* next_ = nullptr;
+    size_t left_ = 0;
+};
+
+// The arena of the chunk this thread prepares (ArenaScope), or NULL.
+thread_local ChartArena* t_arena = nullptr;
+
+struct ArenaScope {
+    explicit ArenaScope(ChartArena& a) { t_arena = &a; }
+    ~ArenaScope() { t_arena = nullptr; }
+    ArenaScope(const ArenaScope&) = delete;
+    ArenaScope& operator=(const ArenaScope&) = delete;
+};
+
+// The charts' arrays: from the thread's arena when it has one, else the heap
+// (the library's hook). A 16-byte header says which, so that any array frees
+// correctly whoever made it: arena blocks are freed with their arena, which
+// outlives the charts (pack_footprints).
+template <class T>
+struct ArenaAllocator {
+    using value_type = T;
+    static constexpr size_t kHeader = 16;  // keeps the arrays 16-byte aligned
+    ArenaAllocator() noexcept = default;
+    template <class U>
+    ArenaAllocator(const ArenaAllocator<U>&) noexcept {}
+    T* allocate(size_t n) {
+        static_assert(alignof(T) <= kHeader, "arena arrays are 16-byte aligned");
+        if (n > (size_t(-1) - 2 * kHeader) / sizeof(T)) throw std::bad_alloc();
+        const size_t bytes = (n * sizeof(T) + kHeader + 15) & ~size_t(15);
+        void* p = t_arena ? t_arena->get(bytes) : nullptr;
+        const bool heap = p == nullptr;
+        if (heap) p = iseam::allocate(bytes);
+        *static_cast<unsigned char*>(p) = heap;
+        return reinterpret_cast<T*>(static_cast<char*>(p) + kHeader);
+    }
+    void deallocate(T* p, size_t) noexcept {
+        char* base = reinterpret_cast<char*>(p) - kHeader;
+        if (*reinterpret_cast<unsigned char*>(base)) iseam::deallocate(base);
+    }
+};
+template <class T, class U>
+bool operator==(const ArenaAllocator<T>&, const ArenaAllocator<U>&) noexcept { return true; }
+template <class T, class U>
+bool operator!=(const ArenaAllocator<T>&, const ArenaAllocator<U>&) noexcept { return false; }
+
+template <class T>
+using chart_vector = std::vector<T, ArenaAllocator<T>>;
+
 // A set of texels in rows: row y holds runs[start[y]] .. runs[start[y + 1] - 1],
 // sorted, disjoint and not touching.
 struct RunRows {
     uint32_t w = 0, h = 0;
-    vector<uint32_t> start;
-    vector<Run> runs;
+    chart_vector<uint32_t> start;
+    chart_vector<Run> runs;
 
     bool operator==(const RunRows& o) const {
         if (w != o.w || h != o.h || start != o.start || runs.size() != o.runs.size()) return false;
@@ -147,16 +227,16 @@ struct Probe {
         uint32_t level, shift;  // of its longest run: read level `level`'s word mask from word `shift` on
         bool two;               // the run starts inside a word: its window also reaches the next word
     };
-    vector<Row> order;  // longest run first (ties: lower row)
+    chart_vector<Row> order;  // longest run first (ties: lower row)
 };
 
 // One quarter turn of one chart.
 struct Shape {
     RunRows raw;                   // the footprint, at (padding, padding) inside test; empty when padding == 0
-    vector<uint32_t> need;  // per band, per test row (kBands rows of test().h; see kBands)
+    chart_vector<uint32_t> need;  // per band, per test row (kBands rows of test().h; see kBands)
     std::array<uint32_t, kBands> key{};  // per band: the lowest row with the largest need
     Probe exact;                   // the footprint dilated by the padding: what must be free
-    vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
+    chart_vector<std::pair<uint32_t, Probe>> eroded;  // (B, test eroded by B rows), see kErosions
     uint32_t raw_w = 0, raw_h = 0;
     int64_t min_i = 0, min_j = 0;  // the turned chart index that lands on raw column 0, row 0
     bool usable = false;           // allowed and not the same shape as a smaller turn
@@ -234,7 +314,7 @@ void finish_shape(Shape& s, RunRows raw, uint32_t padding) {
     auto need = [&](uint32_t b, uint32_t y) -> uint32_t& { return s.need[size_t(b) * h + y]; };
     // band: row y is the AND of test rows y .. y + rows - 1.
     RunRows band;
-    vector<std::pair<uint32_t, Probe>> eroded;
+    chart_vector<std::pair<uint32_t, Probe>> eroded;
     for (uint32_t b = 0, rows = 1; b < uint32_t(kBands) && rows <= h; ++b, rows *= 2) {
         const RunRows& cur = b ? band : test;
         for (uint32_t y = 0; y < cur.h; ++y)
@@ -1136,20 +1216,19 @@ FootprintPacking pack_footprints(const vector<Footprint>& footprints, const Pack
 
 FootprintPacking pack_footprints(const vector<SpanFootprint>& footprints, const PackOptions& options,
                                  const Progress& progress) {
-    vector<Chart> charts(footprints.size());
-    const size_t n = footprints.size();
+    // Declared first, the arenas outlive the charts, whose arrays they hold.
+    const size_t n = footprints.size(), chunks = chunk_count(n, 256, options.threads);
+    vector<std::unique_ptr<ChartArena>> arenas(chunks);
+    vector<Chart> charts(n);
     parallel_chunks(
-        n, chunk_count(n, 256, options.threads), options.threads,
-        [&](size_t, size_t begin, size_t end) {
+        n, chunks, options.threads,
+        [&](size_t chunk, size_t begin, size_t end) {
+            arenas[chunk].reset(new ChartArena);
+            const ArenaScope scope(*arenas[chunk]);
             for (size_t c = begin; c < end; ++c) charts[c] = chart_of(footprints[c], c, options);
         },
         [&](size_t, size_t) { progress("pack", 0.0); });  // lets a long setup be cancelled
-    FootprintPacking packing = pack_charts(charts, options, &progress);
-    // Tens of thousands of small charts hold millions of small blocks: freed on the pool too.
-    parallel_chunks(n, chunk_count(n, 256, options.threads), options.threads, [&](size_t, size_t begin, size_t end) {
-        for (size_t c = begin; c < end; ++c) charts[c] = Chart();
-    });
-    return packing;
+    return pack_charts(charts, options, &progress);
 }
 
 }  // namespace iseam
