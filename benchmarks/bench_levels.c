@@ -94,12 +94,13 @@ static double mean_level_factor(const iseam_mesh_desc* d, const uint8_t* levels)
 
 typedef struct build_result {
     double seconds; /* median */
+    double stage_seconds[ISEAM_REPORT_MAX_STAGES]; /* median of each stage (report.stage_names) */
     iseam_report report;
     iseam_atlas* atlas; /* of the last build, kept for the stitch */
 } build_result;
 
 static int timed_builds(const iseam_mesh_desc* d, const iseam_build_options* o, int repeat, build_result* out) {
-    double t[MAX_REPEAT];
+    double t[MAX_REPEAT], stage[ISEAM_REPORT_MAX_STAGES][MAX_REPEAT];
     out->atlas = NULL;
     for (int r = 0; r < repeat; ++r) {
         iseam_atlas* atlas = NULL;
@@ -112,12 +113,22 @@ static int timed_builds(const iseam_mesh_desc* d, const iseam_build_options* o, 
         t[r] = now() - t0;
         iseam_atlas_destroy(out->atlas);
         out->atlas = atlas;
+        memset(&out->report, 0, sizeof out->report);
+        out->report.struct_size = sizeof out->report;
+        iseam_atlas_get_report(out->atlas, &out->report);
+        for (uint32_t k = 0; k < out->report.stage_count; ++k) stage[k][r] = out->report.stage_seconds[k];
     }
     out->seconds = median(t, repeat);
-    memset(&out->report, 0, sizeof out->report);
-    out->report.struct_size = sizeof out->report;
-    iseam_atlas_get_report(out->atlas, &out->report);
+    for (uint32_t k = 0; k < out->report.stage_count; ++k) out->stage_seconds[k] = median(stage[k], repeat);
     return 1;
+}
+
+/* The stages of one build, "name seconds" in build order. */
+static void stages_row(const char* mesh, const char* kind, const build_result* b) {
+    printf("| %-20s | %-8s |", mesh, kind);
+    for (uint32_t k = 0; k < b->report.stage_count; ++k)
+        printf(" %s %.3f%s", b->report.stage_names[k], b->stage_seconds[k], k + 1 < b->report.stage_count ? "," : "");
+    printf(" |\n");
 }
 
 static void levels_text(const iseam_report* r, char* buf, size_t size) {
@@ -380,6 +391,12 @@ int main(int argc, char** argv) {
                ((double)results[i][1].report.width * results[i][1].report.height) /
                    ((double)results[i][0].report.width * results[i][0].report.height));
     }
+
+    printf("\nStage seconds of the builds above (report.json's \"seconds\"), median of %d\n\n", repeat);
+    printf("| %-20s | build    | stages |\n|---|---|---|\n", "mesh");
+    for (int i = 0; i < n; ++i)
+        if (have[i])
+            for (int a = 0; a < 2; ++a) stages_row(inputs[i].name, a ? "adaptive" : "uniform", &results[i][a]);
 
     iseam_runtime* rt = NULL;
     iseam_runtime_options ro;
