@@ -148,10 +148,11 @@ AdaptiveTexels adaptive_texels(const Mesh& m, const Connectivity& k, const Texel
         vector<ChunkTerms> part(parts);
         parallel_chunks(nc, parts, threads, [&](size_t chunk, size_t begin, size_t end) {
             ChunkTerms F;  // filled here, then moved to part[chunk] (see parallel.hpp)
+            uint32_t p = 0;  // the facet of the last source: the next one is often the same or just after
             for (uint32_t cls = uint32_t(begin); cls < end; ++cls) {
                 const uint32_t t = source[cls].load(std::memory_order_relaxed);
                 if (t == UINT32_MAX) continue;
-                const uint32_t p = L.texels.facet_of(t);
+                p = L.texels.facet_near(t, p);
                 const P2 ij = L.texels.at(p, t);
                 const Mask mx = refinement_mask(g.filter, ij.x), my = refinement_mask(g.filter, ij.y);
                 const size_t first = F.list.size();

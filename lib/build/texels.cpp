@@ -30,6 +30,14 @@ uint32_t BorderTexels::facet_of(size_t t) const {
     return uint32_t(std::upper_bound(first.begin(), first.end(), uint32_t(t)) - first.begin() - 1);
 }
 
+uint32_t BorderTexels::facet_near(size_t t, uint32_t near) const {
+    const size_t nf = first.size() - 1;
+    if (near < nf && first[near] <= t)
+        for (uint32_t f = near, steps = 0; f < nf && steps < 8; ++f, ++steps)
+            if (t < first[f + 1]) return f;
+    return facet_of(t);
+}
+
 bool centre_in_facet(const FilterGeometry& g, const Mesh& m, const vector<P2>& corners, uint32_t f, P2 ij) {
     const P2 c = texel_centre(g, ij.x, ij.y);
     const uint32_t b = m.facet_offsets[f], e = m.facet_offsets[f + 1];

@@ -40,6 +40,9 @@ struct BorderTexels {
 
     size_t size() const { return edges.size(); }
     uint32_t facet_of(size_t t) const;  // binary search in first
+    // facet_of(t), looked for from facet `near` on first (a few facets
+    // forward, then the binary search): for texels visited about in order.
+    uint32_t facet_near(size_t t, uint32_t near) const;
     P2 at(uint32_t f, uint32_t t) const;  // (i, j) of texel t of facet f
     // Id of texel (i, j) of facet f, or -1 when it is not stored.
     int32_t find(uint32_t f, i64 i, i64 j) const;
