@@ -44,17 +44,24 @@ ISEAM_INLINE uint iseam_row(__global const uint* pick, uint pick_base, uint i) {
  * places on and for the texels of the row ISEAM_AHEAD places on, so that
  * several rows' cache misses overlap (hints: they read nothing). */
 #define ISEAM_AHEAD 8u
+/* How far the hints may look: a CPU thread runs a work-group's items one
+ * after the other, so the rows ahead of an item's last ones are the next
+ * item's, and hints stopped at the item's end left its first rows waiting
+ * for their misses (a quarter of them at 32 rows per item). So with several
+ * rows per item the hints reach to the launch's last row; with one (GPUs)
+ * they stay within the item, where there are none. */
+ISEAM_INLINE uint iseam_reach(uint per_item, uint end, uint items) { return per_item > 1u ? items : end; }
 ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel, ulong texels, ulong pitch, uint width,
                                         int tight, __global const uint* map, uint dst_base, uint src_base,
-                                        __global const uint* pick, uint pick_base, uint i, uint end, uint rows) {
-    if (pick && i + 2u * ISEAM_AHEAD < end) {
+                                        __global const uint* pick, uint pick_base, uint i, uint reach, uint rows) {
+    if (pick && i + 2u * ISEAM_AHEAD < reach) {
         uint far = pick[pick_base + i + 2u * ISEAM_AHEAD];
         if (far < rows) {
             ISEAM_PREFETCH(map + dst_base + far, (size_t)4);
             ISEAM_PREFETCH(map + src_base + far, (size_t)4);
         }
     }
-    if (i + ISEAM_AHEAD < end) {
+    if (i + ISEAM_AHEAD < reach) {
         uint near = iseam_row(pick, pick_base, i + ISEAM_AHEAD);
         if (near < rows) {
             uint d = map[dst_base + near], s = map[src_base + near];
@@ -78,14 +85,14 @@ ISEAM_INLINE void iseam_prefetch_picked(__global const uchar* image, uint pixel,
     __kernel void NAME(__global UNIT_T* image, ulong base_units, ulong texels, uint units, __global const uint* map, \
                        uint dst_base, uint src_base, uint rows, uint per_item, ISEAM_PICK_PARAMS) {               \
         image += base_units;                                                                                       \
-        uint first = (uint)get_global_id(0) * per_item;                                                            \
-        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                         \
+        uint first = (uint)get_global_id(0) * per_item, items = iseam_items(pick, picked, rows);                   \
+        uint end = min(first + per_item, items), reach = iseam_reach(per_item, end, items);                        \
         for (uint i = first; i < end; ++i) {                                                                       \
             uint r = iseam_row(pick, pick_base, i);                                                                \
             if (r >= rows) continue;                                                                               \
             if (scattered)                                                                                         \
                 iseam_prefetch_picked((__global const uchar*)image, units * (uint)sizeof(UNIT_T), texels, 0, 0, 1,  \
-                                      map, dst_base, src_base, pick, pick_base, i, end, rows);                     \
+                                      map, dst_base, src_base, pick, pick_base, i, reach, rows);                   \
             uint d = map[dst_base + r], s = map[src_base + r];                                                     \
             if ((ulong)d >= texels || (ulong)s >= texels) continue;                                                \
             __global UNIT_T* out = image + (ulong)d * units;                                                       \
@@ -111,14 +118,14 @@ ISEAM_COPY_TIGHT_KERNEL(stitch_copy_tight_4, uint)
                        uint pixel, uint units, __global const uint* map, uint dst_base,                          \
                        uint src_base, uint rows, uint per_item, ISEAM_PICK_PARAMS) {                             \
         image += base;                                                                                            \
-        uint first = (uint)get_global_id(0) * per_item;                                                           \
-        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                        \
+        uint first = (uint)get_global_id(0) * per_item, items = iseam_items(pick, picked, rows);                  \
+        uint end = min(first + per_item, items), reach = iseam_reach(per_item, end, items);                       \
         for (uint i = first; i < end; ++i) {                                                                      \
             uint r = iseam_row(pick, pick_base, i);                                                               \
             if (r >= rows) continue;                                                                              \
             if (scattered)                                                                                        \
                 iseam_prefetch_picked(image, pixel, texels, pitch, width, 0, map, dst_base, src_base, pick,       \
-                                      pick_base, i, end, rows);                                                   \
+                                      pick_base, i, reach, rows);                                                 \
             long d = iseam_texel_offset(map[dst_base + r], width, texels, pitch, pixel, limit);                   \
             long s = iseam_texel_offset(map[src_base + r], width, texels, pitch, pixel, limit);                   \
             if (d < 0 || s < 0) continue;                                                                          \
@@ -200,12 +207,12 @@ ISEAM_INLINE void iseam_prefetch_row(__global const uchar* image, ulong limit, u
                        uint dst_base, uint off_base, uint src_base, uint weight_base, uint rows, uint terms,     \
                        __global const float* lut, uint per_item, ISEAM_PICK_PARAMS) {                            \
         image += base;                                                                                            \
-        uint first = (uint)get_global_id(0) * per_item;                                                           \
-        uint end = min(first + per_item, iseam_items(pick, picked, rows));                                        \
+        uint first = (uint)get_global_id(0) * per_item, items = iseam_items(pick, picked, rows);                  \
+        uint end = min(first + per_item, items), reach = iseam_reach(per_item, end, items);                       \
         for (uint i = first; i < end; ++i) {                                                                      \
             uint r = iseam_row(pick, pick_base, i);                                                               \
             if (r >= rows) continue;                                                                              \
-            if (i + ISEAM_AHEAD < end) {                                                                          \
+            if (i + ISEAM_AHEAD < reach) {                                                                        \
                 uint ahead = iseam_row(pick, pick_base, i + ISEAM_AHEAD);                                         \
                 if (ahead < rows)                                                                                 \
                     iseam_prefetch_row(image, limit, width, texels, pitch, pixel, map, off_base, src_base,       \
@@ -240,12 +247,12 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
     __global const float* colour = lut + (srgb ? LUT_SRGB_DECODE : LUT_UNORM8);
     __global const float* alpha = lut + LUT_UNORM8;
     const float encode_lo = lut[LUT_SRGB_ENCODE + 1u], encode_hi = lut[LUT_SRGB_ENCODE + 255u];
-    uint first = (uint)get_global_id(0) * per_item;
-    uint end = min(first + per_item, iseam_items(pick, picked, rows));
+    uint first = (uint)get_global_id(0) * per_item, items = iseam_items(pick, picked, rows);
+    uint end = min(first + per_item, items), reach = iseam_reach(per_item, end, items);
     for (uint i = first; i < end; ++i) {
         uint r = iseam_row(pick, pick_base, i);
         if (r >= rows) continue;
-        uint ahead = i + ISEAM_AHEAD < end ? iseam_row(pick, pick_base, i + ISEAM_AHEAD) : rows;
+        uint ahead = i + ISEAM_AHEAD < reach ? iseam_row(pick, pick_base, i + ISEAM_AHEAD) : rows;
         if (ahead < rows) {
             uint a0 = map[off_base + ahead], a1 = min(min(map[off_base + ahead + 1u], terms), a0 + 8u);
             for (uint k = a0; k < a1; ++k) {
