@@ -365,20 +365,47 @@ StitchMap adaptive_stitch_map(iseam_filter filter, uint32_t W, uint32_t H, const
             copies.push_back({0, memory_of_chart(seams.texel[q]), src, 0});
     }
     radix_sort(copies, [](const Row& r) { return r.dst; }, W * H - 1);
-    uint32_t last_wave = 0;
-    for (const auto& w : writes) last_wave = std::max(last_wave, wave[w.second]);
-    vector<size_t> wave_begin(last_wave + 2, 0);  // rows of wave w: [wave_begin[w], wave_begin[w + 1])
+    // The determined rows dealt to their waves in `writes` order, in chunks
+    // of writes on the pool: each chunk counts its rows per wave, then puts
+    // them where the counts before it end (their lookups by class are cache
+    // misses, a few per row).
+    const size_t nw = writes.size(), deal_chunks = chunk_count(nw, 65536, threads);
+    vector<vector<size_t>> deal(deal_chunks);  // per chunk and wave: its rows, then where the first goes
+    parallel_chunks(nw, deal_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        vector<size_t> n;
+        for (size_t i = begin; i < end; ++i) {
+            const uint32_t w = wave[writes[i].second];
+            if (w >= n.size()) n.resize(w + 1, 0);
+            ++n[w];
+        }
+        deal[chunk] = std::move(n);
+    });
+    size_t waves_used = 1;
+    for (const vector<size_t>& n : deal) waves_used = std::max(waves_used, n.size());
+    vector<size_t> wave_begin(waves_used + 1, 0);  // rows of wave w: [wave_begin[w], wave_begin[w + 1])
     wave_begin[1] = copies.size();
-    for (const auto& w : writes) ++wave_begin[wave[w.second] + 1];
-    for (size_t w = 1; w < wave_begin.size(); ++w) wave_begin[w] += wave_begin[w - 1];
-    vector<Row> rows(wave_begin.back()), first_wave;
-    vector<size_t> next(wave_begin.begin(), wave_begin.end() - 1);
-    for (const auto& [dst, c] : writes) {
-        const uint32_t d = at.determined_index[c];
-        const Row r{wave[c], dst, term_start[d], term_start[d + 1] - term_start[d]};
-        if (r.wave == 0) first_wave.push_back(r);
-        else rows[next[r.wave]++] = r;
+    for (vector<size_t>& n : deal) {
+        n.resize(waves_used, 0);
+        for (size_t w = 0; w < waves_used; ++w) wave_begin[w + 1] += n[w];
     }
+    for (size_t w = 1; w < wave_begin.size(); ++w) wave_begin[w] += wave_begin[w - 1];
+    // Wave 0's determined rows go to first_wave (merged with the copies below), the others to rows.
+    vector<size_t> next(waves_used);
+    next[0] = 0;
+    for (size_t w = 1; w < waves_used; ++w) next[w] = wave_begin[w];
+    for (vector<size_t>& n : deal)  // counts become positions
+        for (size_t w = 0; w < waves_used; ++w) std::swap(n[w], next[w]), next[w] += n[w];
+    vector<Row> rows(wave_begin.back()), first_wave(next[0]);
+    parallel_chunks(nw, deal_chunks, threads, [&](size_t chunk, size_t begin, size_t end) {
+        vector<size_t>& to = deal[chunk];
+        for (size_t i = begin; i < end; ++i) {
+            const auto& [dst, c] = writes[i];
+            const uint32_t d = at.determined_index[c];
+            const Row r{wave[c], dst, term_start[d], term_start[d + 1] - term_start[d]};
+            if (r.wave == 0) first_wave[to[0]++] = r;
+            else rows[to[r.wave]++] = r;
+        }
+    });
     std::merge(copies.begin(), copies.end(), first_wave.begin(), first_wave.end(), rows.begin(),
                [](const Row& a, const Row& b) { return a.dst < b.dst; });
     // Each wave's arrays sized from the rows' term counts, then filled in
