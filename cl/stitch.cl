@@ -239,6 +239,18 @@ ISEAM_INLINE float4 iseam_decode_rgba8(uchar4 p, __global const float* colour, _
     return (float4)(colour[p.x], colour[p.y], colour[p.z], alpha[p.w]);
 }
 
+/* acc plus four terms, in order; `start`: they are the row's first, so the
+ * first product is the sum (as in every other path), not added to acc. */
+ISEAM_INLINE float4 iseam_rgba8_terms4(__global const uchar4* image, uint4 s, float4 w, float4 acc, int start,
+                                       __global const float* colour, __global const float* alpha) {
+    float4 t = w.x * iseam_decode_rgba8(image[s.x], colour, alpha);
+    acc = start ? t : acc + t;
+    acc = acc + w.y * iseam_decode_rgba8(image[s.y], colour, alpha);
+    acc = acc + w.z * iseam_decode_rgba8(image[s.z], colour, alpha);
+    return acc + w.w * iseam_decode_rgba8(image[s.w], colour, alpha);
+}
+ISEAM_INLINE uint iseam_max4(uint4 v) { return max(max(v.x, v.y), max(v.z, v.w)); }
+
 __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_units, ulong texels, int srgb,
                                           __global const uint* map, uint dst_base, uint off_base, uint src_base,
                                           uint weight_base, uint rows, uint terms, __global const float* lut,
@@ -264,16 +276,12 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
         if (k0 >= k1 || k1 > terms) continue;
         uint d = map[dst_base + r];
         if ((ulong)d >= texels) continue;
-        float4 acc;
+        float4 acc = (float4)(0.0f);
         uint k = k0;
         if (k1 - k0 >= 4u) {
             uint4 s4 = vload4(0, map + src_base + k);
-            if ((ulong)max(max(s4.x, s4.y), max(s4.z, s4.w)) >= texels) continue;
-            float4 w4 = as_float4(vload4(0, map + weight_base + k));
-            acc = w4.x * iseam_decode_rgba8(image[s4.x], colour, alpha);
-            acc = acc + w4.y * iseam_decode_rgba8(image[s4.y], colour, alpha);
-            acc = acc + w4.z * iseam_decode_rgba8(image[s4.z], colour, alpha);
-            acc = acc + w4.w * iseam_decode_rgba8(image[s4.w], colour, alpha);
+            if ((ulong)iseam_max4(s4) >= texels) continue;
+            acc = iseam_rgba8_terms4(image, s4, as_float4(vload4(0, map + weight_base + k)), acc, 1, colour, alpha);
             k += 4u;
         } else {
             uint s = map[src_base + k];
@@ -289,15 +297,11 @@ __kernel void stitch_weighted_rgba8_tight(__global uchar4* image, ulong base_uni
         bool bad = false;
         for (; k + 4u <= k1; k += 4u) {
             uint4 s4 = vload4(0, map + src_base + k);
-            if ((ulong)max(max(s4.x, s4.y), max(s4.z, s4.w)) >= texels) {
+            if ((ulong)iseam_max4(s4) >= texels) {
                 bad = true;
                 break;
             }
-            float4 w4 = as_float4(vload4(0, map + weight_base + k));
-            acc = acc + w4.x * iseam_decode_rgba8(image[s4.x], colour, alpha);
-            acc = acc + w4.y * iseam_decode_rgba8(image[s4.y], colour, alpha);
-            acc = acc + w4.z * iseam_decode_rgba8(image[s4.z], colour, alpha);
-            acc = acc + w4.w * iseam_decode_rgba8(image[s4.w], colour, alpha);
+            acc = iseam_rgba8_terms4(image, s4, as_float4(vload4(0, map + weight_base + k)), acc, 0, colour, alpha);
         }
         for (; !bad && k < k1; ++k) {
             uint s = map[src_base + k];
