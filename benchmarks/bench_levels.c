@@ -10,9 +10,16 @@
  * seconds, atlas, required texels, stitch rows, weighted rows and terms,
  * waves, fill ratio, build seconds per million required texels, and the
  * adaptive/uniform ratio of that (the issue's target is <= 1.5: reported,
- * not asserted).
+ * not asserted). Two more builds per mesh take their levels from
+ * texel_density = ISEAM_TEXEL_DENSITY_AUTO, as a user would set them: on the
+ * mesh as it is ("density") and on its positions stretched by 8^t, t the
+ * vertex's x over the mesh's range, as in the levels oracle ("density8": the
+ * surface size of a grid cell then varies 8x). Each is preceded by a uniform
+ * build matched to it by the same rule (k_u^2 nearest m k^2, k its base
+ * scale), against which its ratios are taken (the GPP, and so a uniform
+ * build, does not depend on the positions).
  *
- * Then the stitch of both maps on a random RGBA8 image: the reference
+ * Then the stitch of each map on a random RGBA8 image: the reference
  * (iseam_stitch_map_apply) against the OpenCL runtime on a host image
  * (iseam_runtime_upload once, iseam_runtime_apply) and, when built with the
  * OpenCL headers (ISEAM_BENCH_OPENCL), on a device buffer
@@ -147,12 +154,12 @@ static void build_row(const char* mesh, const char* kind, const build_result* b,
     const double per_atlas = b->seconds / (1e-6 * (double)r->width * r->height);
     char levels[128];
     levels_text(r, levels, sizeof levels);
-    printf("| %-20s | %-8s | %-22s | %5u | %7.3f | %5ux%-5u | %8.3f M | %8.3f M | %8llu | %8llu | %9llu | %5u | %5.3f | "
-           "%7.3f | ",
+    printf("| %-20s | %-8s | %-22s | %5u | %7.3f | %5ux%-5u | %8.3f M | %8.3f M | %8llu | %8llu | %9llu | %5u | %6llu | "
+           "%5.3f | %7.3f | ",
            mesh, kind, levels, r->scale, b->seconds, r->width, r->height, 1e-6 * (double)r->width * r->height,
            1e-6 * (double)r->required_texels, (unsigned long long)r->constrained_texels,
            (unsigned long long)r->weighted_rows, (unsigned long long)r->weighted_terms, r->stitch_waves,
-           r->fill_ratio, per_mtex);
+           (unsigned long long)r->charts, r->fill_ratio, per_mtex);
     if (base_per_texel > 0) printf("%5.2f | %5.2f |\n", per_mtex / base_per_texel, per_atlas / base_per_atlas);
     else printf(" 1.00 |  1.00 |\n");
     fflush(stdout);
@@ -320,18 +327,22 @@ int main(int argc, char** argv) {
     }
 
     printf("iseam %s adaptive resolution: filter %s, all threads, median of %d builds from arrays; adaptive = random "
-           "levels 0-2 per facet (splitmix64, seed %llu)\n",
+           "levels 0-2 per facet (splitmix64, seed %llu); density = levels from texel_density auto; density8 = the "
+           "same with the positions stretched by 8^t along x\n",
            iseam_version_string(), iseam_filter_name(o.filter), repeat, (unsigned long long)seed);
     printf("scales: with m the GPP-area-weighted mean of 4^level, k_u within [k_auto/2, 2 k_auto] and k_a with k_u^2 "
            "nearest m k_a^2; s/Mtex = build seconds per million required texels; ratio = adaptive s/Mtex over "
            "uniform s/Mtex (target <= 1.5); ratio (atlas): the same per atlas texel\n\n");
     printf("| %-20s | build    | facets per level       | scale | build s | atlas       | atlas tex  | required   | rows     "
-           "| weighted | w. terms  | waves | fill  | s/Mtex  | ratio | ratio (atlas) |\n",
+           "| weighted | w. terms  | waves | charts | fill  | s/Mtex  | ratio | ratio (atlas) |\n",
            "mesh");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 
-    build_result results[2][2];
-    int have[2] = {0, 0};
+    enum { UNIFORM, RANDOM, DENSITY, DENSITY8, KINDS };
+    static const char* const kind[KINDS] = {"uniform", "adaptive", "density", "density8"};
+    build_result results[2][KINDS];
+    int have[2][KINDS];
+    memset(have, 0, sizeof have);
     for (int i = 0; i < n; ++i) {
         const iseam_mesh_desc d = desc_of(&inputs[i]);
         uint8_t* levels = malloc(d.facet_count ? d.facet_count : 1);
@@ -385,18 +396,63 @@ int main(int argc, char** argv) {
         o.facet_levels = NULL;
         o.facet_level_count = 0;
         free(levels);
-        have[i] = 1;
+        have[i][UNIFORM] = have[i][RANDOM] = 1;
         printf("|  | (m = %.3f, k_auto = %u; required texels adaptive/uniform %.3f, atlas area %.3f) |\n", m, k_auto,
                (double)results[i][1].report.required_texels / (double)results[i][0].report.required_texels,
                ((double)results[i][1].report.width * results[i][1].report.height) /
                    ((double)results[i][0].report.width * results[i][0].report.height));
+
+        /* Levels from the automatic density, at the automatic base scale, each
+         * after a uniform build of about the same texels. */
+        double* stretched = model_stretched_positions(&d);
+        for (int a = DENSITY; a <= DENSITY8; ++a) {
+            iseam_mesh_desc dd = d;
+            if (a == DENSITY8) {
+                if (!stretched) break;
+                dd.positions = stretched;
+            }
+            o.scale = 0;
+            o.texel_density = ISEAM_TEXEL_DENSITY_AUTO;
+            have[i][a] = timed_builds(&dd, &o, repeat, &results[i][a]);
+            o.texel_density = 0;
+            if (!have[i][a]) {
+                printf("| %-20s | %s build failed: %s |\n", inputs[i].name, kind[a], iseam_last_error());
+                continue;
+            }
+            const iseam_report* dr = &results[i][a].report;
+            const double md = dr->facets == d.facet_count
+                                  ? mean_level_factor(&d, iseam_atlas_facet_levels(results[i][a].atlas))
+                                  : 1; /* a split mesh: no match, the first uniform build serves */
+            const long km = lround(dr->scale * sqrt(md));
+            build_result match;
+            o.scale = (uint32_t)(km < 1 ? 1 : km);
+            if (dr->facets != d.facet_count || o.scale == k_u) {
+                match = results[i][0];
+                match.atlas = NULL;
+            } else if (!timed_builds(&d, &o, repeat, &match)) {
+                printf("| %-20s | uniform build failed: %s |\n", inputs[i].name, iseam_last_error());
+                continue;
+            }
+            const iseam_report* mr = &match.report;
+            build_row(inputs[i].name, "uniform", &match, 0, 0);
+            build_row(inputs[i].name, kind[a], &results[i][a],
+                      match.seconds / (1e-6 * (double)mr->required_texels),
+                      match.seconds / (1e-6 * (double)mr->width * mr->height));
+            printf("|  | (m = %.3f; required texels %s/uniform %.3f, atlas area %.3f) |\n", md, kind[a],
+                   (double)dr->required_texels / (double)mr->required_texels,
+                   ((double)dr->width * dr->height) / ((double)mr->width * mr->height));
+            iseam_atlas_destroy(match.atlas);
+        }
+        free(stretched);
     }
 
-    printf("\nStage seconds of the builds above (report.json's \"seconds\"), median of %d\n\n", repeat);
+    printf("\nStage seconds of the builds above (report.json's \"seconds\"; uniform: the first of each mesh), median of "
+           "%d\n\n",
+           repeat);
     printf("| %-20s | build    | stages |\n|---|---|---|\n", "mesh");
     for (int i = 0; i < n; ++i)
-        if (have[i])
-            for (int a = 0; a < 2; ++a) stages_row(inputs[i].name, a ? "adaptive" : "uniform", &results[i][a]);
+        for (int a = 0; a < KINDS; ++a)
+            if (have[i][a]) stages_row(inputs[i].name, kind[a], &results[i][a]);
 
     iseam_runtime* rt = NULL;
     iseam_runtime_options ro;
@@ -417,15 +473,14 @@ int main(int argc, char** argv) {
            "CL buffer ms | Mtex/s | upload ms | same bytes |\n",
            "mesh");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (int i = 0; i < n; ++i) {
-        if (!have[i]) continue;
-        for (int a = 0; a < 2; ++a) {
+    for (int i = 0; i < n; ++i)
+        for (int a = 0; a < KINDS; ++a) {
+            if (!have[i][a]) continue;
             stitch_result s;
             stitch_bench(rt, results[i][a].atlas, &s);
-            stitch_row(inputs[i].name, a ? "adaptive" : "uniform", &results[i][a], &s);
+            stitch_row(inputs[i].name, kind[a], &results[i][a], &s);
             iseam_atlas_destroy(results[i][a].atlas);
         }
-    }
     if (rt) iseam_runtime_destroy(rt);
     for (int i = 0; i < n; ++i) {
         if (inputs[i].mesh) iseam_mesh_destroy(inputs[i].mesh);

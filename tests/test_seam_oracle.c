@@ -1705,22 +1705,6 @@ static uint8_t* mode_levels(const iseam_mesh_desc* d, enum level_mode mode) {
     return lv;
 }
 
-/* The positions stretched so that a grid cell's size on the surface grows 8x
- * from one end of the model (along x) to the other; the GPP is unchanged. */
-static double* stretched_positions(const iseam_mesh_desc* d) {
-    double* p = (double*)malloc(d->vertex_count * 3 * sizeof(double));
-    double lo = INFINITY, hi = -INFINITY;
-    size_t v;
-    assert_non_null(p);
-    for (v = 0; v < d->vertex_count; ++v) lo = fmin(lo, d->positions[3 * v]), hi = fmax(hi, d->positions[3 * v]);
-    for (v = 0; v < d->vertex_count; ++v) {
-        const double t = hi > lo ? (d->positions[3 * v] - lo) / (hi - lo) : 0, scale = pow(8.0, t);
-        int a;
-        for (a = 0; a < 3; ++a) p[3 * v + a] = d->positions[3 * v + a] * scale;
-    }
-    return p;
-}
-
 /* One adaptive build (DESIGN §4.5) and the oracle: random texels, stitched,
  * sampled on both sides of every seam edge. Edges between facets of one level
  * must be exact (copies, or both sides one refined value); edges where the
@@ -1766,7 +1750,8 @@ static void run_levels_config(const oracle_input* in, iseam_filter filter, enum 
     o.filter = filter;
     o.coalesce = coalesce;
     if (mode == kDensity) {
-        stretched = stretched_positions(&d);
+        stretched = model_stretched_positions(&d);
+        assert_non_null(stretched);
         d.positions = stretched;
         o.texel_density = ISEAM_TEXEL_DENSITY_AUTO;
     } else {

@@ -449,6 +449,20 @@ int model_rerandomize(const model_mesh* in, uint64_t seed, int32_t max_shift, mo
     return 0;
 }
 
+double* model_stretched_positions(const iseam_mesh_desc* d) {
+    double* p = (double*)malloc(d->vertex_count * 3 * sizeof(double) + 1);
+    double lo = INFINITY, hi = -INFINITY;
+    size_t v;
+    if (!p) return NULL;
+    for (v = 0; v < d->vertex_count; ++v) lo = fmin(lo, d->positions[3 * v]), hi = fmax(hi, d->positions[3 * v]);
+    for (v = 0; v < d->vertex_count; ++v) {
+        const double t = hi > lo ? (d->positions[3 * v] - lo) / (hi - lo) : 0, scale = pow(8.0, t);
+        int a;
+        for (a = 0; a < 3; ++a) p[3 * v + a] = d->positions[3 * v + a] * scale;
+    }
+    return p;
+}
+
 iseam_mesh_desc model_desc(const model_mesh* model) {
     /* Filled by hand (not iseam_mesh_desc_init) so this file needs no symbol of the library. */
     iseam_mesh_desc d;

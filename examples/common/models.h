@@ -98,6 +98,13 @@ int model_triangulate(const model_mesh* in, model_mesh* out);
  * only). max_shift <= 2^20. */
 int model_rerandomize(const model_mesh* in, uint64_t seed, int32_t max_shift, model_mesh* out);
 
+/* The positions of d scaled by 8^t, t = (x - min x) / (max x - min x) the
+ * vertex's place along x: a grid cell's size on the surface then varies 8x
+ * over the mesh, its GPP unchanged (adaptive levels from a texel density).
+ * 3 * d->vertex_count doubles from malloc, for the caller to free; NULL when
+ * out of memory. */
+double* model_stretched_positions(const iseam_mesh_desc* d);
+
 /* A view of the model for iseam_atlas_build(); borrows the arrays. */
 iseam_mesh_desc model_desc(const model_mesh* model);
 
