@@ -147,11 +147,14 @@ static void levels_text(const iseam_report* r, char* buf, size_t size) {
                                   (unsigned long long)r->facets_per_level[l]);
 }
 
-static void build_row(const char* mesh, const char* kind, const build_result* b, double base_per_texel,
-                      double base_per_atlas) {
+static double per_mtex(const build_result* b) { return b->seconds / (1e-6 * (double)b->report.required_texels); }
+static double per_atlas_mtex(const build_result* b) {
+    return b->seconds / (1e-6 * (double)b->report.width * b->report.height);
+}
+
+/* One build's row; its ratios against `uniform` (NULL: it is the uniform one). */
+static void build_row(const char* mesh, const char* kind, const build_result* b, const build_result* uniform) {
     const iseam_report* r = &b->report;
-    const double per_mtex = b->seconds / (1e-6 * (double)r->required_texels);
-    const double per_atlas = b->seconds / (1e-6 * (double)r->width * r->height);
     char levels[128];
     levels_text(r, levels, sizeof levels);
     printf("| %-20s | %-8s | %-22s | %5u | %7.3f | %5ux%-5u | %8.3f M | %8.3f M | %8llu | %8llu | %9llu | %5u | %6llu | "
@@ -159,8 +162,8 @@ static void build_row(const char* mesh, const char* kind, const build_result* b,
            mesh, kind, levels, r->scale, b->seconds, r->width, r->height, 1e-6 * (double)r->width * r->height,
            1e-6 * (double)r->required_texels, (unsigned long long)r->constrained_texels,
            (unsigned long long)r->weighted_rows, (unsigned long long)r->weighted_terms, r->stitch_waves,
-           (unsigned long long)r->charts, r->fill_ratio, per_mtex);
-    if (base_per_texel > 0) printf("%5.2f | %5.2f |\n", per_mtex / base_per_texel, per_atlas / base_per_atlas);
+           (unsigned long long)r->charts, r->fill_ratio, per_mtex(b));
+    if (uniform) printf("%5.2f | %5.2f |\n", per_mtex(b) / per_mtex(uniform), per_atlas_mtex(b) / per_atlas_mtex(uniform));
     else printf(" 1.00 |  1.00 |\n");
     fflush(stdout);
 }
@@ -377,10 +380,7 @@ int main(int argc, char** argv) {
             free(levels);
             continue;
         }
-        const iseam_report* ur = &results[i][0].report;
-        const double base = results[i][0].seconds / (1e-6 * (double)ur->required_texels);
-        const double base_atlas = results[i][0].seconds / (1e-6 * (double)ur->width * ur->height);
-        build_row(inputs[i].name, "uniform", &results[i][0], 0, 0);
+        build_row(inputs[i].name, "uniform", &results[i][0], NULL);
         o.scale = k_a;
         o.facet_levels = levels;
         o.facet_level_count = d.facet_count;
@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
             o.facet_level_count = 0;
             continue;
         }
-        build_row(inputs[i].name, "adaptive", &results[i][1], base, base_atlas);
+        build_row(inputs[i].name, "adaptive", &results[i][1], &results[i][0]);
         o.facet_levels = NULL;
         o.facet_level_count = 0;
         free(levels);
@@ -434,10 +434,8 @@ int main(int argc, char** argv) {
                 continue;
             }
             const iseam_report* mr = &match.report;
-            build_row(inputs[i].name, "uniform", &match, 0, 0);
-            build_row(inputs[i].name, kind[a], &results[i][a],
-                      match.seconds / (1e-6 * (double)mr->required_texels),
-                      match.seconds / (1e-6 * (double)mr->width * mr->height));
+            build_row(inputs[i].name, "uniform", &match, NULL);
+            build_row(inputs[i].name, kind[a], &results[i][a], &match);
             printf("|  | (m = %.3f; required texels %s/uniform %.3f, atlas area %.3f) |\n", md, kind[a],
                    (double)dr->required_texels / (double)mr->required_texels,
                    ((double)dr->width * dr->height) / ((double)mr->width * mr->height));
