@@ -193,7 +193,7 @@ iseam_status iseam_runtime_apply_cl_buffer_region(iseam_runtime* runtime, const 
         const vector<TexelRect> r =
             checked_rects(rects, rect_count, l.width, l.height, "iseam_runtime_apply_cl_buffer_region");
         // The map stays on the device: only the selected rows' indices go there.
-        const RowSelection rows = host.index->select(r);
+        RowSelection rows = host.index->select(r);
         runtime->rt->apply_buffer(*map->map, level, static_cast<cl_mem>(image->buffer), image->offset, g, srgb,
                                   &rows);
     });

@@ -615,7 +615,7 @@ void Runtime::check_level(const DeviceMap& map, uint32_t level, const ImageGeome
     // The image's layout was checked at the barrier (api/map_handles.hpp check_image_layout).
 }
 
-void Runtime::write_pick(const RowSelection& rows) {
+void Runtime::write_pick(RowSelection& rows) {
     if (pick_written_) {  // the previous write has long run; its host copy is free again
         const cl_int e = cl().clWaitForEvents(1, &pick_written_);
         cl().clReleaseEvent(pick_written_);
@@ -623,8 +623,8 @@ void Runtime::write_pick(const RowSelection& rows) {
         check(e, "clWaitForEvents(partial re-stitch rows)");
     }
     // rows by wave, or the direct copies as a copy wave's two arrays
-    pick_host_ = rows.direct ? rows.copy_dst : rows.rows;
-    if (rows.direct) pick_host_.insert(pick_host_.end(), rows.copy_src.begin(), rows.copy_src.end());
+    pick_host_.clear();
+    pick_host_.swap(rows.direct ? rows.copy_list : rows.rows);
     if (pick_host_.empty()) return;
     if (pick_host_.size() > pick_capacity_) {
         if (pick_) cl().clReleaseMemObject(pick_);  // kept by OpenCL until the launches using it have run
@@ -642,7 +642,7 @@ void Runtime::write_pick(const RowSelection& rows) {
 }
 
 void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
-                     size_t alignment_hint, bool srgb, const RowSelection* rows) {
+                     size_t alignment_hint, bool srgb, RowSelection* rows) {
     const DeviceLevel& l = map.levels[level];
     const cl_ulong base = offset, limit = g.span(), pitch = g.row_pitch;
     const cl_ulong texels = cl_ulong(g.width) * g.height;
@@ -658,13 +658,13 @@ void Runtime::launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t 
     // words directly (limit then covers exactly texels * pixel bytes).
     const bool tight = pitch == cl_ulong(width) * pixel && limit == texels * pixel;
     const cl_uint per_item = rows_per_item_;
-    if (rows) write_pick(*rows);
     // Direct copies (RowSelection::direct, a level of one copy wave) run as
     // a copy wave of their own, laid out in pick_ as dst[n], src[n].
     const bool direct = rows && rows->direct;
     ISEAM_CHECK(!direct || (l.waves.size() == 1 && l.waves[0].copies), ISEAM_STATUS_INTERNAL_ERROR,
                 "partial re-stitch: direct copies for a level that is not one copy wave");
-    const cl_uint direct_rows = direct ? cl_uint(rows->copy_dst.size()) : 0;
+    const cl_uint direct_rows = direct ? cl_uint(rows->copy_count()) : 0;
+    if (rows) write_pick(*rows);
     const cl_mem map_buffer = direct ? pick_ : l.buffer;
     for (size_t wave = 0; wave < l.waves.size(); ++wave) {
         DeviceWave w = l.waves[wave];
@@ -788,7 +788,7 @@ void Runtime::check_buffer(cl_mem buffer, size_t offset, const ImageGeometry& g)
 }
 
 void Runtime::apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
-                           const ImageGeometry& g, bool srgb, const RowSelection* rows) {
+                           const ImageGeometry& g, bool srgb, RowSelection* rows) {
     ISEAM_CHECK(buffer != nullptr, ISEAM_STATUS_INVALID_ARGUMENT, "iseam_cl_image.buffer is NULL");
     check_level(map, level, g);
     check_buffer(buffer, offset, g);

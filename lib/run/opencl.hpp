@@ -123,9 +123,10 @@ public:
     void apply_host(const DeviceMap& map, uint32_t level, const ImageView& image, bool srgb);
     // Application buffer: enqueues and returns. rows: only these rows of each
     // wave (partial re-stitch; the map stays on the device, the indices are
-    // written to a buffer the runtime keeps), NULL for all.
+    // written to a buffer the runtime keeps, taken from *rows without a
+    // copy: its rows or copy_list are left empty), NULL for all.
     void apply_buffer(const DeviceMap& map, uint32_t level, cl_mem buffer, size_t offset,
-                      const ImageGeometry& image, bool srgb, const RowSelection* rows = nullptr);
+                      const ImageGeometry& image, bool srgb, RowSelection* rows = nullptr);
     // MIP chains (iseam.h "MIP chains"): level 0 stitched, then level l
     // (0 < l < count) downsampled from level l - 1 (cl/mip.cl) and, while
     // l < stitched, stitched with level l of map. The levels' sizes, formats
@@ -161,11 +162,12 @@ private:
     void enqueue_chain(const DeviceMap& map, const ChainImage* levels, uint32_t count, uint32_t stitched, bool srgb);
     void downsample(const ChainImage& src, const ChainImage& dst, bool srgb);
     void launch(const DeviceMap& map, uint32_t level, cl_mem image, size_t offset, const ImageGeometry& g,
-                size_t alignment_hint, bool srgb, const RowSelection* rows = nullptr);
-    // rows->rows into pick_ (grown as needed), without waiting: the write
-    // reads pick_host_ until pick_written_ completes; the queue is in-order,
-    // so it runs after the launches that read the previous selection.
-    void write_pick(const RowSelection& rows);
+                size_t alignment_hint, bool srgb, RowSelection* rows = nullptr);
+    // rows.rows or rows.copy_list into pick_ (grown as needed), without
+    // waiting: the array moves to pick_host_, which the write reads until
+    // pick_written_ completes; the queue is in-order, so it runs after the
+    // launches that read the previous selection.
+    void write_pick(RowSelection& rows);
 
     Device device_;
     cl_context context_ = nullptr;

@@ -193,7 +193,8 @@ void stitch_level_reference(const StitchLevel& lv, const ImageView& image, bool 
     };
 
     if (rows && rows->direct)
-        return copy_rows(rows->copy_dst.data(), rows->copy_src.data(), CopyList{{rows->copy_dst.size()}}, pixel, at);
+        return copy_rows(rows->copy_list.data(), rows->copy_list.data() + rows->copy_count(),
+                         CopyList{{rows->copy_count()}}, pixel, at);
     for (size_t wv = 0; wv < lv.waves.size(); ++wv) {
         const StitchWave& wave = lv.waves[wv];
         if (rows && rows->copies[wv]) {

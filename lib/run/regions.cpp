@@ -52,15 +52,13 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     each_texel([&](uint32_t g, uint32_t index) {
         const uint32_t x = index % width_, y = index / width_;
         const uint32_t i = fill[tile_of(x, y)]++;
-        const StitchWave& w = level.waves[0];
         if (direct_) {
-            tile_dst_[i] = w.dst[g];
-            tile_src_[i] = w.src[g];
+            tile_dst_[i] = level.waves[0].dst[g];
+            tile_src_[i] = level.waves[0].src[g];
         } else {
             tile_rows_[i] = g;
         }
-        const bool destination = direct_ && index == w.dst[g];  // a copy's dst != src
-        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask) | (destination ? kDestination : 0));
+        tile_texels_[i] = uint16_t(((y & kMask) << kTileShift) | (x & kMask));
     });
 
     // Dependencies: the row that writes each texel (at most one per level) of
@@ -93,12 +91,11 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     for (const auto& e : edges) dep_rows_[next[e.first]++] = e.second;
 }
 
-// Calls f(entry) for each index entry whose texel lies in a rect: from the
-// entries of the tiles a rect overlaps, all of a tile inside it, else each
-// entry's texel tested against this rect (a texel in another rect is found
-// from that one's tiles).
-template <class F>
-void RegionIndex::each_entry_in(const vector<TexelRect>& rects, F&& f) const {
+// From the entries of the tiles a rect overlaps: all of a tile inside it at
+// once, else each entry's texel tested against this rect (a texel in another
+// rect is found from that one's tiles).
+template <class F, class All>
+void RegionIndex::each_entry_in(const vector<TexelRect>& rects, F&& f, All&& all) const {
     constexpr uint32_t kTile = 1u << kTileShift, kMask = kTile - 1;
     for (const TexelRect& r : rects) {
         if (r.width == 0 || r.height == 0) continue;
@@ -110,11 +107,15 @@ void RegionIndex::each_entry_in(const vector<TexelRect>& rects, F&& f) const {
                 const uint32_t x0 = tx * kTile, y0 = ty * kTile;
                 const bool covered = x0 >= r.x && y0 >= r.y && uint64_t(x0) + kTile <= uint64_t(r.x) + r.width &&
                                      uint64_t(y0) + kTile <= uint64_t(r.y) + r.height;
+                if (covered) {
+                    all(tile_offsets_[t], tile_offsets_[t + 1]);
+                    continue;
+                }
                 for (uint32_t i = tile_offsets_[t]; i < tile_offsets_[t + 1]; ++i) {
                     const uint32_t x = x0 + (tile_texels_[i] & kMask);
                     const uint32_t y = y0 + ((tile_texels_[i] >> kTileShift) & kMask);
                     // unsigned: x >= r.x and x < r.x + width
-                    if (covered || (x - r.x < r.width && y - r.y < r.height)) f(i);
+                    if (x - r.x < r.width && y - r.y < r.height) f(i);
                 }
             }
     }
@@ -135,27 +136,29 @@ size_t RegionIndex::entries_in(const vector<TexelRect>& rects) const {
 RowSelection RegionIndex::select(const vector<TexelRect>& rects) const {
     RowSelection out;
     if (direct_) {
-        // One wave: no closure. Each copy from its destination's entry, or
-        // from its source's when the destination lies in no rect: a pass
-        // over the entries, nothing marked.
+        // One wave: no closure. Each entry in a rect is its copy (both
+        // entries of a copy with both texels in rects: listed twice), the
+        // entries of covered tiles copied as they are; nothing marked.
         out.direct = true;
         const size_t most = entries_in(rects);
-        out.copy_dst.resize(most);
-        out.copy_src.resize(most);
+        out.copy_list.resize(2 * most);
+        uint32_t* const dst = out.copy_list.data();
+        uint32_t* const src = dst + most;
         size_t n = 0;
-        each_entry_in(rects, [&](uint32_t i) {
-            const uint32_t d = tile_dst_[i];
-            if (!(tile_texels_[i] & kDestination)) {
-                const uint32_t x = d % width_, y = d / width_;
-                for (const TexelRect& r : rects)
-                    if (x - r.x < r.width && y - r.y < r.height) return;  // unsigned, as in each_entry_in
-            }
-            out.copy_dst[n] = d;
-            out.copy_src[n] = tile_src_[i];
-            ++n;
-        });
-        out.copy_dst.resize(n);
-        out.copy_src.resize(n);
+        each_entry_in(
+            rects,
+            [&](uint32_t i) {
+                dst[n] = tile_dst_[i];
+                src[n] = tile_src_[i];
+                ++n;
+            },
+            [&](uint32_t begin, uint32_t end) {
+                std::copy(tile_dst_.begin() + begin, tile_dst_.begin() + end, dst + n);
+                std::copy(tile_src_.begin() + begin, tile_src_.begin() + end, src + n);
+                n += end - begin;
+            });
+        std::copy(src, src + n, dst + n);  // the sources right after the n destinations
+        out.copy_list.resize(2 * n);
         return out;
     }
 
@@ -190,7 +193,11 @@ void RegionIndex::select_rows(const vector<TexelRect>& rects, Marks& marks, RowS
     };
 
     // Seeds: the rows with a texel in a rect.
-    each_entry_in(rects, [&](uint32_t i) { mark(tile_rows_[i]); });
+    each_entry_in(
+        rects, [&](uint32_t i) { mark(tile_rows_[i]); },
+        [&](uint32_t begin, uint32_t end) {
+            for (uint32_t i = begin; i < end; ++i) mark(tile_rows_[i]);
+        });
 
     // The marked rows in ascending order, taking each lowest bit first and
     // clearing it: a row's readers, marked on the way, lie in later waves,

@@ -23,16 +23,18 @@ struct TexelRect {
 // The rows a partial re-stitch applies: for wave w, the indices into that
 // wave rows[wave_begin[w] .. wave_begin[w + 1]), ascending. For a level of
 // one wave of copies (every uniform build) the copies themselves instead,
-// copy_dst[i] <- copy_src[i], straight from the index: no row is read from
-// the map. A copy may be listed twice (rectangles that overlap); within a
-// wave a copy's source is no row's destination, so it then writes the same
-// bytes again.
+// straight from the index, so that no row is read from the map: copy i is
+// copy_list[i] <- copy_list[n + i] for n = copy_count(), the layout the
+// OpenCL runtime sends as it is. A copy may be listed twice (both its texels
+// in rectangles, or rectangles that overlap); within a wave a copy's source
+// is no row's destination, so it then writes the same bytes again.
 struct RowSelection {
     vector<uint32_t> rows;
     vector<uint32_t> wave_begin;  // waves + 1 entries
     vector<uint8_t> copies;       // per wave: copy rows only, src[r] the row's source
-    bool direct = false;          // copy_dst / copy_src, not rows
-    vector<uint32_t> copy_dst, copy_src;
+    bool direct = false;          // copy_list, not rows
+    vector<uint32_t> copy_list;   // destinations, then sources
+    size_t copy_count() const { return copy_list.size() / 2; }
     size_t wave_size(size_t w) const { return wave_begin[w + 1] - wave_begin[w]; }
     const uint32_t* wave_rows(size_t w) const { return rows.data() + wave_begin[w]; }
 };
@@ -54,8 +56,10 @@ private:
         vector<uint64_t> words, summary;
     };
     static constexpr uint32_t kTileShift = 5;  // 32 x 32 texels
-    template <class F>
-    void each_entry_in(const vector<TexelRect>& rects, F&& f) const;
+    // Calls f(i) for each entry whose texel lies in a rect, or all(begin, end)
+    // for the entries [begin, end) of a tile inside one.
+    template <class F, class All>
+    void each_entry_in(const vector<TexelRect>& rects, F&& f, All&& all) const;
     size_t entries_in(const vector<TexelRect>& rects) const;  // at least each_entry_in's calls
     // select() for levels of several waves or weighted rows: the rows marked, then walked in order.
     void select_rows(const vector<TexelRect>& rects, Marks& marks, RowSelection& out) const;
@@ -63,8 +67,7 @@ private:
     vector<uint32_t> wave_begin_;                 // wave w's rows are the global rows [begin[w], begin[w+1])
     vector<uint8_t> wave_copies_;                 // RowSelection::copies
     vector<uint32_t> tile_offsets_, tile_rows_;   // tile -> entries: the global row of each texel in it
-    vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x,
-    static constexpr uint16_t kDestination = 0x8000;  // | this, direct_: the texel is the copy's destination
+    vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x
     bool direct_ = false;                         // one wave of copies: RowSelection::direct
     vector<uint32_t> tile_dst_, tile_src_;        // then each entry's copy instead of its row
     vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
