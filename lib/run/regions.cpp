@@ -89,6 +89,9 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     dep_rows_.resize(edges.size());
     vector<uint32_t> next(dep_offsets_.begin(), dep_offsets_.end() - 1);
     for (const auto& e : edges) dep_rows_[next[e.first]++] = e.second;
+    has_readers_.assign((rows + 63) / 64, 0);
+    for (size_t r = 0; r < rows; ++r)
+        if (dep_offsets_[r + 1] > dep_offsets_[r]) has_readers_[r >> 6] |= uint64_t(1) << (r & 63);
 }
 
 // From the entries of the tiles a rect overlaps: all of a tile inside it at
@@ -219,6 +222,7 @@ void RegionIndex::select_rows(const vector<TexelRect>& rects, Marks& marks, RowS
                 }
                 out.rows.push_back(g - wave_begin_[wave]);
                 if (wave + 2 == wave_begin_.size()) continue;  // the last wave's rows have no readers
+                if (!(has_readers_[word] >> (g & 63) & 1)) continue;
                 for (uint32_t i = dep_offsets_[g]; i < dep_offsets_[g + 1]; ++i) mark(dep_rows_[i]);
             }
         }

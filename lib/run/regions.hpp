@@ -71,6 +71,10 @@ private:
     bool direct_ = false;                         // one wave of copies: RowSelection::direct
     vector<uint32_t> tile_dst_, tile_src_;        // then each entry's copy instead of its row
     vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
+    // A bit per global row (levels of several waves): it has readers. Most
+    // rows have none, and the walk would take a cache miss on dep_offsets_
+    // for each (half of a selection's time on a 4K² map of two waves).
+    vector<uint64_t> has_readers_;
     // Clear mark sets for select(), one per call running at once (a handle
     // may be read from several threads); a set an exception interrupted is
     // dropped, not returned.
