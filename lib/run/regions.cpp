@@ -65,9 +65,9 @@ RegionIndex::RegionIndex(const StitchLevel& level)
     // every wave but the last (a row reads only what earlier waves wrote), then
     // for every source of a later wave that one of them wrote, an edge writer
     // -> reader. A level of one wave (the uniform build's) has none.
+    if (level.waves.size() < 2) return;
     const size_t rows = wave_begin_.back();
     dep_offsets_.assign(rows + 1, 0);
-    if (level.waves.size() < 2) return;
     vector<std::pair<uint32_t, uint32_t>> writer;  // (texel, global row), by texel
     writer.reserve(wave_begin_[level.waves.size() - 1]);
     for (size_t w = 0, g = 0; w + 1 < level.waves.size(); ++w)

@@ -70,7 +70,7 @@ private:
     vector<uint16_t> tile_texels_;                // and that texel's place in the tile, y * 32 + x
     bool direct_ = false;                         // one wave of copies: RowSelection::direct
     vector<uint32_t> tile_dst_, tile_src_;        // then each entry's copy instead of its row
-    vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination
+    vector<uint32_t> dep_offsets_, dep_rows_;     // global row -> later rows reading its destination (2+ waves)
     // A bit per global row (levels of several waves): it has readers. Most
     // rows have none, and the walk would take a cache miss on dep_offsets_
     // for each (half of a selection's time on a 4K² map of two waves).
